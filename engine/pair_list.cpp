@@ -1,0 +1,103 @@
+#include "engine/pair_list.hpp"
+
+#include <numeric>
+
+#include "engine/parallel.hpp"
+
+namespace wetbed {
+
+namespace {
+constexpr std::size_t particles_per_block = 256;
+
+bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double reach) {
+  const double dx = p.x[j] - p.x[i];
+  const double dy = p.y[j] - p.y[i];
+  const double dz = p.z[j] - p.z[i];
+  const double cut = p.radius[i] + p.radius[j] + reach;
+  return dx * dx + dy * dy + dz * dz < cut * cut;
+}
+}  // namespace
+
+void index_second_members(std::size_t n, PairList& list) {
+  list.rev_offset.assign(n + 1, 0);
+  for (const std::int32_t j : list.second) ++list.rev_offset[j + 1];
+  std::partial_sum(list.rev_offset.begin(), list.rev_offset.end(), list.rev_offset.begin());
+  list.rev_pair.resize(list.size());
+  std::vector<std::int32_t> cursor(list.rev_offset.begin(), list.rev_offset.end() - 1);
+  for (std::size_t k = 0; k < list.size(); ++k)
+    list.rev_pair[cursor[list.second[k]]++] = static_cast<std::int32_t>(k);
+}
+
+void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach,
+                     PairList& list, PairListWorkspace& work) {
+  const std::size_t n = particles.size();
+  const std::size_t nb = block_count(n, particles_per_block);
+  work.block_partners.resize(nb);
+  work.counts.assign(n, 0);
+  const auto& members = grid.cell_particles();
+
+  // Pass 1 (parallel): each block collects its particles' partners, in a fixed order.
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
+                                             std::size_t b) {
+    std::vector<std::int32_t>& out = work.block_partners[b];
+    out.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto& c = grid.coords(grid.cell_of_particle(i));
+      std::int32_t found = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
+            if (cell < 0) continue;
+            for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
+              const std::int32_t j = members[m];
+              if (static_cast<std::size_t>(j) <= i) continue;
+              if (!within_reach(particles, i, j, reach)) continue;
+              out.push_back(j);
+              ++found;
+            }
+          }
+      work.counts[i] = found;
+    }
+  });
+
+  // Scan, then copy the blocks into place (parallel).
+  list.offset.resize(n + 1);
+  list.offset[0] = 0;
+  std::partial_sum(work.counts.begin(), work.counts.end(), list.offset.begin() + 1);
+  const std::size_t total = static_cast<std::size_t>(list.offset[n]);
+  list.first.resize(total);
+  list.second.resize(total);
+  list.slot.resize(total);
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
+                                             std::size_t b) {
+    const std::vector<std::int32_t>& partners = work.block_partners[b];
+    std::size_t src = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        list.first[k] = static_cast<std::int32_t>(i);
+        list.second[k] = partners[src++];
+      }
+  });
+  index_second_members(n, list);
+}
+
+void build_pair_list_brute_force(const ParticleStore& particles, double reach,
+                                 PairList& list) {
+  const std::size_t n = particles.size();
+  list.first.clear();
+  list.second.clear();
+  list.offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!within_reach(particles, i, j, reach)) continue;
+      list.first.push_back(static_cast<std::int32_t>(i));
+      list.second.push_back(static_cast<std::int32_t>(j));
+    }
+    list.offset[i + 1] = static_cast<std::int32_t>(list.first.size());
+  }
+  list.slot.assign(list.size(), -1);
+  index_second_members(n, list);
+}
+
+}  // namespace wetbed

@@ -1,0 +1,67 @@
+#pragma once
+// Particle state as a structure of arrays. Index i is a particle's current place in
+// memory, which changes when the store is reordered; id[i] is its stable name.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/aligned.hpp"
+#include "kernels/vec.hpp"
+
+namespace wetbed {
+
+class ParticleStore {
+ public:
+  using Reals = AlignedVector<double>;
+  using Ints = AlignedVector<std::int32_t>;
+
+  // Position, velocity, angular velocity, force and torque accumulators.
+  Reals x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
+  // Constant per particle.
+  Reals radius, mass, inv_mass, inv_inertia;
+  Ints id, tag;
+  // Positions at the last neighbour-list build (for the displacement rebuild rule).
+  Reals x_ref, y_ref, z_ref;
+  // Tangential spring of the wall contact on each axis (a particle touches at most one
+  // of the two walls of an axis; the box validation guarantees it).
+  Reals wall_spring[3][3];
+
+  void resize(std::size_t n);
+  std::size_t size() const { return id.size(); }
+
+  Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+  Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+  Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
+  void set_position(std::size_t i, const Vec3& p) { x[i] = p.x(); y[i] = p.y(); z[i] = p.z(); }
+  void set_velocity(std::size_t i, const Vec3& v) { vx[i] = v.x(); vy[i] = v.y(); vz[i] = v.z(); }
+  void set_angular_velocity(std::size_t i, const Vec3& w) {
+    wx[i] = w.x(); wy[i] = w.y(); wz[i] = w.z();
+  }
+
+  // Permute every array together: afterwards, new index k holds what old index
+  // order[k] held. Keeps index_of_id consistent.
+  void reorder(std::span<const std::int32_t> order);
+
+  // Index of the particle with stable id `pid` (ids are 0..n-1).
+  std::int32_t index_of(std::int32_t pid) const { return index_of_id_[pid]; }
+  void rebuild_id_index();
+
+  // Every per-particle array, so that reordering can never forget one.
+  template <class F>
+  void for_each_array(F&& f) {
+    for (Reals* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                     &radius, &mass, &inv_mass, &inv_inertia, &x_ref, &y_ref, &z_ref})
+      f(*a);
+    for (auto& axis : wall_spring)
+      for (Reals& a : axis) f(a);
+    f(id);
+    f(tag);
+  }
+
+ private:
+  std::vector<std::int32_t> index_of_id_;
+  Reals scratch_real_;
+  Ints scratch_int_;
+};
+
+}  // namespace wetbed

@@ -1,0 +1,357 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/packing.hpp"
+#include "engine/parallel.hpp"
+#include "kernels/contact.hpp"
+
+namespace wetbed {
+
+namespace {
+constexpr std::size_t particle_block = 512;
+constexpr std::size_t pair_block = 2048;
+
+std::unique_ptr<tbb::task_arena> make_arena(int threads) {
+  return threads > 0 ? std::make_unique<tbb::task_arena>(threads)
+                     : std::make_unique<tbb::task_arena>();
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, int threads)
+    : scene_(scene), arena_(make_arena(threads)) {
+  place_particles(scene_, p_);
+  initialise();
+}
+
+Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
+    : scene_(scene), arena_(make_arena(threads)), p_(std::move(initial)) {
+  p_.rebuild_id_index();
+  initialise();
+}
+
+void Simulation::initialise() {
+  pp_ = ContactConstants::from(scene_.particle_material);
+  pw_ = ContactConstants::from(scene_.wall_material);
+  reach_ = scene_.skin;
+  double r_max = 0.0;
+  for (const double r : p_.radius) r_max = std::max(r_max, r);
+  grid_.configure(scene_.box, 2.0 * r_max + reach_);
+  const std::size_t nb = block_count(p_.size(), particle_block);
+  block_max_disp2_.assign(nb, 0.0);
+  block_outside_.assign(nb, 0);
+  wall_clamps_.assign(nb, 0);
+  block_floor_force_.assign(nb, 0.0);
+  block_wall_force_.assign(nb, Vec3::Zero());
+  block_wall_contacts_.assign(nb, 0);
+  refresh_forces();
+}
+
+void Simulation::refresh_forces() {
+  arena_->execute([&] {
+    rebuild();
+    pair_pass(0.0);  // no time passes: springs are not advanced
+    gather(false);
+  });
+}
+
+void Simulation::advance(std::int64_t steps) {
+  arena_->execute([&] {
+    for (std::int64_t s = 0; s < steps; ++s) {
+      kick_drift();
+      check_box_and_rebuild_rule();
+      pair_pass(scene_.dt);
+      gather(true);
+      ++step_;
+    }
+  });
+}
+
+void Simulation::kick_drift() {
+  const double dt = scene_.dt;
+  const double h = 0.5 * dt;
+  const bool rotation = scene_.rotation;
+  const double lx = scene_.box.x(), ly = scene_.box.y(), lz = scene_.box.z();
+  ParticleStore& p = p_;
+  for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+                                               std::size_t b) {
+    double max_d2 = 0.0;
+    bool outside = false;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double a = h * p.inv_mass[i];
+      p.vx[i] += a * p.fx[i];
+      p.vy[i] += a * p.fy[i];
+      p.vz[i] += a * p.fz[i];
+      if (rotation) {
+        const double c = h * p.inv_inertia[i];
+        p.wx[i] += c * p.tx[i];
+        p.wy[i] += c * p.ty[i];
+        p.wz[i] += c * p.tz[i];
+      }
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * p.vy[i];
+      p.z[i] += dt * p.vz[i];
+      const double dx = p.x[i] - p.x_ref[i], dy = p.y[i] - p.y_ref[i],
+                   dz = p.z[i] - p.z_ref[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+      // Written so that NaN counts as outside.
+      outside |= !(p.x[i] >= 0.0 && p.x[i] <= lx && p.y[i] >= 0.0 && p.y[i] <= ly &&
+                   p.z[i] >= 0.0 && p.z[i] <= lz);
+    }
+    block_max_disp2_[b] = max_d2;
+    block_outside_[b] = outside;
+  });
+}
+
+void Simulation::check_box_and_rebuild_rule() {
+  if (std::any_of(block_outside_.begin(), block_outside_.end(), [](auto f) { return f; })) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Vec3 r = p_.position(i);
+      const bool finite = r.allFinite() && p_.velocity(i).allFinite();
+      const bool inside = finite && (r.array() >= 0.0).all() &&
+                          (r.array() <= scene_.box.array()).all();
+      if (inside) continue;
+      std::ostringstream msg;
+      msg.precision(6);
+      if (!finite)
+        msg << "particle " << p_.id[i] << " has a non-finite position or velocity (position "
+            << r.transpose() << ", velocity " << p_.velocity(i).transpose() << ")";
+      else
+        msg << "particle " << p_.id[i] << " left the box: position " << r.transpose()
+            << " m, velocity " << p_.velocity(i).transpose()
+            << " m/s (box 0.." << scene_.box.transpose() << " m)";
+      throw SimulationError(step_ + 1, msg.str());
+    }
+  }
+  const double max_d2 = *std::max_element(block_max_disp2_.begin(), block_max_disp2_.end());
+  if (4.0 * max_d2 > reach_ * reach_) rebuild();
+}
+
+void Simulation::rebuild() {
+  grid_.bin(p_);
+  if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
+      !grid_.particles_sorted()) {
+    p_.reorder(grid_.cell_particles());
+    grid_.bin(p_);
+  }
+  build_pair_list(p_, grid_, reach_, pairs_, workspace_);
+
+  // Carry live pair state (springs, contact and bridge flags) over by stable-id key.
+  table_.compact(/*live_only=*/true);
+  spare_table_.clear();
+  spare_table_.reserve(pairs_.size());
+  std::size_t carried = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairTable::Key key = PairTable::key(p_.id[pairs_.first[k]], p_.id[pairs_.second[k]]);
+    const std::int32_t slot = spare_table_.append_unindexed(key);
+    pairs_.slot[k] = slot;
+    const std::int32_t old = table_.find(key);
+    if (old != PairTable::npos) {
+      spare_table_.copy_state(slot, table_, old);
+      ++carried;
+    }
+  }
+  history_lost_ += static_cast<std::int64_t>(table_.size() - carried);
+  std::swap(table_, spare_table_);
+
+  pair_force_.resize(pairs_.size());
+  pair_clamps_total_ += sum_in_order(pair_clamps_);
+  pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
+  std::copy(p_.x.begin(), p_.x.end(), p_.x_ref.begin());
+  std::copy(p_.y.begin(), p_.y.end(), p_.y_ref.begin());
+  std::copy(p_.z.begin(), p_.z.end(), p_.z_ref.begin());
+  ++rebuilds_;
+}
+
+void Simulation::pair_pass(double spring_dt) {
+  const ParticleStore& p = p_;
+  PairTable& table = table_;
+  const ContactConstants c = pp_;
+  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+                                                std::size_t b) {
+    std::int64_t clamps = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::int32_t i = pairs_.first[k], j = pairs_.second[k], s = pairs_.slot[k];
+      const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
+      const double r_i = p.radius[i], r_j = p.radius[j];
+      const double l2 = d.squaredNorm();
+      const double r_sum = r_i + r_j;
+      if (l2 >= r_sum * r_sum) {
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        table.flags[s] = 0;
+        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+        continue;
+      }
+      const double l = std::sqrt(l2);
+      const Vec3 n = d / l;
+      const double overlap = r_sum - l;
+      const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) +
+                         r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
+      const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
+                       w_sum.cross(n);
+      const double v_rn = v_r.dot(n);
+      const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
+      bool clamped = false;
+      const double f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m,
+                                                       overlap, v_rn, clamped);
+      clamps += clamped;
+      Vec3 spring(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
+      bool sliding = false;
+      const Vec3 f_t = kernels::tangential_contact_force(
+          spring, n, v_r - v_rn * n, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n, spring_dt,
+          sliding);
+      table.spring_x[s] = spring.x();
+      table.spring_y[s] = spring.y();
+      table.spring_z[s] = spring.z();
+      table.flags[s] = pair_flag::contact;
+      const Vec3 f = -f_n * n + f_t;
+      const Vec3 t = n.cross(f_t);
+      pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
+    }
+    pair_clamps_[b] += clamps;
+  });
+}
+
+void Simulation::gather(bool kick) {
+  const double h = 0.5 * scene_.dt;
+  const bool rotation = scene_.rotation;
+  const Vec3 g = scene_.gravity;
+  const Vec3 box = scene_.box;
+  const ContactConstants c = pw_;
+  const double spring_dt = kick ? scene_.dt : 0.0;
+  ParticleStore& p = p_;
+  for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+                                               std::size_t b) {
+    double floor_force = 0.0;
+    Vec3 wall_force = Vec3::Zero();
+    std::int32_t wall_contacts = 0;
+    std::int64_t clamps = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double r = p.radius[i];
+      Vec3 f = p.mass[i] * g;
+      Vec3 t = Vec3::Zero();
+      for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+        const PairForce& pf = pair_force_[k];
+        f += Vec3(pf.fx, pf.fy, pf.fz);
+        t += r * Vec3(pf.tx, pf.ty, pf.tz);
+      }
+      for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+        const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+        f -= Vec3(pf.fx, pf.fy, pf.fz);
+        t += r * Vec3(pf.tx, pf.ty, pf.tz);
+      }
+      // The six walls: on each axis the particle can touch only the nearer wall.
+      const Vec3 pos = p.position(i);
+      const Vec3 v = p.velocity(i);
+      const Vec3 w = p.angular_velocity(i);
+      const double sqrt_m = std::sqrt(p.mass[i]);
+      for (int a = 0; a < 3; ++a) {
+        const bool low = pos[a] < 0.5 * box[a];
+        const double overlap = r - (low ? pos[a] : box[a] - pos[a]);
+        double* spring[3] = {&p.wall_spring[a][0][i], &p.wall_spring[a][1][i],
+                             &p.wall_spring[a][2][i]};
+        if (overlap <= 0.0) {
+          *spring[0] = *spring[1] = *spring[2] = 0.0;
+          continue;
+        }
+        Vec3 n = Vec3::Zero();
+        n[a] = low ? -1.0 : 1.0;
+        const Vec3 v_r = v + r * w.cross(n);
+        const double v_rn = v_r.dot(n);
+        bool clamped = false;
+        const double f_n =
+            kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, overlap, v_rn,
+                                          clamped);
+        clamps += clamped;
+        Vec3 s(*spring[0], *spring[1], *spring[2]);
+        bool sliding = false;
+        const Vec3 f_t = kernels::tangential_contact_force(
+            s, n, v_r - v_rn * n, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n, spring_dt,
+            sliding);
+        *spring[0] = s.x();
+        *spring[1] = s.y();
+        *spring[2] = s.z();
+        const Vec3 f_wall = -f_n * n + f_t;
+        f += f_wall;
+        wall_force += f_wall;
+        t += r * n.cross(f_t);
+        ++wall_contacts;
+        if (a == 2 && low) floor_force += f_n;
+      }
+      p.fx[i] = f.x();
+      p.fy[i] = f.y();
+      p.fz[i] = f.z();
+      p.tx[i] = t.x();
+      p.ty[i] = t.y();
+      p.tz[i] = t.z();
+      if (kick) {
+        const double a = h * p.inv_mass[i];
+        p.vx[i] += a * f.x();
+        p.vy[i] += a * f.y();
+        p.vz[i] += a * f.z();
+        if (rotation) {
+          const double cc = h * p.inv_inertia[i];
+          p.wx[i] += cc * t.x();
+          p.wy[i] += cc * t.y();
+          p.wz[i] += cc * t.z();
+        }
+      }
+    }
+    block_floor_force_[b] = floor_force;
+    block_wall_force_[b] = wall_force;
+    block_wall_contacts_[b] = wall_contacts;
+    wall_clamps_[b] += clamps;
+  });
+}
+
+double Simulation::weight() const {
+  double m = 0.0;
+  for (const double mi : p_.mass) m += mi;
+  return m * scene_.gravity.norm();
+}
+
+Diagnostics Simulation::diagnostics() {
+  Diagnostics d;
+  d.step = step_;
+  d.time = time();
+  const ParticleStore& p = p_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    d.kinetic_energy += 0.5 * p.mass[i] * p.velocity(i).squaredNorm();
+    d.rotational_energy += 0.5 / p.inv_inertia[i] * p.angular_velocity(i).squaredNorm();
+  }
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+    const double overlap = p.radius[i] + p.radius[j] - (p.position(j) - p.position(i)).norm();
+    if (overlap > 0.0) {
+      ++d.pair_contacts;
+      d.max_overlap = std::max(d.max_overlap, overlap);
+    }
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double q = p.position(i)[a];
+      d.max_overlap = std::max(d.max_overlap, p.radius[i] - std::min(q, scene_.box[a] - q));
+    }
+  d.wall_contacts = sum_in_order(block_wall_contacts_);
+  d.floor_force = sum_in_order(block_floor_force_);
+  const double g = scene_.gravity.norm();
+  Vec3 wall_force = Vec3::Zero();
+  for (const Vec3& f : block_wall_force_) wall_force += f;
+  d.wall_support = g > 0.0 ? -wall_force.dot(scene_.gravity) / g : wall_force.norm();
+  std::vector<double> heights(p.z.begin(), p.z.end());
+  if (!heights.empty()) {
+    const std::size_t q = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(heights.size()))) - 1;
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(q),
+                     heights.end());
+    d.bed_height = heights[q];
+  }
+  d.rebuilds = rebuilds_;
+  d.normal_force_clamps = pair_clamps_total_ + sum_in_order(pair_clamps_) + sum_in_order(wall_clamps_);
+  d.history_lost = history_lost_;
+  return d;
+}
+
+}  // namespace wetbed

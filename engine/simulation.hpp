@@ -1,0 +1,95 @@
+#pragma once
+// The state of a run and its step loop (MODEL.md 1, ARCHITECTURE.md "One coupling step").
+//
+// One step (kick-drift-kick, second order):
+//   kick_drift   v += dt/2 F/m, w += dt/2 T/I, x += dt v; tracks the largest
+//                displacement since the last neighbour build and checks the box
+//   rebuild      when some particle moved more than skin/2
+//   pair_pass    contact force of every listed pair, one record per pair
+//   gather_kick  per particle, the pair records in a fixed order, walls, gravity;
+//                then v += dt/2 F/m, w += dt/2 T/I
+// Every pass is blocked deterministically (engine/parallel.hpp), so the same scene gives
+// the same bytes for any thread count.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "engine/aligned.hpp"
+#include "engine/cell_grid.hpp"
+#include "engine/contact_model.hpp"
+#include "engine/diagnostics.hpp"
+#include "engine/pair_list.hpp"
+#include "engine/pair_table.hpp"
+#include "engine/particle_store.hpp"
+#include "engine/scene.hpp"
+
+namespace wetbed {
+
+// The force of one pair on its first member, and n x F_t (the torque on member k is
+// R_k n x F_t for both members).
+struct PairForce {
+  double fx, fy, fz, tx, ty, tz;
+};
+
+class Simulation {
+ public:
+  // Places the particles (scene.packing), builds neighbours and the initial forces.
+  // threads = 0 uses every core TBB offers.
+  explicit Simulation(const Scene& scene, int threads = 0);
+  // Starts from given particles instead of the scene's packing (tests, restarts).
+  Simulation(const Scene& scene, ParticleStore initial, int threads = 0);
+
+  void advance(std::int64_t steps);
+
+  Diagnostics diagnostics();
+  const Scene& scene() const { return scene_; }
+  const ParticleStore& particles() const { return p_; }
+  // Direct access for set-up by tests and benchmarks (call refresh_forces() afterwards).
+  ParticleStore& mutable_particles() { return p_; }
+  void refresh_forces();
+
+  std::int64_t step() const { return step_; }
+  double time() const { return static_cast<double>(step_) * scene_.dt; }
+  const PairList& pairs() const { return pairs_; }
+  const PairTable& pair_table() const { return table_; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  double weight() const;  // total particle weight, N
+  int threads() const { return arena_->max_concurrency(); }
+
+  // The passes, public for benchmarks; a normal caller uses advance().
+  void kick_drift();
+  void rebuild();
+  void pair_pass(double spring_dt);
+  void gather(bool kick);
+
+ private:
+  void initialise();
+  void check_box_and_rebuild_rule();
+
+  Scene scene_;
+  std::unique_ptr<tbb::task_arena> arena_;
+  ParticleStore p_;
+  CellGrid grid_;
+  PairList pairs_;
+  PairListWorkspace workspace_;
+  PairTable table_, spare_table_;
+  AlignedVector<PairForce> pair_force_;
+  ContactConstants pp_, pw_;
+  double reach_ = 0.0;
+
+  std::int64_t step_ = 0;
+  std::int64_t rebuilds_ = 0;
+  std::int64_t history_lost_ = 0;
+  std::int64_t pair_clamps_total_ = 0;
+  // Per-block partials (fixed blocks, summed in order).
+  std::vector<double> block_max_disp2_;
+  std::vector<std::uint8_t> block_outside_;
+  std::vector<std::int64_t> pair_clamps_, wall_clamps_;
+  std::vector<double> block_floor_force_;
+  std::vector<Vec3> block_wall_force_;
+  std::vector<std::int32_t> block_wall_contacts_;
+};
+
+}  // namespace wetbed

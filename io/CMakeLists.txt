@@ -1,0 +1,16 @@
+# The outer ring: case files, output files, the command line, progress and logging.
+add_library(wetbed_io STATIC
+  case_file.cpp
+  hdf5.cpp
+  progress.cpp
+  run_output.cpp
+  runner.cpp
+  xdmf.cpp)
+target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}")
+target_link_libraries(wetbed_io PUBLIC wetbed_engine tomlplusplus::tomlplusplus fmt::fmt
+  spdlog::spdlog HDF5::HDF5 CLI11::CLI11 wetbed_flags)
+
+add_executable(wetbed main.cpp)
+target_link_libraries(wetbed PRIVATE wetbed_io)
+set_target_properties(wetbed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

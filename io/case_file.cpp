@@ -1,0 +1,522 @@
+#include "io/case_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "engine/packing.hpp"
+#include "kernels/contact.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += (out.empty() ? "" : "\n") + l;
+  return out;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  return parts;
+}
+
+// Reads typed values by dotted key, records every key it knows, writes defaults back so
+// that the table ends up fully resolved, and collects problems instead of stopping at
+// the first one.
+class Reader {
+ public:
+  Reader(toml::table& table, std::string source, std::set<std::string> overridden)
+      : table_(table), source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  void fail(const std::string& key, const std::string& reason) {
+    const std::string where = overridden_.count(key) ? " (from --set)" : "";
+    problems_.push_back(fmt::format("{}: {}{}: {}", source_, key, where, reason));
+  }
+  bool ok() const { return problems_.empty(); }
+  const std::vector<std::string>& problems() const { return problems_; }
+
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return node(key) != nullptr;
+  }
+
+  std::optional<double> real(const std::string& key, std::optional<double> fallback,
+                             const char* unit) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    if (!n) return missing_or_default(key, fallback, unit);
+    if (auto v = n->value_exact<double>()) return finite(key, *v);
+    if (auto v = n->value_exact<std::int64_t>()) return static_cast<double>(*v);
+    fail(key, fmt::format("must be a number{}", unit_suffix(unit)));
+    return std::nullopt;
+  }
+
+  std::optional<std::int64_t> integer(const std::string& key, std::optional<std::int64_t> fallback) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    if (!n) {
+      if (!fallback) {
+        fail(key, "is required (an integer)");
+        return std::nullopt;
+      }
+      assign(key, *fallback);
+      return fallback;
+    }
+    if (auto v = n->value_exact<std::int64_t>()) return *v;
+    fail(key, "must be an integer");
+    return std::nullopt;
+  }
+
+  std::optional<bool> boolean(const std::string& key, bool fallback) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    if (!n) {
+      assign(key, fallback);
+      return fallback;
+    }
+    if (auto v = n->value_exact<bool>()) return *v;
+    fail(key, "must be true or false");
+    return std::nullopt;
+  }
+
+  std::optional<std::string> choice(const std::string& key, std::optional<std::string> fallback,
+                                    const std::vector<std::string>& choices) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    std::string allowed;
+    for (const auto& c : choices) allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
+    if (!n) {
+      if (!fallback) {
+        fail(key, "is required (one of " + allowed + ")");
+        return std::nullopt;
+      }
+      assign(key, *fallback);
+      return fallback;
+    }
+    auto v = n->value_exact<std::string>();
+    if (!v || std::find(choices.begin(), choices.end(), *v) == choices.end()) {
+      fail(key, "must be one of " + allowed);
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<Vec3> vec3(const std::string& key, std::optional<Vec3> fallback, const char* unit) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    if (!n) {
+      if (!fallback) {
+        fail(key, fmt::format("is required (three numbers{})", unit_suffix(unit)));
+        return std::nullopt;
+      }
+      assign(key, toml::array{fallback->x(), fallback->y(), fallback->z()});
+      return fallback;
+    }
+    const toml::array* a = n->as_array();
+    Vec3 out;
+    bool good = a && a->size() == 3;
+    for (std::size_t k = 0; good && k < 3; ++k) {
+      if (auto v = (*a)[k].value<double>()) out[static_cast<Eigen::Index>(k)] = *v;
+      else good = false;
+    }
+    if (!good || !out.allFinite()) {
+      fail(key, fmt::format("must be an array of three numbers{}", unit_suffix(unit)));
+      return std::nullopt;
+    }
+    return out;
+  }
+
+  // The node at key: a number or "auto". Returns nullopt for "auto".
+  std::optional<double> real_or_auto(const std::string& key, const char* unit, bool& is_auto) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    is_auto = false;
+    if (!n) {
+      assign(key, std::string("auto"));
+      is_auto = true;
+      return std::nullopt;
+    }
+    if (auto s = n->value_exact<std::string>()) {
+      if (*s == "auto") {
+        is_auto = true;
+        return std::nullopt;
+      }
+    }
+    if (auto v = n->value_exact<double>()) return finite(key, *v);
+    if (auto v = n->value_exact<std::int64_t>()) return static_cast<double>(*v);
+    fail(key, fmt::format("must be a number{} or \"auto\"", unit_suffix(unit)));
+    return std::nullopt;
+  }
+
+  template <class T>
+  void assign(const std::string& key, T&& value) {
+    auto parts = split_path(key);
+    toml::table* t = &table_;
+    for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+      auto [it, inserted] = t->insert(parts[k], toml::table{});
+      t = it->second.as_table();
+      if (!t) return;  // a scalar where a table belongs; reported as a type error elsewhere
+    }
+    t->insert_or_assign(parts.back(), std::forward<T>(value));
+  }
+
+  // Refuse every key that no reader asked for.
+  void check_unknown() { walk(table_, ""); }
+
+ private:
+  toml::node* node(const std::string& key) {
+    toml::node* n = &table_;
+    for (const auto& part : split_path(key)) {
+      toml::table* t = n->as_table();
+      if (!t) return nullptr;
+      n = t->get(part);
+      if (!n) return nullptr;
+    }
+    return n;
+  }
+
+  std::optional<double> finite(const std::string& key, double v) {
+    if (!std::isfinite(v)) {
+      fail(key, "must be finite");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<double> missing_or_default(const std::string& key, std::optional<double> fallback,
+                                           const char* unit) {
+    if (!fallback) {
+      fail(key, fmt::format("is required (a number{})", unit_suffix(unit)));
+      return std::nullopt;
+    }
+    assign(key, *fallback);
+    return fallback;
+  }
+
+  static std::string unit_suffix(const char* unit) {
+    return unit && *unit ? std::string(", in ") + unit : std::string();
+  }
+
+  void walk(const toml::table& t, const std::string& prefix) {
+    for (auto&& [k, v] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const toml::table* sub = v.as_table()) {
+        const bool known_table = std::any_of(known_.begin(), known_.end(), [&](const std::string& q) {
+          return q.rfind(key + ".", 0) == 0;
+        });
+        if (known_table) {
+          walk(*sub, key);
+          continue;
+        }
+      } else if (known_.count(key)) {
+        continue;
+      }
+      std::string best;
+      std::size_t best_d = 3;
+      for (const auto& q : known_) {
+        const std::size_t d = edit_distance(key, q);
+        if (d < best_d) best_d = d, best = q;
+      }
+      fail(key, best.empty() ? "unknown key" : "unknown key (did you mean " + best + "?)");
+    }
+  }
+
+  toml::table& table_;
+  std::string source_;
+  std::set<std::string> overridden_;
+  std::set<std::string> known_;
+  std::vector<std::string> problems_;
+};
+
+std::string format_number(double v) { return fmt::format("{:.6g}", v); }
+
+// One material table (particles or walls), defaults from `fallback` when given.
+Material read_material(Reader& r, const std::string& table, const Material* fallback) {
+  Material m;
+  // A value inherited from `fallback` was checked where it was given.
+  auto get = [&](const char* name, double Material::*field, const char* unit) {
+    const std::string key = table + "." + name;
+    const bool given = r.has(key);
+    auto v = r.real(key, fallback ? std::optional<double>(fallback->*field) : std::nullopt, unit);
+    if (v) m.*field = *v;
+    return given ? v : std::nullopt;
+  };
+  if (auto v = get("normal_stiffness", &Material::normal_stiffness, "N/m"); v && !(*v > 0.0))
+    r.fail(table + ".normal_stiffness", "must be > 0 N/m (got " + format_number(*v) + ")");
+  if (auto v = get("tangential_stiffness", &Material::tangential_stiffness, "N/m"); v && !(*v > 0.0))
+    r.fail(table + ".tangential_stiffness", "must be > 0 N/m (got " + format_number(*v) + ")");
+  if (auto v = get("restitution", &Material::restitution, ""); v && !(*v > 0.0 && *v <= 1.0))
+    r.fail(table + ".restitution", "must lie in (0, 1] (got " + format_number(*v) + ")");
+  if (auto v = get("friction", &Material::friction, ""); v && !(*v >= 0.0))
+    r.fail(table + ".friction", "must be >= 0 (got " + format_number(*v) + ")");
+  return m;
+}
+
+void read_packing(Reader& r, Scene& s, bool geometry_ok) {
+  const double radius = 0.5 * s.diameter;
+  auto method = r.choice("packing.method", std::string("random"), {"random", "lattice"});
+  s.packing.method = method && *method == "lattice" ? PackingMethod::Lattice : PackingMethod::Random;
+  // Default region: the whole box, one radius in from each wall.
+  auto lo = r.vec3("packing.region_min", Vec3::Constant(radius), "m");
+  auto hi = r.vec3("packing.region_max", s.box - Vec3::Constant(radius), "m");
+  if (auto seed = r.integer("packing.seed", 1)) {
+    if (*seed < 0) r.fail("packing.seed", "must be >= 0");
+    else s.packing.seed = static_cast<std::uint64_t>(*seed);
+  }
+  if (auto v = r.real("packing.initial_speed", 0.0, "m/s")) {
+    if (*v < 0.0) r.fail("packing.initial_speed", "must be >= 0 m/s (got " + format_number(*v) + ")");
+    s.packing.initial_speed = *v;
+  }
+  const bool lattice = s.packing.method == PackingMethod::Lattice;
+  if (lattice) {
+    if (auto v = r.real("packing.lattice_spacing", std::nullopt, "m")) {
+      s.packing.lattice_spacing = *v;
+      if (geometry_ok && !(*v >= s.diameter))
+        r.fail("packing.lattice_spacing",
+               fmt::format("must be at least the particle diameter {} m, or the particles start "
+                           "overlapping (got {})", format_number(s.diameter), format_number(*v)));
+    }
+  } else if (r.has("packing.lattice_spacing")) {
+    r.fail("packing.lattice_spacing", "is used only with packing.method = \"lattice\"");
+  }
+  if (!lo || !hi || !geometry_ok || !r.ok()) return;
+  s.packing.region_min = *lo;
+  s.packing.region_max = *hi;
+  for (int a = 0; a < 3; ++a) {
+    const char axis = "xyz"[a];
+    const double tol = radius * 1e-9;
+    if ((*lo)[a] < radius - tol || (*hi)[a] > s.box[a] - radius + tol) {
+      r.fail((*lo)[a] < radius - tol ? "packing.region_min" : "packing.region_max",
+             fmt::format("particle centres must stay one radius ({} m) inside the box along {} "
+                         "(box 0..{} m)", format_number(radius), axis, format_number(s.box[a])));
+      return;
+    }
+    if ((*hi)[a] < (*lo)[a]) {
+      r.fail("packing.region_max", fmt::format("lies below packing.region_min along {}", axis));
+      return;
+    }
+  }
+  if (lattice) {
+    const std::size_t sites = lattice_site_count(s);
+    if (sites < static_cast<std::size_t>(s.particle_count))
+      r.fail("particles.count", fmt::format("{} particles do not fit the {} sites of the lattice "
+                                            "in packing.region (spacing {} m)",
+                                            s.particle_count, sites,
+                                            format_number(s.packing.lattice_spacing)));
+  } else {
+    // Centres within the region: the particles themselves occupy it grown by a radius.
+    const Vec3 extent = (s.packing.region_max - s.packing.region_min).array() + s.diameter;
+    const double region_volume = extent.prod();
+    const double solid = s.particle_count * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
+    if (solid > max_random_insertion_fraction * region_volume)
+      r.fail("particles.count",
+             fmt::format("{} particles of {} m would fill {:.0f} % of packing.region; random "
+                         "insertion places at most {:.0f} % (enlarge the region, or use "
+                         "packing.method = \"lattice\")",
+                         s.particle_count, format_number(s.diameter),
+                         100.0 * solid / region_volume, 100.0 * max_random_insertion_fraction));
+  }
+}
+
+void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
+  const double m = s.density * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
+  const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness,
+                                              kernels::effective_mass(m, m),
+                                              s.particle_material.restitution);
+  const double t_pw = kernels::collision_time(s.wall_material.normal_stiffness, m,
+                                              s.wall_material.restitution);
+  const double t_c = std::min(t_pp, t_pw);
+  const char* which = t_pp <= t_pw ? "particle-particle" : "particle-wall";
+  if (auto f = r.real("run.dt_factor", 20.0, "")) {
+    s.dt_factor = *f;
+    if (!(*f >= 5.0)) r.fail("run.dt_factor", "must be >= 5 (dt = t_c / dt_factor; t_c/5 is the stability limit)");
+  }
+  bool is_auto = false;
+  auto dt = r.real_or_auto("run.dt", "s", is_auto);
+  if (!physics_ok) return;
+  if (is_auto) {
+    s.dt = t_c / s.dt_factor;
+    s.dt_bound = TimeStepBound::Contact;
+    r.assign("run.dt", s.dt);
+    out.notes.push_back(fmt::format("dt = {} s = t_c/{} of the stiffest contact ({}, t_c = {} s)",
+                                    format_number(s.dt), format_number(s.dt_factor), which,
+                                    format_number(t_c)));
+    return;
+  }
+  if (!dt) return;
+  s.dt = *dt;
+  s.dt_bound = TimeStepBound::Explicit;
+  if (!(*dt > 0.0)) {
+    r.fail("run.dt", "must be > 0 s (got " + format_number(*dt) + ")");
+  } else if (*dt > t_c / 5.0) {
+    r.fail("run.dt", fmt::format("{} s is above the stability bound t_c/5 = {} s of the stiffest "
+                                 "contact ({}, t_c = {} s); use at most {} s, or \"auto\"",
+                                 format_number(*dt), format_number(t_c / 5.0), which,
+                                 format_number(t_c), format_number(t_c / 20.0)));
+  } else {
+    out.notes.push_back(fmt::format("dt = {} s (given), t_c/{} of the stiffest contact ({})",
+                                    format_number(*dt), format_number(t_c / *dt), which));
+    if (*dt > t_c / 10.0)
+      out.warnings.push_back(fmt::format("run.dt = {} s is above t_c/10 = {} s: stable but inaccurate "
+                                         "contacts; t_c/20 is recommended",
+                                         format_number(*dt), format_number(t_c / 10.0)));
+  }
+}
+
+ResolvedCase resolve(toml::table& table, const std::string& source,
+                     const std::set<std::string>& overridden) {
+  Reader r(table, source, overridden);
+  ResolvedCase out;
+  out.source = source;
+  out.name = std::filesystem::path(source).stem().string();
+  Scene& s = out.scene;
+
+  if (auto v = r.vec3("box.size", std::nullopt, "m")) s.box = *v;
+  if (auto v = r.vec3("physics.gravity", Vec3(0.0, 0.0, -9.81), "m/s^2")) s.gravity = *v;
+  if (auto v = r.boolean("physics.rotation", true)) s.rotation = *v;
+  if (auto v = r.integer("particles.count", std::nullopt)) {
+    if (*v <= 0 || *v > 2000000000) r.fail("particles.count", "must be between 1 and 2e9");
+    else s.particle_count = static_cast<int>(*v);
+  }
+  if (auto v = r.real("particles.diameter", std::nullopt, "m")) {
+    s.diameter = *v;
+    if (!(*v > 0.0)) r.fail("particles.diameter", "must be > 0 m (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("particles.density", std::nullopt, "kg/m^3")) {
+    s.density = *v;
+    if (!(*v > 0.0)) r.fail("particles.density", "must be > 0 kg/m^3 (got " + format_number(*v) + ")");
+  }
+  s.particle_material = read_material(r, "material", nullptr);
+  s.wall_material = read_material(r, "walls", &s.particle_material);
+
+  if (auto v = r.real("run.duration", std::nullopt, "s")) {
+    s.duration = *v;
+    if (!(*v > 0.0)) r.fail("run.duration", "must be > 0 s (got " + format_number(*v) + ")");
+  }
+  const bool geometry_ok = r.ok();
+  if (geometry_ok) {
+    for (int a = 0; a < 3; ++a)
+      if (!(s.box[a] >= 2.0 * s.diameter)) {
+        r.fail("box.size", fmt::format("every side must be at least two particle diameters "
+                                       "({} m); side {} is {} m", format_number(2.0 * s.diameter),
+                                       "xyz"[a], format_number(s.box[a])));
+        break;
+      }
+  }
+  if (auto v = r.real("neighbors.skin", 0.1 * std::max(s.diameter, 0.0), "m")) {
+    s.skin = *v;
+    if (geometry_ok && !(*v > 0.0)) r.fail("neighbors.skin", "must be > 0 m (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.integer("neighbors.reorder_every", 10)) {
+    if (*v < 0) r.fail("neighbors.reorder_every", "must be >= 0 (0 never reorders)");
+    s.reorder_every = static_cast<int>(*v);
+  }
+  const bool physics_ok = r.ok();  // particles, materials and box are valid
+  read_packing(r, s, physics_ok);
+  read_time_step(r, s, out, physics_ok);
+  if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {
+    s.timeseries_interval = *v;
+    if (!(*v > 0.0)) r.fail("output.timeseries_interval", "must be > 0 s");
+    else if (physics_ok && s.dt > 0.0 && *v < s.dt) r.fail("output.timeseries_interval", "must be at least one time step (" + format_number(s.dt) + " s)");
+  }
+  if (auto v = r.real("output.snapshot_interval", s.duration > 0 ? s.duration / 20.0 : 0.0, "s")) {
+    s.snapshot_interval = *v;
+    if (!(*v >= 0.0)) r.fail("output.snapshot_interval", "must be >= 0 s (0: first and last state only)");
+  }
+  r.check_unknown();
+  if (!r.ok()) throw CaseError(r.problems());
+  std::ostringstream text;
+  text << "# wetbed resolved case: every key, defaults filled in (from " << source << ")\n"
+       << table << "\n";
+  out.resolved_toml = text.str();
+  return out;
+}
+
+// Split "a.b=value" and parse the value as TOML (a bare word becomes a string).
+void apply_override(toml::table& table, const std::string& assignment, const std::string& source,
+                    std::set<std::string>& overridden) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError({fmt::format("{}: --set {}: expected key=value", source, assignment)});
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    holder = toml::table{};
+    holder.insert("v", value);
+  }
+  auto parts = split_path(key);
+  toml::table* t = &table;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    auto [it, inserted] = t->insert(parts[k], toml::table{});
+    t = it->second.as_table();
+    if (!t)
+      throw CaseError({fmt::format("{}: --set {}: {} is not a table", source, assignment, parts[k])});
+  }
+  t->insert_or_assign(parts.back(), std::move(*holder.get("v")));
+  overridden.insert(key);
+}
+
+ResolvedCase load_parsed(toml::table table, const std::string& source,
+                         const std::vector<std::string>& overrides) {
+  std::set<std::string> overridden;
+  for (const auto& o : overrides) apply_override(table, o, source, overridden);
+  return resolve(table, source, overridden);
+}
+
+}  // namespace
+
+CaseError::CaseError(const std::vector<std::string>& problems)
+    : std::runtime_error(join_lines(problems)), problems_(problems) {}
+
+ResolvedCase load_case_text(const std::string& text, const std::string& source,
+                            const std::vector<std::string>& overrides) {
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw CaseError({fmt::format("{}:{}:{}: {}", source, e.source().begin.line,
+                                 e.source().begin.column, e.description())});
+  }
+  return load_parsed(std::move(table), source, overrides);
+}
+
+ResolvedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw CaseError({fmt::format("{}: cannot open the case file", path)});
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return load_case_text(buffer.str(), path, overrides);
+}
+
+}  // namespace wetbed::io

@@ -1,0 +1,79 @@
+// wetbed: the command line.
+//   wetbed run CASE.toml [--set key=value ...] [--threads N] [--out DIR] [--quiet]
+//   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/runner.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wetbed::io;
+  CLI::App app{"wetbed: wet cohesive particles in gas-fluidised beds (CFD-DEM)"};
+  app.set_version_flag("--version", std::string(WETBED_VERSION));
+  app.require_subcommand(1);
+
+  std::string case_path, out_dir;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "run a case");
+  run->add_option("case", case_path, "case file (TOML)")->required();
+  run->add_option("--set", overrides, "override a case key, e.g. --set run.duration=0.1")
+      ->take_all()->expected(1)->allow_extra_args(false);
+  run->add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 4096));
+  run->add_option("--out", out_dir, "output directory (default runs/<case name>)");
+  run->add_flag("--quiet", quiet, "no progress line and no summary");
+
+  CLI::App* check = app.add_subcommand("check", "validate a case and print it resolved");
+  check->add_option("case", case_path, "case file (TOML)")->required();
+  check->add_option("--set", overrides, "override a case key")->take_all()->expected(1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_ok : exit_bad_input;
+  }
+  spdlog::set_default_logger(spdlog::stderr_color_mt("wetbed"));
+  spdlog::set_pattern("[wetbed] %^%l%$: %v");
+
+  ResolvedCase rc;
+  try {
+    rc = load_case(case_path, overrides);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "wetbed: the case was refused:\n");
+    for (const auto& p : e.problems()) fmt::print(stderr, "  {}\n", p);
+    return exit_bad_input;
+  }
+  if (check->parsed()) {
+    fmt::print("{}", rc.resolved_toml);
+    for (const auto& n : rc.notes) fmt::print(stderr, "note: {}\n", n);
+    for (const auto& w : rc.warnings) fmt::print(stderr, "warning: {}\n", w);
+    return exit_ok;
+  }
+  // Let TBB use more threads than cores only when asked to (determinism tests use 8).
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(threads > 0 ? threads : hw));
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  RunOptions options{out_dir, threads, quiet, command_line};
+  try {
+    return run_case(rc, options);
+  } catch (const wetbed::io::h5::Error& e) {
+    fmt::print(stderr, "wetbed: output failed: {}\n", e.what());
+    return exit_run_failed;
+  } catch (const std::filesystem::filesystem_error& e) {
+    fmt::print(stderr, "wetbed: output failed: {}\n", e.what());
+    return exit_run_failed;
+  }
+}

@@ -1,0 +1,30 @@
+#pragma once
+// The progress line of a long run on stderr: simulated time, particle-steps per second,
+// ETA. On a terminal it rewrites one line; into a log it appends a line every so often.
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace wetbed::io {
+
+class Progress {
+ public:
+  Progress(std::string label, double end_time, std::size_t particles, bool quiet);
+  // Call often; prints at most once a second (terminal) or every 10 s (log).
+  void update(double time, std::int64_t steps_done, const std::string& extra);
+  void finish();
+  double elapsed() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  double end_time_;
+  std::size_t particles_;
+  bool quiet_, tty_;
+  Clock::time_point start_, last_print_;
+  bool printed_ = false;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace wetbed::io

@@ -1,0 +1,202 @@
+#include "io/run_output.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "io/xdmf.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+// The time-series columns, each once: name, unit, and how to read it from Diagnostics.
+struct RealColumn {
+  const char* name;
+  const char* unit;
+  double Diagnostics::*field;
+};
+struct CountColumn {
+  const char* name;
+  std::int64_t Diagnostics::*field;
+};
+const RealColumn real_columns[] = {
+    {"time", "s", &Diagnostics::time},
+    {"kinetic_energy", "J", &Diagnostics::kinetic_energy},
+    {"rotational_energy", "J", &Diagnostics::rotational_energy},
+    {"max_overlap", "m", &Diagnostics::max_overlap},
+    {"floor_force", "N", &Diagnostics::floor_force},
+    {"wall_support", "N", &Diagnostics::wall_support},
+    {"bed_height", "m", &Diagnostics::bed_height},
+};
+const CountColumn count_columns[] = {
+    {"step", &Diagnostics::step},
+    {"pair_contacts", &Diagnostics::pair_contacts},
+    {"wall_contacts", &Diagnostics::wall_contacts},
+    {"rebuilds", &Diagnostics::rebuilds},
+    {"normal_force_clamps", &Diagnostics::normal_force_clamps},
+    {"history_lost", &Diagnostics::history_lost},
+};
+
+const std::vector<XdmfArray> snapshot_arrays = {
+    {"velocity", "/snapshots/velocity", 3, true, false},
+    {"angular_velocity", "/snapshots/angular_velocity", 3, true, false},
+    {"id", "/particles/id", 1, false, true},
+    {"radius", "/particles/radius", 1, false, false},
+    {"tag", "/particles/tag", 1, false, true},
+};
+
+// Write a small file whole: temporary name, then rename.
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (c == '\n') out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", c);
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+struct RunOutput::Series {
+  std::vector<h5::RowSeries> reals, counts;
+  h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity;
+};
+
+RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
+                     const std::string& command_line)
+    : particles_(sim.particles().size()), series_(std::make_unique<Series>()) {
+  std::filesystem::create_directories(directory);
+  const std::filesystem::path dir(directory);
+  h5_name_ = rc.name + ".h5";
+  h5_path_ = (dir / h5_name_).string();
+  xdmf_path_ = (dir / (rc.name + ".xdmf")).string();
+  json_path_ = (dir / (rc.name + ".summary.json")).string();
+  write_text_file((dir / (rc.name + ".resolved.toml")).string(), rc.resolved_toml);
+
+  file_ = h5::File::create(h5_path_);
+  const hid_t root = file_.group("/");
+  h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
+  h5::write_attribute(root, "command_line", command_line);
+  const hid_t c = file_.group("/case");
+  h5::write_attribute(c, "toml", rc.resolved_toml);
+  h5::write_attribute(c, "source", rc.source);
+  h5::write_attribute(c, "dt", sim.scene().dt);
+  std::string notes;
+  for (const auto& n : rc.notes) notes += n + "\n";
+  h5::write_attribute(c, "notes", notes);
+
+  // Static particle data, in id order (as every snapshot array is).
+  const ParticleStore& p = sim.particles();
+  const hid_t parts = file_.group("/particles");
+  std::vector<std::int32_t> ids(particles_), tags(particles_);
+  std::vector<double> radius(particles_);
+  for (std::size_t k = 0; k < particles_; ++k) {
+    const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
+    ids[k] = p.id[i];
+    tags[k] = p.tag[i];
+    radius[k] = p.radius[i];
+  }
+  h5::write_array(parts, "id", ids, {particles_});
+  h5::write_array(parts, "tag", tags, {particles_});
+  h5::write_array(parts, "radius", radius, {particles_});
+
+  const hid_t ts = file_.group("/timeseries");
+  for (const RealColumn& col : real_columns) {
+    series_->reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
+  }
+  for (const CountColumn& col : count_columns)
+    series_->counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+  const hid_t snap = file_.group("/snapshots");
+  series_->frame_time = h5::RowSeries(snap, "time", H5T_NATIVE_DOUBLE, {}, 64);
+  series_->frame_step = h5::RowSeries(snap, "step", H5T_NATIVE_INT64, {}, 64);
+  const std::vector<hsize_t> vec_row{particles_, 3};
+  series_->position = h5::RowSeries(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1);
+  series_->velocity = h5::RowSeries(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
+  series_->angular_velocity = h5::RowSeries(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
+  for (std::size_t k = 0; k < std::size(real_columns); ++k) {
+    // Units as attributes on each dataset are created before SWMR starts.
+    h5::Handle ds(H5Dopen2(ts, real_columns[k].name, H5P_DEFAULT), H5Dclose, "opening a series");
+    h5::write_attribute(ds.get(), "unit", std::string(real_columns[k].unit));
+  }
+  file_.start_swmr();
+  file_.flush();
+}
+
+RunOutput::~RunOutput() = default;
+
+void RunOutput::record(const Diagnostics& d) {
+  for (std::size_t k = 0; k < std::size(real_columns); ++k)
+    series_->reals[k].append_value(d.*real_columns[k].field);
+  for (std::size_t k = 0; k < std::size(count_columns); ++k)
+    series_->counts[k].append_value(d.*count_columns[k].field);
+  file_.flush();
+}
+
+void RunOutput::snapshot(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  auto write_vectors = [&](h5::RowSeries& s, const ParticleStore::Reals& ax,
+                           const ParticleStore::Reals& ay, const ParticleStore::Reals& az) {
+    buffer_.resize(3 * particles_);
+    for (std::size_t k = 0; k < particles_; ++k) {
+      const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
+      buffer_[3 * k] = ax[i];
+      buffer_[3 * k + 1] = ay[i];
+      buffer_[3 * k + 2] = az[i];
+    }
+    s.append(buffer_.data());
+  };
+  write_vectors(series_->position, p.x, p.y, p.z);
+  write_vectors(series_->velocity, p.vx, p.vy, p.vz);
+  write_vectors(series_->angular_velocity, p.wx, p.wy, p.wz);
+  series_->frame_time.append_value(sim.time());
+  series_->frame_step.append_value(static_cast<std::int64_t>(sim.step()));
+  file_.flush();
+  frame_times_.push_back(sim.time());
+  write_particle_xdmf(xdmf_path_, h5_name_, particles_, frame_times_, snapshot_arrays);
+}
+
+void RunOutput::finish(const RunSummary& s) {
+  file_.close();
+  // Reopen without SWMR to add the summary (attributes cannot be created under SWMR).
+  h5::File f = h5::File::open_rw(h5_path_);
+  const hid_t g = f.group("/summary");
+  const Diagnostics& d = s.final_state;
+  h5::write_attribute(g, "status", s.status);
+  h5::write_attribute(g, "message", s.message);
+  h5::write_attribute(g, "wall_seconds", s.wall_seconds);
+  h5::write_attribute(g, "steps", s.steps);
+  h5::write_attribute(g, "particle_steps_per_second", s.particle_steps_per_second);
+  h5::write_attribute(g, "threads", static_cast<std::int64_t>(s.threads));
+  h5::write_attribute(g, "weight", s.weight);
+  for (const RealColumn& col : real_columns) h5::write_attribute(g, col.name, d.*col.field);
+  for (const CountColumn& col : count_columns) h5::write_attribute(g, col.name, d.*col.field);
+  f.close();
+
+  std::string json = "{\n";
+  json += fmt::format("  \"status\": \"{}\",\n  \"message\": \"{}\",\n", s.status, json_escape(s.message));
+  json += fmt::format("  \"h5\": \"{}\",\n", json_escape(h5_path_));
+  json += fmt::format("  \"wall_seconds\": {:.6g},\n  \"steps\": {},\n", s.wall_seconds, s.steps);
+  json += fmt::format("  \"particle_steps_per_second\": {:.6g},\n  \"threads\": {},\n",
+                      s.particle_steps_per_second, s.threads);
+  json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g}", particles_, s.weight);
+  for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
+  for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+  json += "\n}\n";
+  write_text_file(json_path_, json);
+}
+
+}  // namespace wetbed::io

@@ -1,0 +1,57 @@
+#pragma once
+// Everything one run writes into its output directory:
+//   <name>.h5            the resolved case (/case), time series (/timeseries/*), particle
+//                        snapshots (/snapshots/*), static particle data (/particles/*),
+//                        and at the end a /summary group;
+//   <name>.xdmf          the ParaView view of the snapshots;
+//   <name>.resolved.toml the case with every default, runnable as it is;
+//   <name>.summary.json  the summary for scripts.
+// Each record is flushed as it is written (SWMR file), so a killed run leaves a file
+// that reads correctly up to its last record.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/diagnostics.hpp"
+#include "engine/simulation.hpp"
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+
+namespace wetbed::io {
+
+struct RunSummary {
+  std::string status;   // "completed" or "failed"
+  std::string message;  // the error, when failed
+  double wall_seconds = 0.0;
+  std::int64_t steps = 0;
+  double particle_steps_per_second = 0.0;
+  int threads = 0;
+  Diagnostics final_state;
+  double weight = 0.0;  // total particle weight, N
+};
+
+class RunOutput {
+ public:
+  RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
+            const std::string& command_line);
+  ~RunOutput();
+
+  void record(const Diagnostics& d);
+  void snapshot(const Simulation& sim);
+  void finish(const RunSummary& summary);
+
+  const std::string& h5_path() const { return h5_path_; }
+  const std::string& json_path() const { return json_path_; }
+
+ private:
+  struct Series;
+  std::string h5_path_, xdmf_path_, json_path_, h5_name_;
+  std::size_t particles_ = 0;
+  h5::File file_;
+  std::unique_ptr<Series> series_;
+  std::vector<double> frame_times_;
+  std::vector<double> buffer_;
+};
+
+}  // namespace wetbed::io

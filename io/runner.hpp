@@ -1,0 +1,25 @@
+#pragma once
+// Running one case: the simulation with its outputs, progress and summary.
+#include <string>
+
+#include "io/case_file.hpp"
+#include "io/run_output.hpp"
+
+namespace wetbed::io {
+
+struct RunOptions {
+  std::string out_dir;       // default runs/<case name>
+  int threads = 0;           // 0: what TBB finds
+  bool quiet = false;        // no progress line, no summary print
+  std::string command_line;  // recorded in the output
+};
+
+// Exit codes of the command line.
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_run_failed = 1;
+inline constexpr int exit_bad_input = 2;
+
+// Run to the end; returns the exit code. Writes outputs as it goes.
+int run_case(const ResolvedCase& rc, const RunOptions& options);
+
+}  // namespace wetbed::io

@@ -1,0 +1,67 @@
+#include "io/xdmf.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace wetbed::io {
+
+namespace {
+
+std::string data_item(const std::string& h5_name, const XdmfArray& a, std::size_t frame,
+                      std::size_t frames, std::size_t n) {
+  const std::string type = a.integer ? "NumberType=\"Int\" Precision=\"4\""
+                                     : "NumberType=\"Float\" Precision=\"8\"";
+  const std::string comp = a.components > 1 ? fmt::format(" {}", a.components) : "";
+  if (!a.per_frame)
+    return fmt::format("<DataItem Dimensions=\"{}{}\" {} Format=\"HDF\">{}:{}</DataItem>", n, comp,
+                       type, h5_name, a.dataset);
+  const std::string start = a.components > 1 ? fmt::format("{} 0 0", frame) : fmt::format("{} 0", frame);
+  const std::string stride = a.components > 1 ? "1 1 1" : "1 1";
+  const std::string count = a.components > 1 ? fmt::format("1 {} {}", n, a.components) : fmt::format("1 {}", n);
+  const int rank = a.components > 1 ? 3 : 2;
+  return fmt::format(
+      "<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}{}\" Type=\"HyperSlab\">\n"
+      "          <DataItem Dimensions=\"3 {}\" Format=\"XML\">{} {} {}</DataItem>\n"
+      "          <DataItem Dimensions=\"{} {}{}\" {} Format=\"HDF\">{}:{}</DataItem>\n"
+      "        </DataItem>",
+      n, comp, rank, start, stride, count, frames, n, comp, type, h5_name, a.dataset);
+}
+
+}  // namespace
+
+void write_particle_xdmf(const std::string& path, const std::string& h5_name, std::size_t n,
+                         const std::vector<double>& frame_times,
+                         const std::vector<XdmfArray>& arrays) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    const std::size_t frames = frame_times.size();
+    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+           "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+           "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    const XdmfArray geometry{"position", "/snapshots/position", 3, true, false};
+    for (std::size_t f = 0; f < frames; ++f) {
+      out << fmt::format("    <Grid Name=\"frame{}\" GridType=\"Uniform\">\n", f)
+          << fmt::format("      <Time Value=\"{:.9g}\"/>\n", frame_times[f])
+          << fmt::format("      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                         "NodesPerElement=\"1\"/>\n", n)
+          << "      <Geometry GeometryType=\"XYZ\">\n        "
+          << data_item(h5_name, geometry, f, frames, n) << "\n      </Geometry>\n";
+      for (const XdmfArray& a : arrays)
+        out << fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n        ",
+                           a.name, a.components > 1 ? "Vector" : "Scalar")
+            << data_item(h5_name, a, f, frames, n) << "\n      </Attribute>\n";
+      out << "    </Grid>\n";
+    }
+    out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace wetbed::io

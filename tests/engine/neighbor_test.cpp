@@ -1,0 +1,116 @@
+// The cell-list pair list against the O(N^2) oracle, and the store reordering.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "engine/cell_grid.hpp"
+#include "engine/pair_list.hpp"
+#include "engine/random.hpp"
+#include "test_support.hpp"
+
+namespace wetbed {
+namespace {
+
+ParticleStore random_particles(std::size_t n, const Vec3& box, double r_min, double r_max,
+                               std::uint64_t seed) {
+  Random rng(seed);
+  ParticleStore p;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.id[i] = static_cast<std::int32_t>(i);
+    p.radius[i] = rng.uniform(r_min, r_max);
+    p.set_position(i, Vec3(rng.uniform(0, box.x()), rng.uniform(0, box.y()), rng.uniform(0, box.z())));
+  }
+  p.rebuild_id_index();
+  return p;
+}
+
+std::set<std::pair<std::int32_t, std::int32_t>> as_set(const PairList& l) {
+  std::set<std::pair<std::int32_t, std::int32_t>> s;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    EXPECT_LT(l.first[k], l.second[k]);
+    s.insert({l.first[k], l.second[k]});
+  }
+  return s;
+}
+
+void check_reverse_index(const PairList& l, std::size_t n) {
+  std::size_t seen = 0;
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::int32_t q = l.rev_offset[j]; q < l.rev_offset[j + 1]; ++q) {
+      EXPECT_EQ(l.second[l.rev_pair[q]], static_cast<std::int32_t>(j));
+      if (q > l.rev_offset[j]) {
+        EXPECT_LT(l.rev_pair[q - 1], l.rev_pair[q]);
+      }
+      ++seen;
+    }
+  EXPECT_EQ(seen, l.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t k = l.offset[i]; k < l.offset[i + 1]; ++k)
+      EXPECT_EQ(l.first[k], static_cast<std::int32_t>(i));
+}
+
+TEST(PairList, CellListMatchesBruteForce) {
+  const Vec3 box(0.02, 0.008, 0.015);
+  for (const double reach : {0.0, 1e-4, 5e-4}) {
+    for (const bool polydisperse : {false, true}) {
+      ParticleStore p = random_particles(3000, box, polydisperse ? 0.3e-3 : 0.6e-3, 0.6e-3, 11);
+      CellGrid grid;
+      grid.configure(box, 2 * 0.6e-3 + reach);
+      grid.bin(p);
+      PairList cells, brute;
+      PairListWorkspace work;
+      build_pair_list(p, grid, reach, cells, work);
+      build_pair_list_brute_force(p, reach, brute);
+      ASSERT_GT(brute.size(), 1000u);
+      EXPECT_EQ(as_set(cells), as_set(brute)) << "reach " << reach;
+      check_reverse_index(cells, p.size());
+    }
+  }
+}
+
+TEST(PairList, ResultDoesNotDependOnThreadCount) {
+  const Vec3 box(0.02, 0.008, 0.015);
+  ParticleStore p = random_particles(5000, box, 0.6e-3, 0.6e-3, 3);
+  CellGrid grid;
+  grid.configure(box, 1.3e-3);
+  grid.bin(p);
+  PairList one, two;
+  PairListWorkspace w1, w2;
+  tbb::task_arena(1).execute([&] { build_pair_list(p, grid, 1e-4, one, w1); });
+  tbb::task_arena(2).execute([&] { build_pair_list(p, grid, 1e-4, two, w2); });
+  EXPECT_TRUE(std::equal(one.first.begin(), one.first.end(), two.first.begin(), two.first.end()));
+  EXPECT_TRUE(std::equal(one.second.begin(), one.second.end(), two.second.begin(), two.second.end()));
+}
+
+TEST(CellGrid, MortonReorderSortsParticlesByCell) {
+  const Vec3 box(0.02, 0.008, 0.015);
+  ParticleStore p = random_particles(2000, box, 0.6e-3, 0.6e-3, 5);
+  for (std::size_t i = 0; i < p.size(); ++i) p.tag[i] = p.id[i] * 3;  // a payload to follow
+  CellGrid grid;
+  grid.configure(box, 1.3e-3);
+  grid.bin(p);
+  EXPECT_FALSE(grid.particles_sorted());
+  const std::vector<std::int32_t> order = grid.cell_particles();
+  p.reorder(order);
+  grid.bin(p);
+  EXPECT_TRUE(grid.particles_sorted());
+  for (std::size_t i = 1; i < p.size(); ++i)
+    EXPECT_LE(grid.cell_of_particle(i - 1), grid.cell_of_particle(i));
+  // Every array moved together, and the id index follows.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p.tag[i], 3 * p.id[i]);
+    EXPECT_EQ(p.index_of(p.id[i]), static_cast<std::int32_t>(i));
+  }
+  // Cells numbered in Morton order: neighbouring ranks are close in space on average.
+  double step_sum = 0.0;
+  for (std::int32_t r = 1; r < grid.cell_count(); ++r) {
+    const auto a = grid.coords(r - 1), b = grid.coords(r);
+    step_sum += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+  }
+  EXPECT_LT(step_sum / (grid.cell_count() - 1), 3.0);
+}
+
+}  // namespace
+}  // namespace wetbed

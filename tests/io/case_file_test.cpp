@@ -1,0 +1,164 @@
+// Case files: every refusal the engine promises, each naming the file, the key and the
+// reason; defaults; --set overrides; the resolved case reproduces the scene.
+#include "io/case_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+namespace wetbed::io {
+namespace {
+
+const std::string valid_case = R"(
+[box]
+size = [0.044, 0.010, 0.120]
+[particles]
+count = 100
+diameter = 1.2e-3
+density = 1000.0
+[material]
+normal_stiffness = 800.0
+tangential_stiffness = 229.0
+restitution = 0.97
+friction = 0.1
+[run]
+duration = 0.01
+)";
+
+// The problems reported for `text` with `overrides`, or none.
+std::vector<std::string> problems(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_case_text(text, "bad.toml", overrides);
+  } catch (const CaseError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+// Exactly one problem, which names the file and the key and matches `reason`.
+void expect_refused(const std::vector<std::string>& overrides, const std::string& key,
+                    const std::string& reason) {
+  const auto p = problems(valid_case, overrides);
+  ASSERT_EQ(p.size(), 1u) << "for " << key << (p.empty() ? ": accepted" : ": " + p[0]);
+  EXPECT_EQ(p[0].rfind("bad.toml: " + key, 0), 0u) << p[0];
+  EXPECT_TRUE(std::regex_search(p[0], std::regex(reason))) << p[0] << "\n  expected: " << reason;
+}
+
+TEST(CaseFile, ValidCaseResolvesWithDefaults) {
+  const ResolvedCase rc = load_case_text(valid_case, "cases/x/my_case.toml");
+  EXPECT_EQ(rc.name, "my_case");
+  EXPECT_EQ(rc.scene.particle_count, 100);
+  EXPECT_DOUBLE_EQ(rc.scene.wall_material.friction, 0.1);  // walls default to the particles
+  EXPECT_DOUBLE_EQ(rc.scene.skin, 0.12e-3);                 // 0.1 d
+  EXPECT_DOUBLE_EQ(rc.scene.gravity.z(), -9.81);
+  // Automatic dt: t_c/20 of the particle-particle contact (7.47e-5 s).
+  EXPECT_NEAR(rc.scene.dt, 7.471e-5 / 20.0, 1e-9);
+  EXPECT_EQ(rc.scene.dt_bound, TimeStepBound::Contact);
+  ASSERT_FALSE(rc.notes.empty());
+  EXPECT_NE(rc.notes[0].find("t_c/20"), std::string::npos);
+}
+
+TEST(CaseFile, ResolvedCaseReproducesTheScene) {
+  const ResolvedCase a = load_case_text(valid_case, "a.toml", {"packing.seed=42"});
+  const ResolvedCase b = load_case_text(a.resolved_toml, "a.resolved.toml");
+  EXPECT_EQ(b.scene.packing.seed, 42u);
+  EXPECT_EQ(b.scene.dt, a.scene.dt);
+  EXPECT_EQ(b.scene.skin, a.scene.skin);
+  EXPECT_EQ(b.scene.packing.region_max, a.scene.packing.region_max);
+  EXPECT_EQ(b.scene.snapshot_interval, a.scene.snapshot_interval);
+  EXPECT_EQ(b.resolved_toml.substr(b.resolved_toml.find('\n')),
+            a.resolved_toml.substr(a.resolved_toml.find('\n')));
+}
+
+TEST(CaseFile, OverridesTakeTomlValuesAndBareWords) {
+  const ResolvedCase rc = load_case_text(
+      valid_case, "a.toml",
+      {"run.duration=0.5", "packing.method=lattice", "packing.lattice_spacing=1.25e-3",
+       "box.size=[0.05, 0.02, 0.1]"});
+  EXPECT_DOUBLE_EQ(rc.scene.duration, 0.5);
+  EXPECT_EQ(rc.scene.packing.method, PackingMethod::Lattice);
+  EXPECT_DOUBLE_EQ(rc.scene.box.y(), 0.02);
+}
+
+TEST(CaseFile, RefusesUnknownKeysWithASuggestion) {
+  expect_refused({"particles.diamter=1e-3"}, "particles.diamter",
+                 "unknown key \\(did you mean particles.diameter\\?\\)");
+  expect_refused({"colour=1"}, "colour", "unknown key");
+  // Where it came from is said, for keys given on the command line.
+  EXPECT_NE(problems(valid_case, {"colour=1"})[0].find("(from --set)"), std::string::npos);
+}
+
+TEST(CaseFile, RefusesMissingRequiredKeys) {
+  const std::string without_density = std::regex_replace(valid_case, std::regex("density = 1000.0\n"), "");
+  const auto p = problems(without_density);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0], "bad.toml: particles.density: is required (a number, in kg/m^3)");
+}
+
+TEST(CaseFile, RefusesNonPhysicalValues) {
+  expect_refused({"particles.diameter=-1.2e-3"}, "particles.diameter", "must be > 0 m \\(got -0.0012\\)");
+  expect_refused({"particles.diameter=0"}, "particles.diameter", "must be > 0 m");
+  expect_refused({"particles.density=0"}, "particles.density", "must be > 0 kg/m\\^3");
+  expect_refused({"material.normal_stiffness=-800"}, "material.normal_stiffness", "must be > 0 N/m");
+  expect_refused({"material.tangential_stiffness=0"}, "material.tangential_stiffness", "must be > 0 N/m");
+  expect_refused({"walls.normal_stiffness=0"}, "walls.normal_stiffness", "must be > 0 N/m");
+  expect_refused({"material.restitution=0"}, "material.restitution", "must lie in \\(0, 1\\]");
+  expect_refused({"material.restitution=1.2"}, "material.restitution", "must lie in \\(0, 1\\] \\(got 1.2\\)");
+  expect_refused({"material.friction=-0.1"}, "material.friction", "must be >= 0");
+  expect_refused({"particles.count=0"}, "particles.count", "must be between 1 and");
+  expect_refused({"particles.count=1.5"}, "particles.count", "must be an integer");
+  expect_refused({"run.duration=-1"}, "run.duration", "must be > 0 s");
+  expect_refused({"particles.diameter=\"big\""}, "particles.diameter", "must be a number, in m");
+}
+
+TEST(CaseFile, RefusesMoreParticlesThanFitTheInsertionRegion) {
+  expect_refused({"particles.count=200000"}, "particles.count",
+                 "would fill .* % of packing.region; random insertion places at most 30 %");
+  // 8 x 7 x 8 = 448 sites for 1000 particles.
+  expect_refused({"particles.count=1000", "packing.method=lattice", "packing.lattice_spacing=1.25e-3",
+                  "packing.region_max=[0.01, 0.009, 0.01]"},
+                 "particles.count", "do not fit the .* sites of the lattice");
+  expect_refused({"packing.method=lattice", "packing.lattice_spacing=1.0e-3"}, "packing.lattice_spacing",
+                 "must be at least the particle diameter");
+  expect_refused({"packing.region_min=[0.0001, 0.0006, 0.0006]"}, "packing.region_min",
+                 "must stay one radius .* inside the box along x");
+}
+
+TEST(CaseFile, RefusesATimeStepAboveTheStabilityBound) {
+  // t_c(pp) = 7.47e-5 s, so the bound t_c/5 is 1.49e-5 s.
+  expect_refused({"run.dt=2e-5"}, "run.dt",
+                 "2e-05 s is above the stability bound t_c/5 = 1.49421e-05 s .*particle-particle.* "
+                 "use at most 3.73552e-06 s, or \"auto\"");
+  expect_refused({"run.dt=0"}, "run.dt", "must be > 0 s");
+  expect_refused({"run.dt_factor=2"}, "run.dt_factor", "must be >= 5");
+  // Accepted, with a warning, between t_c/10 and t_c/5.
+  const ResolvedCase rc = load_case_text(valid_case, "ok.toml", {"run.dt=1e-5"});
+  ASSERT_EQ(rc.warnings.size(), 1u);
+  EXPECT_NE(rc.warnings[0].find("above t_c/10"), std::string::npos);
+}
+
+TEST(CaseFile, RefusesABoxTooSmallForTheParticles) {
+  expect_refused({"box.size=[0.044, 0.002, 0.12]"}, "box.size", "at least two particle diameters");
+  expect_refused({"box.size=[0.044, 0.01]"}, "box.size", "must be an array of three numbers, in m");
+}
+
+TEST(CaseFile, ReportsEveryProblemAtOnceAndSyntaxErrorsWithLine) {
+  const auto p = problems(valid_case, {"particles.density=-1", "material.friction=-1"});
+  EXPECT_EQ(p.size(), 2u);
+  const auto syntax = problems("[box]\nsize = [0.1, 0.1\n");
+  ASSERT_EQ(syntax.size(), 1u);
+  EXPECT_EQ(syntax[0].rfind("bad.toml:", 0), 0u);
+  EXPECT_TRUE(std::regex_search(syntax[0], std::regex("^bad.toml:[23]:[0-9]+: "))) << syntax[0];
+}
+
+TEST(CaseFile, MissingFileIsNamed) {
+  try {
+    load_case("/nonexistent/case.toml");
+    FAIL() << "accepted a missing file";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/case.toml: cannot open the case file");
+  }
+}
+
+}  // namespace
+}  // namespace wetbed::io
