@@ -9,49 +9,69 @@ namespace wetbed {
 namespace {
 
 struct Settled {
-  Diagnostics d;
+  Diagnostics d;            // at the end
+  double floor_mean;        // floor force averaged over the last window, N
+  double support_mean;      // all wall support averaged over the last window, N
   double weight;
   double peak_kinetic_energy;
 };
 
-Settled settle(const std::vector<std::string>& overrides) {
-  const io::ResolvedCase rc = io::load_case(WETBED_SOURCE_DIR "/cases/muller/settle.toml", overrides);
+// Settles for `duration` and averages the wall forces over its last 0.1 s. The bed keeps
+// a faint collective vibration (its KE is ~1e-12 J but the stiff contacts make the floor
+// force swing by ~0.5 % at kHz); the time average of the floor force differs from the
+// weight only by the momentum change over the window divided by 0.1 s, which is
+// negligible at rest.
+Settled settle(const std::vector<std::string>& overrides, double duration) {
+  const io::ResolvedCase rc =
+      io::load_case(WETBED_SOURCE_DIR "/cases/muller/settle.toml", overrides);
   Simulation sim(rc.scene);
-  double peak = 0.0;
-  // 0.35 s: the bed lands by 0.15 s and its kinetic energy falls below 1e-8 J by 0.3 s.
-  const auto steps = static_cast<std::int64_t>(0.35 / rc.scene.dt);
-  for (int chunk = 0; chunk < 35; ++chunk) {
-    sim.advance(steps / 35);
-    peak = std::max(peak, sim.diagnostics().kinetic_energy);
+  const double window = 0.1;
+  const auto total = static_cast<std::int64_t>(duration / rc.scene.dt);
+  const auto averaged_from = static_cast<std::int64_t>((duration - window) / rc.scene.dt);
+  const std::int64_t chunk = 50;
+  double peak = 0.0, floor_sum = 0.0, support_sum = 0.0;
+  int samples = 0;
+  while (sim.step() < total) {
+    sim.advance(chunk);
+    const Diagnostics d = sim.diagnostics();
+    peak = std::max(peak, d.kinetic_energy);
+    if (sim.step() > averaged_from) {
+      floor_sum += d.floor_force;
+      support_sum += d.wall_support;
+      ++samples;
+    }
   }
-  return {sim.diagnostics(), sim.weight(), peak};
+  return {sim.diagnostics(), floor_sum / samples, support_sum / samples, sim.weight(), peak};
 }
 
 // At rest, the walls carry the whole weight: the floor by its normal force and the
 // side walls by friction. The residual is the bed's deceleration, m dv/dt, below 1e-6 of
 // the weight once the kinetic energy has died away, so 1 % is a loose bound.
 TEST(SettledMullerBed, WallsCarryTheWeightAndTheBedIsAbout30mm) {
-  const Settled s = settle({});
-  EXPECT_NEAR(s.d.wall_support / s.weight, 1.0, 0.01);
+  // The bed lands by 0.15 s and its kinetic energy falls below 1e-8 J by 0.3 s.
+  const Settled s = settle({}, 0.4);
+  EXPECT_NEAR(s.support_mean / s.weight, 1.0, 0.01);
   // With wall friction (mu = 0.1) the 10 mm thick bed hangs a few per cent of its weight
   // on the side walls (the Janssen effect), so the floor alone carries less.
-  EXPECT_GT(s.d.floor_force / s.weight, 0.9);
-  EXPECT_LT(s.d.floor_force / s.weight, 1.0);
+  EXPECT_GT(s.floor_mean / s.weight, 0.9);
+  EXPECT_LT(s.floor_mean / s.weight, 1.0);
   // Kinetic energy decays by many orders of magnitude from the landing.
   EXPECT_LT(s.d.kinetic_energy, 1e-5 * s.peak_kinetic_energy);
   // MODEL.md 5: a settled height of about 30 mm (95 % of the centres below it).
   EXPECT_NEAR(s.d.bed_height, 0.030, 0.002);
   EXPECT_EQ(s.d.history_lost, 0);
   std::printf("settled: floor %.5f, walls %.5f of the weight; bed height %.2f mm; KE %.3g J\n",
-              s.d.floor_force / s.weight, s.d.wall_support / s.weight, 1e3 * s.d.bed_height,
+              s.floor_mean / s.weight, s.support_mean / s.weight, 1e3 * s.d.bed_height,
               s.d.kinetic_energy);
 }
 
 // With frictionless walls nothing hangs on the side walls: the floor carries it all.
 TEST(SettledMullerBed, FloorCarriesTheWeightWithFrictionlessWalls) {
-  const Settled s = settle({"walls.friction=0.0"});
-  EXPECT_NEAR(s.d.floor_force / s.weight, 1.0, 0.01);
-  std::printf("frictionless walls: floor %.5f of the weight\n", s.d.floor_force / s.weight);
+  const Settled s = settle({"walls.friction=0.0"}, 0.4);
+  EXPECT_NEAR(s.floor_mean / s.weight, 1.0, 0.01);
+  EXPECT_LT(s.d.kinetic_energy, 1e-5 * s.peak_kinetic_energy);
+  std::printf("frictionless walls: floor %.5f of the weight (instant %.5f); KE %.3g J\n",
+              s.floor_mean / s.weight, s.d.floor_force / s.weight, s.d.kinetic_energy);
 }
 
 }  // namespace
