@@ -12,6 +12,7 @@
 // the same bytes for any thread count.
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -58,6 +59,11 @@ class Simulation {
   double weight() const;  // total particle weight, N
   int threads() const { return arena_->max_concurrency(); }
 
+  // Runs f inside this simulation's thread arena (its thread count).
+  template <class F>
+  void in_arena(F&& f) {
+    arena_->execute(std::forward<F>(f));
+  }
   // The passes, public for benchmarks; a normal caller uses advance().
   void kick_drift();
   void rebuild();
