@@ -1,6 +1,7 @@
 #include "io/case_file.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -391,6 +392,47 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   }
 }
 
+// TOML text with the shortest decimal form of every float that reads back to the same
+// double (toml++'s own printer writes 0.97 as 0.96999999999999997).
+void write_toml_value(std::ostream& out, const toml::node& v) {
+  if (const auto* d = v.as_floating_point()) {
+    char buf[32];
+    const double x = d->get();
+    const auto res = std::to_chars(buf, buf + sizeof buf, x);
+    std::string text(buf, res.ptr);
+    if (std::isfinite(x) && text.find_first_of(".eEn") == std::string::npos) text += ".0";
+    out << text;
+  } else if (const auto* a = v.as_array()) {
+    out << "[";
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      out << (k ? ", " : "");
+      write_toml_value(out, *a->get(k));
+    }
+    out << "]";
+  } else {
+    toml::table holder;
+    holder.insert("v", v);
+    std::ostringstream one;
+    one << holder;  // "v = <value>"
+    out << one.str().substr(one.str().find('=') + 2);
+  }
+}
+
+void write_toml(std::ostream& out, const toml::table& t, const std::string& prefix) {
+  for (const auto& [key, v] : t)
+    if (!v.is_table()) {
+      out << key.str() << " = ";
+      write_toml_value(out, v);
+      out << "\n";
+    }
+  for (const auto& [key, v] : t)
+    if (const toml::table* sub = v.as_table()) {
+      const std::string name = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      out << "\n[" << name << "]\n";
+      write_toml(out, *sub, name);
+    }
+}
+
 ResolvedCase resolve(toml::table& table, const std::string& source,
                      const std::set<std::string>& overridden) {
   Reader r(table, source, overridden);
@@ -454,8 +496,8 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   r.check_unknown();
   if (!r.ok()) throw CaseError(r.problems());
   std::ostringstream text;
-  text << "# wetbed resolved case: every key, defaults filled in (from " << source << ")\n"
-       << table << "\n";
+  text << "# wetbed resolved case: every key, defaults filled in (from " << source << ")\n";
+  write_toml(text, table, "");
   out.resolved_toml = text.str();
   return out;
 }

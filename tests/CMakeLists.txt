@@ -21,3 +21,17 @@ wetbed_test(engine_tests engine/pair_table_test.cpp engine/neighbor_test.cpp
 wetbed_test(physics_tests physics/collision_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)
 wetbed_test(io_tests io/case_file_test.cpp)
+
+# End-to-end: the command line, its exit codes and its output files, read back by h5py.
+# Debian's python3 has h5py (python3-h5py); a pyenv or venv python usually does not.
+find_program(WETBED_PYTHON NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
+if(NOT WETBED_PYTHON)
+  find_program(WETBED_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME cli COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.py
+         --wetbed $<TARGET_FILE:wetbed>)
+set_tests_properties(cli PROPERTIES TIMEOUT 600)
+
+# The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
+add_test(NAME layers COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
+         ${PROJECT_SOURCE_DIR})

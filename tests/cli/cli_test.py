@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the `wetbed` command line and its output files (issue 2).
+
+Run by ctest as:  python3 tests/cli/cli_test.py --wetbed build/<preset>/wetbed
+Needs h5py and numpy (scripts/deps.sh installs Debian's python3-h5py).
+"""
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CASE = os.path.join(ROOT, "cases", "muller", "settle.toml")
+WETBED = None
+
+# A small, fast version of the Müller settle case: 300 particles for 10 ms.
+SMALL = ["--set", "particles.count=300", "--set", "run.duration=0.01",
+         "--set", "output.snapshot_interval=0.005"]
+
+
+def run(args, **kw):
+    return subprocess.run([WETBED] + args, capture_output=True, text=True, timeout=600, **kw)
+
+
+class RunOutputs(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "a")
+        cls.proc = run(["run", CASE, "--out", cls.out] + SMALL)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_exit_code_progress_and_summary(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertIn("wetbed run settle: completed", self.proc.stdout + self.proc.stderr)
+        self.assertIn("particle-steps/s", self.proc.stdout + self.proc.stderr)
+
+    def test_hdf5_holds_case_timeseries_and_snapshots(self):
+        with h5py.File(os.path.join(self.out, "settle.h5"), "r") as f:
+            toml = f["case"].attrs["toml"]
+            toml = toml.decode() if isinstance(toml, bytes) else toml
+            self.assertIn("count = 300", toml)
+            dt = float(f["case"].attrs["dt"])
+            ts = f["timeseries"]
+            for col in ["time", "kinetic_energy", "pair_contacts", "max_overlap",
+                        "floor_force", "bed_height"]:
+                self.assertIn(col, ts)
+            t = ts["time"][:]
+            # One record per 1 ms of the 10 ms run, plus t = 0 (the record at 10 ms may
+            # land a step either side: dt does not divide the interval exactly).
+            self.assertGreaterEqual(len(t), 10)
+            self.assertLessEqual(len(t), 12)
+            self.assertTrue(np.all(np.diff(t) > 0))
+            self.assertAlmostEqual(t[-1], 0.01, delta=2 * dt)
+            pos = f["snapshots/position"]
+            self.assertEqual(pos.shape[1:], (300, 3))
+            self.assertEqual(pos.shape[0], len(f["snapshots/time"]))
+            self.assertGreaterEqual(pos.shape[0], 3)   # t = 0, 5 ms, 10 ms
+            np.testing.assert_array_equal(f["particles/id"][:], np.arange(300))
+            self.assertEqual(f["summary"].attrs["status"].decode().strip(), "completed")
+            # Free fall for 10 ms from rest: the bed's mean vertical speed is g t until
+            # the lowest particles land (they start 0.6 mm above the floor), so the mean
+            # is within a few per cent of 9.81 * 0.01 m/s.
+            vz = f["snapshots/velocity"][-1, :, 2]
+            self.assertAlmostEqual(-vz.mean(), 9.81 * 0.01, delta=0.05 * 9.81 * 0.01)
+
+    def test_summary_json(self):
+        with open(os.path.join(self.out, "settle.summary.json")) as fh:
+            s = json.load(fh)
+        self.assertEqual(s["status"], "completed")
+        self.assertEqual(s["particles"], 300)
+        self.assertGreater(s["particle_steps_per_second"], 0)
+
+    def test_xdmf_points_at_datasets_of_the_right_shape(self):
+        tree = ET.parse(os.path.join(self.out, "settle.xdmf"))
+        with h5py.File(os.path.join(self.out, "settle.h5"), "r") as f:
+            frames = tree.getroot().findall(".//Grid[@GridType='Uniform']")
+            self.assertEqual(len(frames), len(f["snapshots/time"]))
+            for item in tree.getroot().iter("DataItem"):
+                if item.get("Format") != "HDF":
+                    continue
+                name, path = item.text.strip().split(":")
+                self.assertEqual(name, "settle.h5")
+                dims = tuple(int(x) for x in item.get("Dimensions").split())
+                self.assertEqual(f[path].shape, dims, path)
+
+    def test_resolved_case_reproduces_the_run_bytes(self):
+        again = os.path.join(self.tmp.name, "b")
+        p = run(["run", os.path.join(self.out, "settle.resolved.toml"), "--out", again,
+                 "--quiet", "--threads", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(os.path.join(self.out, "settle.h5"), "r") as a, \
+             h5py.File(os.path.join(again, "settle.resolved.h5"), "r") as b:
+            for name in ["position", "velocity", "angular_velocity"]:
+                self.assertEqual(a["snapshots/" + name][:].tobytes(),
+                                 b["snapshots/" + name][:].tobytes(), name)
+
+
+class BadInput(unittest.TestCase):
+    def check_refused(self, args, *needles):
+        p = run(args)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        for n in needles:
+            self.assertIn(n, p.stderr)
+        return p
+
+    def test_unknown_key_names_file_key_and_suggestion(self):
+        self.check_refused(["run", CASE, "--set", "particles.diamter=0.001"],
+                           "settle.toml", "particles.diamter", "particles.diameter")
+
+    def test_nonphysical_value_refused_before_any_work(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.check_refused(["run", CASE, "--out", d, "--set", "material.restitution=1.5"],
+                               "material.restitution", "(0, 1]")
+            self.assertEqual(os.listdir(d), [])  # nothing written
+
+    def test_missing_file(self):
+        self.check_refused(["run", "/nonexistent/case.toml"], "/nonexistent/case.toml")
+
+    def test_check_subcommand(self):
+        p = run(["check", CASE])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("restitution = 0.97", p.stdout)
+
+
+class Failures(unittest.TestCase):
+    def test_blown_up_run_exits_1_and_keeps_its_output(self):
+        # A time step 4.9 x over the t_c/20 default (just under the t_c/5 refusal) with an
+        # absurd gravity throws particles through the floor: the engine must stop, say
+        # which particle and step, and leave a readable file with the last snapshot.
+        with tempfile.TemporaryDirectory() as d:
+            p = run(["run", CASE, "--out", d, "--quiet"] + SMALL +
+                    ["--set", "physics.gravity=[0.0, 0.0, -1e6]"])
+            self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+            self.assertIn("left the box", p.stderr)
+            with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
+                self.assertEqual(f["summary"].attrs["status"].decode().strip(), "failed")
+                self.assertGreaterEqual(f["snapshots/time"].shape[0], 2)
+
+    def test_killed_run_leaves_a_readable_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            proc = subprocess.Popen([WETBED, "run", CASE, "--out", d, "--quiet",
+                                     "--set", "particles.count=2000",
+                                     "--set", "run.duration=5.0",
+                                     "--set", "output.snapshot_interval=0.002"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            path = os.path.join(d, "settle.h5")
+            frames = 0
+            deadline = time.time() + 120
+            while time.time() < deadline and frames < 3:
+                time.sleep(0.5)
+                if os.path.exists(path):
+                    try:
+                        with h5py.File(path, "r", swmr=True) as f:
+                            frames = f["snapshots/time"].shape[0]
+                    except (OSError, KeyError):
+                        pass
+            proc.send_signal(signal.SIGKILL)
+            proc.wait()
+            self.assertGreaterEqual(frames, 3, "the run did not write 3 snapshots in 120 s")
+            # After SIGKILL the file still opens (read-only SWMR) and every record
+            # written before the kill is there.
+            with h5py.File(path, "r", swmr=True) as f:
+                n = f["snapshots/time"].shape[0]
+                self.assertGreaterEqual(n, frames)
+                pos = f["snapshots/position"][n - 1]
+                self.assertEqual(pos.shape, (2000, 3))
+                self.assertTrue(np.all(np.isfinite(pos)))
+                self.assertGreater(len(f["timeseries/time"]), 3)
+                self.assertNotIn("summary", f)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--wetbed", required=True)
+    args, rest = ap.parse_known_args()
+    WETBED = os.path.abspath(args.wetbed)
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
