@@ -2,9 +2,9 @@
 // reason; defaults; --set overrides; the resolved case reproduces the scene.
 #include "io/case_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <regex>
 
 namespace wetbed::io {
 namespace {
@@ -41,7 +41,9 @@ void expect_refused(const std::vector<std::string>& overrides, const std::string
   const auto p = problems(valid_case, overrides);
   ASSERT_EQ(p.size(), 1u) << "for " << key << (p.empty() ? ": accepted" : ": " + p[0]);
   EXPECT_EQ(p[0].rfind("bad.toml: " + key, 0), 0u) << p[0];
-  EXPECT_TRUE(std::regex_search(p[0], std::regex(reason))) << p[0] << "\n  expected: " << reason;
+  // POSIX extended regular expressions (gtest), not std::regex: GCC 12 under the
+  // sanitizers warns inside <regex>.
+  EXPECT_THAT(p[0], testing::ContainsRegex(reason));
 }
 
 TEST(CaseFile, ValidCaseResolvesWithDefaults) {
@@ -89,7 +91,8 @@ TEST(CaseFile, RefusesUnknownKeysWithASuggestion) {
 }
 
 TEST(CaseFile, RefusesMissingRequiredKeys) {
-  const std::string without_density = std::regex_replace(valid_case, std::regex("density = 1000.0\n"), "");
+  std::string without_density = valid_case;
+  without_density.erase(without_density.find("density = 1000.0\n"), 17);
   const auto p = problems(without_density);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0], "bad.toml: particles.density: is required (a number, in kg/m^3)");
@@ -148,7 +151,7 @@ TEST(CaseFile, ReportsEveryProblemAtOnceAndSyntaxErrorsWithLine) {
   const auto syntax = problems("[box]\nsize = [0.1, 0.1\n");
   ASSERT_EQ(syntax.size(), 1u);
   EXPECT_EQ(syntax[0].rfind("bad.toml:", 0), 0u);
-  EXPECT_TRUE(std::regex_search(syntax[0], std::regex("^bad.toml:[23]:[0-9]+: "))) << syntax[0];
+  EXPECT_THAT(syntax[0], testing::ContainsRegex("^bad.toml:[23]:[0-9]+: "));
 }
 
 TEST(CaseFile, MissingFileIsNamed) {
