@@ -20,6 +20,16 @@ struct Diagnostics {
   std::int64_t rebuilds = 0;         // neighbour-list builds so far
   std::int64_t normal_force_clamps = 0;  // times the contact normal force was clamped at 0
   std::int64_t history_lost = 0;     // live pair states not found at a rebuild (must be 0)
+
+  // Liquid bridges (wet scenes; zero when dry). Events and work are totals since t = 0.
+  bool wet = false;
+  std::int64_t bridges = 0;           // particle-particle bridges alive
+  std::int64_t wall_bridges = 0;      // particle-wall bridges alive
+  std::int64_t bridges_formed = 0;    // particle-particle and particle-wall
+  std::int64_t bridges_ruptured = 0;
+  std::int64_t bridge_evaluations = 0;  // bridge force evaluations in the passes
+  double capillary_work = 0.0;        // J taken out of the motion by capillary forces
+  double viscous_work = 0.0;          // J dissipated by the viscous forces (>= 0)
 };
 
 }  // namespace wetbed

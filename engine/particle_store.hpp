@@ -25,6 +25,9 @@ class ParticleStore {
   // Tangential spring of the wall contact on each axis (a particle touches at most one
   // of the two walls of an axis; the box validation guarantees it).
   Reals wall_spring[3][3];
+  // Wet scenes only (empty otherwise): bit a set when a liquid bridge joins the particle
+  // to the nearer wall of axis a.
+  Ints wall_bridge;
 
   void resize(std::size_t n);
   std::size_t size() const { return id.size(); }
@@ -46,7 +49,8 @@ class ParticleStore {
   std::int32_t index_of(std::int32_t pid) const { return index_of_id_[pid]; }
   void rebuild_id_index();
 
-  // Every per-particle array, so that reordering can never forget one.
+  // Every per-particle array, so that reordering can never forget one. Optional arrays
+  // (wall_bridge) take part only when allocated, so a dry scene carries none.
   template <class F>
   void for_each_array(F&& f) {
     for (Reals* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
@@ -56,6 +60,7 @@ class ParticleStore {
       for (Reals& a : axis) f(a);
     f(id);
     f(tag);
+    if (!wall_bridge.empty()) f(wall_bridge);
   }
 
  private:

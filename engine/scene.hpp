@@ -26,8 +26,32 @@ struct Packing {
   std::uint64_t seed = 1;
 };
 
+// The liquid of a wet scene (MODEL.md 2). Every particle carries V* V_p of liquid, spread
+// as 12 half-bridges.
+enum class BridgeFormation {
+  Paper,    // a bridge acts whenever H < H_cr (the paper's assumption iii)
+  Contact,  // forms when the pair touches, lives until H > H_cr (hysteresis)
+};
+enum class LubricationRadius {
+  Paper,    // eq. 17, 18 with the bridge radius R (MODEL.md 2, the paper's letter)
+  Reduced,  // with R* = R_i R_j/(R_i + R_j), as LIGGGHTS, MercuryDPM, MUSEN
+};
+
+struct Liquid {
+  double relative_volume = 0.0;   // V*, liquid volume per particle volume; 0 = dry
+  double surface_tension = 0.0728;  // gamma, N/m
+  double contact_angle = 0.0;     // theta, rad
+  double viscosity = 1.0e-3;      // mu_lb, Pa s
+  double h_min = 1.0e-5;          // H_min, m: the force laws use max(H, H_min)
+  BridgeFormation formation = BridgeFormation::Paper;
+  LubricationRadius lubrication_radius = LubricationRadius::Paper;
+  bool wall_bridges = true;       // particle-wall bridges (half volume, dry wall)
+
+  bool wet() const { return relative_volume > 0.0; }
+};
+
 // Why the particle time step has the value it has (reported by every run).
-enum class TimeStepBound { Explicit, Contact };
+enum class TimeStepBound { Explicit, Contact, Viscous };
 
 struct Scene {
   Vec3 box = Vec3::Zero();  // the box spans [0, box] along x, y, z; m
@@ -39,6 +63,7 @@ struct Scene {
   Material particle_material;
   Material wall_material;
   bool rotation = true;   // integrate angular velocity (spheres always carry it)
+  Liquid liquid;          // dry unless liquid.relative_volume > 0
 
   Packing packing;
 

@@ -1,12 +1,14 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/parallel.hpp"
+#include "kernels/bridge.hpp"
 #include "kernels/contact.hpp"
 
 namespace wetbed {
@@ -36,11 +38,23 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 void Simulation::initialise() {
   pp_ = ContactConstants::from(scene_.particle_material);
   pw_ = ContactConstants::from(scene_.wall_material);
-  reach_ = scene_.skin;
+  bridge_ = BridgeConstants::from(scene_.liquid);
+  wet_ = scene_.liquid.wet();
   double r_max = 0.0;
   for (const double r : p_.radius) r_max = std::max(r_max, r);
+  // The pair list reaches past contact by the largest rupture distance, so that no
+  // bridge is missed, plus the skin that lets particles move between rebuilds.
+  h_cr_max_ = wet_ ? kernels::rupture_distance(bridge_.theta, bridge_.pair_volume(r_max, r_max))
+                   : 0.0;
+  reach_ = h_cr_max_ + scene_.skin;
   grid_.configure(scene_.box, 2.0 * r_max + reach_);
   const std::size_t nb = block_count(p_.size(), particle_block);
+  if (wet_ && bridge_.wall_bridges) {
+    p_.wall_bridge.assign(p_.size(), 0);
+    wall_tally_.assign(nb, BridgeTally{});
+  } else {
+    p_.wall_bridge = {};
+  }
   block_max_disp2_.assign(nb, 0.0);
   block_outside_.assign(nb, 0);
   wall_clamps_.assign(nb, 0);
@@ -127,7 +141,7 @@ void Simulation::check_box_and_rebuild_rule() {
     }
   }
   const double max_d2 = *std::max_element(block_max_disp2_.begin(), block_max_disp2_.end());
-  if (4.0 * max_d2 > reach_ * reach_) rebuild();
+  if (4.0 * max_d2 > scene_.skin * scene_.skin) rebuild();
 }
 
 void Simulation::rebuild() {
@@ -160,6 +174,11 @@ void Simulation::rebuild() {
   pair_force_.resize(pairs_.size());
   pair_clamps_total_ += sum_in_order(pair_clamps_);
   pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
+  if (wet_) {
+    for (const BridgeTally& t : pair_tally_) pair_tally_total_ += t;
+    pair_tally_total_.alive = 0;  // a count at one instant, not a total
+    pair_tally_.assign(block_count(pairs_.size(), pair_block), BridgeTally{});
+  }
   std::copy(p_.x.begin(), p_.x.end(), p_.x_ref.begin());
   std::copy(p_.y.begin(), p_.y.end(), p_.y_ref.begin());
   std::copy(p_.z.begin(), p_.z.end(), p_.z_ref.begin());
@@ -167,60 +186,118 @@ void Simulation::rebuild() {
 }
 
 void Simulation::pair_pass(double spring_dt) {
+  if (wet_) pair_pass_impl<true>(spring_dt);
+  else pair_pass_impl<false>(spring_dt);
+}
+
+void Simulation::gather(bool kick) {
+  if (wet_ && bridge_.wall_bridges) gather_impl<true>(kick);
+  else gather_impl<false>(kick);
+}
+
+// Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
+template <bool Wet>
+void Simulation::pair_pass_impl(double spring_dt) {
   const ParticleStore& p = p_;
   PairTable& table = table_;
   const ContactConstants c = pp_;
+  const BridgeConstants bc = bridge_;
+  const double h_cr_max = h_cr_max_;
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0;
+    BridgeTally tally;
     for (std::size_t k = begin; k < end; ++k) {
       const std::int32_t i = pairs_.first[k], j = pairs_.second[k], s = pairs_.slot[k];
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
       const double r_i = p.radius[i], r_j = p.radius[j];
       const double l2 = d.squaredNorm();
       const double r_sum = r_i + r_j;
-      if (l2 >= r_sum * r_sum) {
+      const double reach = Wet ? r_sum + h_cr_max : r_sum;
+      const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
+      if (l2 >= reach * reach) {
+        if constexpr (Wet) tally.ruptured += bridged_before;
         pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
         table.flags[s] = 0;
         table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
         continue;
       }
       const double l = std::sqrt(l2);
+      const double gap = l - r_sum;
+      bool bridged = false;
+      double volume = 0.0;
+      if constexpr (Wet) {
+        volume = bc.pair_volume(r_i, r_j);
+        bridged = bc.exists(gap, kernels::rupture_distance(bc.theta, volume), bridged_before);
+        tally.formed += bridged && !bridged_before;
+        tally.ruptured += bridged_before && !bridged;
+        tally.alive += bridged;
+      }
+      if (gap >= 0.0 && !bridged) {
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        table.flags[s] = 0;
+        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+        continue;
+      }
       const Vec3 n = d / l;
-      const double overlap = r_sum - l;
       const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) +
                          r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
       const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
                        w_sum.cross(n);
       const double v_rn = v_r.dot(n);
-      const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
-      bool clamped = false;
-      const double f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m,
-                                                       overlap, v_rn, clamped);
-      clamps += clamped;
-      Vec3 spring(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
-      bool sliding = false;
-      const Vec3 f_t = kernels::tangential_contact_force(
-          spring, n, v_r - v_rn * n, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n, spring_dt,
-          sliding);
-      table.spring_x[s] = spring.x();
-      table.spring_y[s] = spring.y();
-      table.spring_z[s] = spring.z();
-      table.flags[s] = pair_flag::contact;
+      const Vec3 v_rt = v_r - v_rn * n;
+      double f_n = 0.0;
+      Vec3 f_t = Vec3::Zero();
+      std::uint8_t flags = 0;
+      if (gap < 0.0) {
+        const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
+        bool clamped = false;
+        f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
+                                            clamped);
+        clamps += clamped;
+        Vec3 spring(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
+        bool sliding = false;
+        f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t,
+                                                c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                                spring_dt, sliding);
+        table.spring_x[s] = spring.x();
+        table.spring_y[s] = spring.y();
+        table.spring_z[s] = spring.z();
+        flags = pair_flag::contact;
+      } else {
+        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+      }
+      if constexpr (Wet) {
+        if (bridged) {
+          const double r_b = kernels::bridge_radius(r_i, r_j);
+          const double r_lub = bc.reduced_lubrication ? r_i * r_j / r_sum : r_b;
+          const BridgeForce bf = bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
+          f_n += bf.f_n;
+          f_t += bf.f_t;
+          tally.capillary_work += spring_dt * bf.capillary_power;
+          tally.viscous_work += spring_dt * bf.viscous_power;
+          ++tally.evaluations;
+          flags |= pair_flag::bridge;
+        }
+      }
+      table.flags[s] = flags;
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
     }
     pair_clamps_[b] += clamps;
+    if constexpr (Wet) pair_tally_[b].add_step(tally);
   });
 }
 
-void Simulation::gather(bool kick) {
+template <bool WallBridges>
+void Simulation::gather_impl(bool kick) {
   const double h = 0.5 * scene_.dt;
   const bool rotation = scene_.rotation;
   const Vec3 g = scene_.gravity;
   const Vec3 box = scene_.box;
   const ContactConstants c = pw_;
+  const BridgeConstants bc = bridge_;
   const double spring_dt = kick ? scene_.dt : 0.0;
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
@@ -229,6 +306,7 @@ void Simulation::gather(bool kick) {
     Vec3 wall_force = Vec3::Zero();
     std::int32_t wall_contacts = 0;
     std::int64_t clamps = 0;
+    BridgeTally tally;
     for (std::size_t i = begin; i < end; ++i) {
       const double r = p.radius[i];
       Vec3 f = p.mass[i] * g;
@@ -248,38 +326,67 @@ void Simulation::gather(bool kick) {
       const Vec3 v = p.velocity(i);
       const Vec3 w = p.angular_velocity(i);
       const double sqrt_m = std::sqrt(p.mass[i]);
+      [[maybe_unused]] double wall_volume = 0.0, wall_h_cr = 0.0;
+      if constexpr (WallBridges) {
+        wall_volume = bc.wall_volume(r);
+        wall_h_cr = kernels::rupture_distance(bc.theta, wall_volume);
+      }
       for (int a = 0; a < 3; ++a) {
         const bool low = pos[a] < 0.5 * box[a];
-        const double overlap = r - (low ? pos[a] : box[a] - pos[a]);
+        const double gap = (low ? pos[a] : box[a] - pos[a]) - r;
         double* spring[3] = {&p.wall_spring[a][0][i], &p.wall_spring[a][1][i],
                              &p.wall_spring[a][2][i]};
-        if (overlap <= 0.0) {
+        bool bridged = false;
+        if constexpr (WallBridges) {
+          const std::int32_t bit = 1 << a;
+          const bool before = p.wall_bridge[i] & bit;
+          bridged = bc.exists(gap, wall_h_cr, before);
+          tally.formed += bridged && !before;
+          tally.ruptured += before && !bridged;
+          tally.alive += bridged;
+          p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
+        }
+        if (gap >= 0.0) {
           *spring[0] = *spring[1] = *spring[2] = 0.0;
-          continue;
+          if (!bridged) continue;
         }
         Vec3 n = Vec3::Zero();
         n[a] = low ? -1.0 : 1.0;
         const Vec3 v_r = v + r * w.cross(n);
         const double v_rn = v_r.dot(n);
-        bool clamped = false;
-        const double f_n =
-            kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, overlap, v_rn,
-                                          clamped);
-        clamps += clamped;
-        Vec3 s(*spring[0], *spring[1], *spring[2]);
-        bool sliding = false;
-        const Vec3 f_t = kernels::tangential_contact_force(
-            s, n, v_r - v_rn * n, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n, spring_dt,
-            sliding);
-        *spring[0] = s.x();
-        *spring[1] = s.y();
-        *spring[2] = s.z();
+        const Vec3 v_rt = v_r - v_rn * n;
+        double f_n = 0.0;
+        Vec3 f_t = Vec3::Zero();
+        if (gap < 0.0) {
+          bool clamped = false;
+          f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
+                                              clamped);
+          clamps += clamped;
+          Vec3 s(*spring[0], *spring[1], *spring[2]);
+          bool sliding = false;
+          f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t,
+                                                  c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                                  spring_dt, sliding);
+          *spring[0] = s.x();
+          *spring[1] = s.y();
+          *spring[2] = s.z();
+          ++wall_contacts;
+        }
+        if constexpr (WallBridges) {
+          if (bridged) {
+            const BridgeForce bf = bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
+            f_n += bf.f_n;
+            f_t += bf.f_t;
+            tally.capillary_work += spring_dt * bf.capillary_power;
+            tally.viscous_work += spring_dt * bf.viscous_power;
+            ++tally.evaluations;
+          }
+        }
+        if (a == 2 && low) floor_force += f_n;
         const Vec3 f_wall = -f_n * n + f_t;
         f += f_wall;
         wall_force += f_wall;
         t += r * n.cross(f_t);
-        ++wall_contacts;
-        if (a == 2 && low) floor_force += f_n;
       }
       p.fx[i] = f.x();
       p.fy[i] = f.y();
@@ -304,6 +411,7 @@ void Simulation::gather(bool kick) {
     block_wall_force_[b] = wall_force;
     block_wall_contacts_[b] = wall_contacts;
     wall_clamps_[b] += clamps;
+    if constexpr (WallBridges) wall_tally_[b].add_step(tally);
   });
 }
 
@@ -351,7 +459,38 @@ Diagnostics Simulation::diagnostics() {
   d.rebuilds = rebuilds_;
   d.normal_force_clamps = pair_clamps_total_ + sum_in_order(pair_clamps_) + sum_in_order(wall_clamps_);
   d.history_lost = history_lost_;
+  d.wet = wet_;
+  if (wet_) {
+    BridgeTally pairs = pair_tally_total_, walls;
+    for (const BridgeTally& t : pair_tally_) pairs += t;
+    for (const BridgeTally& t : wall_tally_) walls += t;
+    d.bridges = pairs.alive;
+    d.wall_bridges = walls.alive;
+    d.bridges_formed = pairs.formed + walls.formed;
+    d.bridges_ruptured = pairs.ruptured + walls.ruptured;
+    d.bridge_evaluations = pairs.evaluations + walls.evaluations;
+    d.capillary_work = pairs.capillary_work + walls.capillary_work;
+    d.viscous_work = pairs.viscous_work + walls.viscous_work;
+  }
   return d;
+}
+
+std::vector<std::int32_t> Simulation::bridge_counts() const {
+  std::vector<std::int32_t> count(p_.size(), 0);
+  if (!wet_) return count;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (table_.flags[pairs_.slot[k]] & pair_flag::bridge) {
+      ++count[pairs_.first[k]];
+      ++count[pairs_.second[k]];
+    }
+  if (!p_.wall_bridge.empty())
+    for (std::size_t i = 0; i < p_.size(); ++i) count[i] += std::popcount(static_cast<std::uint32_t>(p_.wall_bridge[i]));
+  return count;
+}
+
+std::size_t Simulation::bridge_state_bytes() const {
+  return p_.wall_bridge.size() * sizeof(std::int32_t) + pair_tally_.size() * sizeof(BridgeTally) +
+         wall_tally_.size() * sizeof(BridgeTally);
 }
 
 }  // namespace wetbed

@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include "engine/aligned.hpp"
+#include "engine/bridge_model.hpp"
 #include "engine/cell_grid.hpp"
 #include "engine/contact_model.hpp"
 #include "engine/diagnostics.hpp"
@@ -32,6 +33,33 @@ namespace wetbed {
 // R_k n x F_t for both members).
 struct PairForce {
   double fx, fy, fz, tx, ty, tz;
+};
+
+// Liquid-bridge events and energies of a block of pairs or particles. The work terms are
+// energy taken out of the relative motion (J): viscous >= 0; capillary is the net work
+// against the attraction, which a bridge that forms and ruptures at the same gap returns.
+struct BridgeTally {
+  std::int64_t formed = 0, ruptured = 0;
+  std::int64_t alive = 0;        // at the last step (not summed over steps)
+  std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
+  double capillary_work = 0.0, viscous_work = 0.0;
+
+  // One more step of the same block: events and work add up, `alive` is replaced.
+  void add_step(const BridgeTally& t) {
+    const std::int64_t now = t.alive;
+    *this += t;
+    alive = now;
+  }
+  // Blocks side by side: everything adds up.
+  BridgeTally& operator+=(const BridgeTally& t) {
+    formed += t.formed;
+    ruptured += t.ruptured;
+    alive += t.alive;
+    evaluations += t.evaluations;
+    capillary_work += t.capillary_work;
+    viscous_work += t.viscous_work;
+    return *this;
+  }
 };
 
 class Simulation {
@@ -70,8 +98,19 @@ class Simulation {
   void pair_pass(double spring_dt);
   void gather(bool kick);
 
+  bool wet() const { return wet_; }
+  // Liquid bridges (pairs and walls) of each particle, by index. Wet scenes only.
+  std::vector<std::int32_t> bridge_counts() const;
+  // Bytes of bridge state held (wall-bridge flags; pair bridges share the PairTable's
+  // flag byte): 0 for a dry scene.
+  std::size_t bridge_state_bytes() const;
+
  private:
   void initialise();
+  template <bool Wet>
+  void pair_pass_impl(double spring_dt);
+  template <bool WallBridges>
+  void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
 
   Scene scene_;
@@ -83,7 +122,10 @@ class Simulation {
   PairTable table_, spare_table_;
   AlignedVector<PairForce> pair_force_;
   ContactConstants pp_, pw_;
-  double reach_ = 0.0;
+  BridgeConstants bridge_;
+  bool wet_ = false;
+  double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
+  double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
 
   std::int64_t step_ = 0;
   std::int64_t rebuilds_ = 0;
@@ -96,6 +138,10 @@ class Simulation {
   std::vector<double> block_floor_force_;
   std::vector<Vec3> block_wall_force_;
   std::vector<std::int32_t> block_wall_contacts_;
+  // Wet scenes only: per pair block (folded into the total at each rebuild, when the
+  // blocks change) and per particle block.
+  std::vector<BridgeTally> pair_tally_, wall_tally_;
+  BridgeTally pair_tally_total_;
 };
 
 }  // namespace wetbed

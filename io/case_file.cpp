@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "engine/packing.hpp"
+#include "kernels/bridge.hpp"
 #include "kernels/contact.hpp"
 
 namespace wetbed::io {
@@ -347,6 +348,38 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok) {
   }
 }
 
+void read_liquid(Reader& r, Scene& s) {
+  Liquid& q = s.liquid;
+  if (auto v = r.real("liquid.relative_volume", 0.0, "")) {
+    q.relative_volume = *v;
+    if (!(*v >= 0.0 && *v < 1.0))
+      r.fail("liquid.relative_volume", "must lie in [0, 1): V* is the liquid volume per particle "
+                                       "volume, 0 for a dry scene (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("liquid.surface_tension", 0.0728, "N/m")) {
+    q.surface_tension = *v;
+    if (!(*v >= 0.0)) r.fail("liquid.surface_tension", "must be >= 0 N/m (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("liquid.contact_angle", 0.0, "rad")) {
+    q.contact_angle = *v;
+    if (!(*v >= 0.0 && *v <= std::numbers::pi / 2.0))
+      r.fail("liquid.contact_angle", "must lie in [0, pi/2] rad (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("liquid.viscosity", 1.0e-3, "Pa s")) {
+    q.viscosity = *v;
+    if (!(*v >= 0.0)) r.fail("liquid.viscosity", "must be >= 0 Pa s (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("liquid.h_min", 1.0e-5, "m")) {
+    q.h_min = *v;
+    if (!(*v > 0.0)) r.fail("liquid.h_min", "must be > 0 m: the viscous force diverges as 1/H (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.choice("liquid.formation", std::string("paper"), {"paper", "contact"}))
+    q.formation = *v == "contact" ? BridgeFormation::Contact : BridgeFormation::Paper;
+  if (auto v = r.choice("liquid.lubrication_radius", std::string("paper"), {"paper", "reduced"}))
+    q.lubrication_radius = *v == "reduced" ? LubricationRadius::Reduced : LubricationRadius::Paper;
+  if (auto v = r.boolean("liquid.wall_bridges", true)) q.wall_bridges = *v;
+}
+
 void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   const double m = s.density * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
   const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness,
@@ -354,8 +387,32 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
                                               s.particle_material.restitution);
   const double t_pw = kernels::collision_time(s.wall_material.normal_stiffness, m,
                                               s.wall_material.restitution);
-  const double t_c = std::min(t_pp, t_pw);
+  double t_c = std::min(t_pp, t_pw);
   const char* which = t_pp <= t_pw ? "particle-particle" : "particle-wall";
+  bool viscous_bound = false;
+  // A wet scene's lubrication force is explicit too: v' = -(c/m) v is stable for
+  // dt < 2 m/c, with c largest at H_min. Its time scale t_v = 10 m/c puts that limit at
+  // t_v/5, like the contact's, so the same dt_factor rule covers both.
+  if (s.liquid.wet() && s.liquid.viscosity > 0.0 && s.liquid.h_min > 0.0) {
+    const double radius = 0.5 * s.diameter;
+    const double r_lub =
+        s.liquid.lubrication_radius == LubricationRadius::Reduced ? 0.5 * radius : radius;
+    const double c_pp = kernels::viscous_normal_coefficient(s.liquid.h_min, r_lub, s.liquid.viscosity);
+    const double t_v = 10.0 * kernels::effective_mass(m, m) / c_pp;
+    if (t_v < t_c) {
+      t_c = t_v;
+      which = "particle-particle lubrication, 10 m_eff/c_n at H_min";
+      viscous_bound = true;
+    }
+    if (s.liquid.wall_bridges) {
+      const double c_pw = kernels::viscous_normal_coefficient(s.liquid.h_min, radius, s.liquid.viscosity);
+      if (10.0 * m / c_pw < t_c) {
+        t_c = 10.0 * m / c_pw;
+        which = "particle-wall lubrication, 10 m/c_n at H_min";
+        viscous_bound = true;
+      }
+    }
+  }
   if (auto f = r.real("run.dt_factor", 20.0, "")) {
     s.dt_factor = *f;
     if (!(*f >= 5.0)) r.fail("run.dt_factor", "must be >= 5 (dt = t_c / dt_factor; t_c/5 is the stability limit)");
@@ -365,9 +422,9 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   if (!physics_ok) return;
   if (is_auto) {
     s.dt = t_c / s.dt_factor;
-    s.dt_bound = TimeStepBound::Contact;
+    s.dt_bound = viscous_bound ? TimeStepBound::Viscous : TimeStepBound::Contact;
     r.assign("run.dt", s.dt);
-    out.notes.push_back(fmt::format("dt = {} s = t_c/{} of the stiffest contact ({}, t_c = {} s)",
+    out.notes.push_back(fmt::format("dt = {} s = t_c/{} of the fastest contact ({}, t_c = {} s)",
                                     format_number(s.dt), format_number(s.dt_factor), which,
                                     format_number(t_c)));
     return;
@@ -378,12 +435,12 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   if (!(*dt > 0.0)) {
     r.fail("run.dt", "must be > 0 s (got " + format_number(*dt) + ")");
   } else if (*dt > t_c / 5.0) {
-    r.fail("run.dt", fmt::format("{} s is above the stability bound t_c/5 = {} s of the stiffest "
+    r.fail("run.dt", fmt::format("{} s is above the stability bound t_c/5 = {} s of the fastest "
                                  "contact ({}, t_c = {} s); use at most {} s, or \"auto\"",
                                  format_number(*dt), format_number(t_c / 5.0), which,
                                  format_number(t_c), format_number(t_c / 20.0)));
   } else {
-    out.notes.push_back(fmt::format("dt = {} s (given), t_c/{} of the stiffest contact ({})",
+    out.notes.push_back(fmt::format("dt = {} s (given), t_c/{} of the fastest contact ({})",
                                     format_number(*dt), format_number(t_c / *dt), which));
     if (*dt > t_c / 10.0)
       out.warnings.push_back(fmt::format("run.dt = {} s is above t_c/10 = {} s: stable but inaccurate "
@@ -481,7 +538,8 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
     if (*v < 0) r.fail("neighbors.reorder_every", "must be >= 0 (0 never reorders)");
     s.reorder_every = static_cast<int>(*v);
   }
-  const bool physics_ok = r.ok();  // particles, materials and box are valid
+  read_liquid(r, s);
+  const bool physics_ok = r.ok();  // particles, materials, liquid and box are valid
   read_packing(r, s, physics_ok);
   read_time_step(r, s, out, physics_ok);
   if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {

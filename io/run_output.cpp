@@ -39,6 +39,21 @@ const CountColumn count_columns[] = {
     {"history_lost", &Diagnostics::history_lost},
 };
 
+// Wet scenes only. Energies are totals since t = 0; bridges_formed and bridges_ruptured
+// are counted per record interval (the events since the previous record).
+const RealColumn wet_real_columns[] = {
+    {"capillary_energy_dissipated", "J", &Diagnostics::capillary_work},
+    {"viscous_energy_dissipated", "J", &Diagnostics::viscous_work},
+};
+const CountColumn wet_count_columns[] = {
+    {"bridges", &Diagnostics::bridges},
+    {"wall_bridges", &Diagnostics::wall_bridges},
+};
+const CountColumn wet_event_columns[] = {
+    {"bridges_formed", &Diagnostics::bridges_formed},
+    {"bridges_ruptured", &Diagnostics::bridges_ruptured},
+};
+
 const std::vector<XdmfArray> snapshot_arrays = {
     {"velocity", "/snapshots/velocity", 3, true, false},
     {"angular_velocity", "/snapshots/angular_velocity", 3, true, false},
@@ -46,6 +61,15 @@ const std::vector<XdmfArray> snapshot_arrays = {
     {"radius", "/particles/radius", 1, false, false},
     {"tag", "/particles/tag", 1, false, true},
 };
+
+const std::vector<XdmfArray>& wet_snapshot_arrays() {
+  static const std::vector<XdmfArray> arrays = [] {
+    std::vector<XdmfArray> a = snapshot_arrays;
+    a.push_back({"bridges", "/snapshots/bridge_count", 1, true, true});
+    return a;
+  }();
+  return arrays;
+}
 
 // Write a small file whole: temporary name, then rename.
 void write_text_file(const std::string& path, const std::string& text) {
@@ -72,13 +96,14 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 struct RunOutput::Series {
-  std::vector<h5::RowSeries> reals, counts;
-  h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity;
+  std::vector<h5::RowSeries> reals, counts, wet_reals, wet_counts, wet_events;
+  std::vector<std::int64_t> last_events;  // totals at the previous record
+  h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity, bridge_count;
 };
 
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
                      const std::string& command_line)
-    : particles_(sim.particles().size()), series_(std::make_unique<Series>()) {
+    : particles_(sim.particles().size()), wet_(sim.wet()), series_(std::make_unique<Series>()) {
   std::filesystem::create_directories(directory);
   const std::filesystem::path dir(directory);
   h5_name_ = rc.name + ".h5";
@@ -120,6 +145,15 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   }
   for (const CountColumn& col : count_columns)
     series_->counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+  if (wet_) {
+    for (const RealColumn& col : wet_real_columns)
+      series_->wet_reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
+    for (const CountColumn& col : wet_count_columns)
+      series_->wet_counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+    for (const CountColumn& col : wet_event_columns)
+      series_->wet_events.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+    series_->last_events.assign(std::size(wet_event_columns), 0);
+  }
   const hid_t snap = file_.group("/snapshots");
   series_->frame_time = h5::RowSeries(snap, "time", H5T_NATIVE_DOUBLE, {}, 64);
   series_->frame_step = h5::RowSeries(snap, "step", H5T_NATIVE_INT64, {}, 64);
@@ -127,11 +161,17 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   series_->position = h5::RowSeries(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1);
   series_->velocity = h5::RowSeries(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
   series_->angular_velocity = h5::RowSeries(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
-  for (std::size_t k = 0; k < std::size(real_columns); ++k) {
-    // Units as attributes on each dataset are created before SWMR starts.
-    h5::Handle ds(H5Dopen2(ts, real_columns[k].name, H5P_DEFAULT), H5Dclose, "opening a series");
-    h5::write_attribute(ds.get(), "unit", std::string(real_columns[k].unit));
-  }
+  if (wet_)
+    series_->bridge_count =
+        h5::RowSeries(snap, "bridge_count", H5T_NATIVE_INT32, std::vector<hsize_t>{particles_}, 1);
+  // Units as attributes on each dataset are created before SWMR starts.
+  auto unit = [&](const RealColumn& col) {
+    h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
+    h5::write_attribute(ds.get(), "unit", std::string(col.unit));
+  };
+  for (const RealColumn& col : real_columns) unit(col);
+  if (wet_)
+    for (const RealColumn& col : wet_real_columns) unit(col);
   file_.start_swmr();
   file_.flush();
 }
@@ -143,6 +183,17 @@ void RunOutput::record(const Diagnostics& d) {
     series_->reals[k].append_value(d.*real_columns[k].field);
   for (std::size_t k = 0; k < std::size(count_columns); ++k)
     series_->counts[k].append_value(d.*count_columns[k].field);
+  if (wet_) {
+    for (std::size_t k = 0; k < std::size(wet_real_columns); ++k)
+      series_->wet_reals[k].append_value(d.*wet_real_columns[k].field);
+    for (std::size_t k = 0; k < std::size(wet_count_columns); ++k)
+      series_->wet_counts[k].append_value(d.*wet_count_columns[k].field);
+    for (std::size_t k = 0; k < std::size(wet_event_columns); ++k) {
+      const std::int64_t total = d.*wet_event_columns[k].field;
+      series_->wet_events[k].append_value(total - series_->last_events[k]);
+      series_->last_events[k] = total;
+    }
+  }
   file_.flush();
 }
 
@@ -162,11 +213,19 @@ void RunOutput::snapshot(const Simulation& sim) {
   write_vectors(series_->position, p.x, p.y, p.z);
   write_vectors(series_->velocity, p.vx, p.vy, p.vz);
   write_vectors(series_->angular_velocity, p.wx, p.wy, p.wz);
+  if (wet_) {
+    const std::vector<std::int32_t> count = sim.bridge_counts();
+    bridge_buffer_.resize(particles_);
+    for (std::size_t k = 0; k < particles_; ++k)
+      bridge_buffer_[k] = count[static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)))];
+    series_->bridge_count.append(bridge_buffer_.data());
+  }
   series_->frame_time.append_value(sim.time());
   series_->frame_step.append_value(static_cast<std::int64_t>(sim.step()));
   file_.flush();
   frame_times_.push_back(sim.time());
-  write_particle_xdmf(xdmf_path_, h5_name_, particles_, frame_times_, snapshot_arrays);
+  write_particle_xdmf(xdmf_path_, h5_name_, particles_, frame_times_,
+                      wet_ ? wet_snapshot_arrays() : snapshot_arrays);
 }
 
 void RunOutput::finish(const RunSummary& s) {
@@ -184,6 +243,11 @@ void RunOutput::finish(const RunSummary& s) {
   h5::write_attribute(g, "weight", s.weight);
   for (const RealColumn& col : real_columns) h5::write_attribute(g, col.name, d.*col.field);
   for (const CountColumn& col : count_columns) h5::write_attribute(g, col.name, d.*col.field);
+  if (wet_) {
+    for (const RealColumn& col : wet_real_columns) h5::write_attribute(g, col.name, d.*col.field);
+    for (const CountColumn& col : wet_count_columns) h5::write_attribute(g, col.name, d.*col.field);
+    for (const CountColumn& col : wet_event_columns) h5::write_attribute(g, col.name, d.*col.field);
+  }
   f.close();
 
   std::string json = "{\n";
@@ -195,6 +259,11 @@ void RunOutput::finish(const RunSummary& s) {
   json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g}", particles_, s.weight);
   for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
   for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+  if (wet_) {
+    for (const RealColumn& col : wet_real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
+    for (const CountColumn& col : wet_count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+    for (const CountColumn& col : wet_event_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+  }
   json += "\n}\n";
   write_text_file(json_path_, json);
 }

@@ -48,10 +48,12 @@ class RunOutput {
   struct Series;
   std::string h5_path_, xdmf_path_, json_path_, h5_name_;
   std::size_t particles_ = 0;
+  bool wet_ = false;
   h5::File file_;
   std::unique_ptr<Series> series_;
   std::vector<double> frame_times_;
   std::vector<double> buffer_;
+  std::vector<std::int32_t> bridge_buffer_;
 };
 
 }  // namespace wetbed::io

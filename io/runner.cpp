@@ -40,6 +40,11 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
              1e3 * d.bed_height);
   fmt::print("  clamps            {} normal-force clamps; {} pair histories lost\n",
              d.normal_force_clamps, d.history_lost);
+  if (d.wet)
+    fmt::print("  liquid bridges    {} particle-particle, {} particle-wall alive; {} formed, {} "
+               "ruptured; dissipated {:.4g} J viscous, {:.4g} J capillary\n",
+               d.bridges, d.wall_bridges, d.bridges_formed, d.bridges_ruptured, d.viscous_work,
+               d.capillary_work);
   fmt::print("  output            {} (+ .xdmf for ParaView, .summary.json, .resolved.toml)\n", h5);
   std::fflush(stdout);
 }
@@ -85,7 +90,8 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
         last = sim->diagnostics();
         output.record(last);
         progress.update(sim->time(), sim->step(),
-                        fmt::format("contacts {}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
+                        fmt::format("contacts {}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
+                                    last.wet ? fmt::format("  bridges {}", last.bridges + last.wall_bridges) : "",
                                     last.kinetic_energy));
       }
       if (sim->step() % snap_every == 0 || sim->step() == total) {

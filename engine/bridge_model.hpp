@@ -1,0 +1,79 @@
+#pragma once
+// Liquid-bridge constants of a wet scene in the form the passes use (MODEL.md 2), and the
+// per-pair and per-wall evaluation shared by the pair pass and the gather. The formulas
+// themselves live in kernels/bridge.hpp.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/scene.hpp"
+#include "kernels/bridge.hpp"
+
+namespace wetbed {
+
+struct BridgeConstants {
+  double liquid_per_volume = 0.0;  // V*
+  double gamma = 0.0, theta = 0.0, mu = 0.0, h_min = 0.0;
+  bool contact_formation = false;  // BridgeFormation::Contact
+  bool reduced_lubrication = false;
+  bool wall_bridges = false;
+
+  static BridgeConstants from(const Liquid& q) {
+    BridgeConstants c;
+    c.liquid_per_volume = q.relative_volume;
+    c.gamma = q.surface_tension;
+    c.theta = q.contact_angle;
+    c.mu = q.viscosity;
+    c.h_min = q.h_min;
+    c.contact_formation = q.formation == BridgeFormation::Contact;
+    c.reduced_lubrication = q.lubrication_radius == LubricationRadius::Reduced;
+    c.wall_bridges = q.wall_bridges;
+    return c;
+  }
+
+  // Liquid carried by a particle of radius r: V* V_p.
+  double particle_liquid(double r) const {
+    return liquid_per_volume * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  // Bridge volumes (MODEL.md 2: a particle's liquid is 12 half-bridges; the wall is dry).
+  double pair_volume(double r_i, double r_j) const {
+    return (particle_liquid(r_i) + particle_liquid(r_j)) / 12.0;
+  }
+  double wall_volume(double r) const { return particle_liquid(r) / 12.0; }
+
+  // Whether a bridge joins a pair at gap h, given whether one did before (MODEL.md 2).
+  bool exists(double h, double h_cr, bool before) const {
+    if (contact_formation) return h <= 0.0 || (before && h <= h_cr);
+    return h < h_cr;
+  }
+};
+
+// The bridge force of one pair or particle-wall contact at gap h: the normal scalar
+// (contact convention: positive pushes apart) and the tangential viscous force, with the
+// power each part takes out of the relative motion.
+struct BridgeForce {
+  double f_n = 0.0;        // capillary + normal viscous, N
+  Vec3 f_t = Vec3::Zero(); // tangential viscous, N
+  double capillary_power = 0.0;  // -(work rate of the capillary force), W
+  double viscous_power = 0.0;    // -(work rate of the viscous forces), W (>= 0)
+};
+
+// r_b the bridge radius (harmonic mean, or R_i at a wall), r_lub the lubrication radius,
+// v_rn and v_rt the normal and tangential relative velocity (kernels/contact.hpp).
+template <bool Wall>
+inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, double r_lub,
+                                double volume, double v_rn, const Vec3& v_rt) {
+  const double h_eff = std::max(h, c.h_min);
+  BridgeForce b;
+  const double f_cap = Wall ? kernels::capillary_force_pw(h_eff, r_b, volume, c.gamma, c.theta)
+                            : kernels::capillary_force_pp(h_eff, r_b, volume, c.gamma, c.theta);
+  const double c_n = kernels::viscous_normal_coefficient(h_eff, r_lub, c.mu);
+  const double c_t = kernels::viscous_tangential_coefficient(h_eff, r_lub, c.mu);
+  b.f_n = f_cap + c_n * v_rn;
+  b.f_t = -c_t * v_rt;
+  b.capillary_power = f_cap * v_rn;
+  b.viscous_power = c_n * v_rn * v_rn + c_t * v_rt.squaredNorm();
+  return b;
+}
+
+}  // namespace wetbed
