@@ -21,9 +21,9 @@ struct Settled {
 // force swing by ~0.5 % at kHz); the time average of the floor force differs from the
 // weight only by the momentum change over the window divided by 0.1 s, which is
 // negligible at rest.
-Settled settle(const std::vector<std::string>& overrides, double duration) {
-  const io::ResolvedCase rc =
-      io::load_case(WETBED_SOURCE_DIR "/cases/muller/settle.toml", overrides);
+Settled settle(const std::vector<std::string>& overrides, double duration,
+               const char* case_file = WETBED_SOURCE_DIR "/cases/muller/settle.toml") {
+  const io::ResolvedCase rc = io::load_case(case_file, overrides);
   Simulation sim(rc.scene);
   const double window = 0.1;
   const auto total = static_cast<std::int64_t>(duration / rc.scene.dt);
@@ -72,6 +72,29 @@ TEST(SettledMullerBed, FloorCarriesTheWeightWithFrictionlessWalls) {
   EXPECT_LT(s.d.kinetic_energy, 1e-5 * s.peak_kinetic_energy);
   std::printf("frictionless walls: floor %.5f of the weight (instant %.5f); KE %.3g J\n",
               s.floor_mean / s.weight, s.d.floor_force / s.weight, s.d.kinetic_energy);
+}
+
+// The wet Müller bed (V* = 1e-4, no gas; issue 3) settles stably: the kinetic energy
+// decays, overlaps stay small, and the bridges reach a steady count (about 3.3 per
+// particle at this liquid content). At rest the walls carry the weight here too: the
+// bridges are internal forces, and the wall bridges pull on the walls as much as the
+// walls pull on the bed.
+TEST(SettledMullerBed, WetBedSettlesStablyWithBridges) {
+  const Settled s = settle({}, 0.4, WETBED_SOURCE_DIR "/cases/muller/settle_wet_1e-4.toml");
+  EXPECT_TRUE(s.d.wet);
+  EXPECT_LT(s.d.kinetic_energy, 1e-5 * s.peak_kinetic_energy);
+  EXPECT_LT(s.d.max_overlap, 0.01 * 0.6e-3);
+  EXPECT_NEAR(s.support_mean / s.weight, 1.0, 0.01);
+  EXPECT_GT(s.d.bridges, 2 * 9240);
+  EXPECT_GT(s.d.wall_bridges, 300);
+  EXPECT_EQ(s.d.history_lost, 0);
+  EXPECT_GT(s.d.viscous_work, 0.0);
+  std::printf("wet settled: walls %.5f of the weight; bed height %.2f mm; KE %.3g J; %lld bridges "
+              "(%.2f per particle), %lld wall bridges; %lld formed, %lld ruptured\n",
+              s.support_mean / s.weight, 1e3 * s.d.bed_height, s.d.kinetic_energy,
+              static_cast<long long>(s.d.bridges), 2.0 * static_cast<double>(s.d.bridges) / 9240.0,
+              static_cast<long long>(s.d.wall_bridges), static_cast<long long>(s.d.bridges_formed),
+              static_cast<long long>(s.d.bridges_ruptured));
 }
 
 }  // namespace
