@@ -13,10 +13,12 @@ option(WETBED_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 
 # Every target of the project gets the same strict flags. -ffp-contract=off keeps
 # results identical whether or not the compiler may fuse multiply-adds (-march=native).
+# -fno-math-errno lets sqrt inline and loop-invariant cos/sin hoist; IEEE results are
+# unchanged (only errno is no longer set).
 add_library(wetbed_flags INTERFACE)
 target_compile_options(wetbed_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
-  -ffp-contract=off)
+  -ffp-contract=off -fno-math-errno)
 if(WETBED_NATIVE)
   target_compile_options(wetbed_flags INTERFACE -march=native)
 endif()

@@ -1,6 +1,8 @@
-// The dry DEM passes on the settled 9240-particle Müller bed (issue 2). Every benchmark
-// reports particle_steps_per_s: particles advanced (or passed over) per second of wall
-// time. The argument is the thread count (0 = every core TBB offers).
+// The DEM passes on the settled 9240-particle Müller bed, dry (issue 2) and wet with
+// V* = 1e-4 (issue 3), in one binary so that the ratios come from one run. Every
+// benchmark reports particle_steps_per_s: particles advanced (or passed over) per second
+// of wall time. The first argument is the thread count (0 = every core TBB offers); the
+// second, where present, is the bed (0 dry, 1 wet).
 //
 //   build/release/bench/wetbed_bench --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one command line)
@@ -11,6 +13,14 @@
 namespace wetbed::bench {
 namespace {
 
+// Bridges alive in the settled bed, read before the timed loop (a bare rebuild loop
+// resets the per-step tallies).
+void set_bridges(benchmark::State& state, Simulation& sim) {
+  if (!sim.wet()) return;
+  const Diagnostics d = sim.diagnostics();
+  state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
+}
+
 void set_rate(benchmark::State& state, const Simulation& sim) {
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(sim.particles().size()), benchmark::Counter::kIsIterationInvariantRate);
@@ -18,9 +28,12 @@ void set_rate(benchmark::State& state, const Simulation& sim) {
   state.counters["threads"] = sim.threads();
 }
 
-// Contact forces of every listed pair (springs advanced by dt).
+Bed bed_of(const benchmark::State& state) { return state.range(1) ? Bed::Wet : Bed::Dry; }
+
+// Contact (and, wet, bridge) forces of every listed pair (springs advanced by dt).
 void BM_PairPass(benchmark::State& state) {
-  auto sim = settled_muller(static_cast<int>(state.range(0)));
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  set_bridges(state, *sim);
   const double dt = sim->scene().dt;
   sim->in_arena([&] {
     for (auto _ : state) sim->pair_pass(dt);
@@ -31,7 +44,8 @@ void BM_PairPass(benchmark::State& state) {
 // Per-particle gather of the pair forces, walls and gravity (without the
 // closing half kick, so that the state does not drift between iterations).
 void BM_Gather(benchmark::State& state) {
-  auto sim = settled_muller(static_cast<int>(state.range(0)));
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  set_bridges(state, *sim);
   sim->in_arena([&] {
     for (auto _ : state) sim->gather(false);
   });
@@ -41,7 +55,8 @@ void BM_Gather(benchmark::State& state) {
 // A full neighbour rebuild: binning, the optional Morton reorder, the pair list and the
 // carrying over of the PairTable.
 void BM_Rebuild(benchmark::State& state) {
-  auto sim = settled_muller(static_cast<int>(state.range(0)));
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  set_bridges(state, *sim);
   sim->in_arena([&] {
     for (auto _ : state) sim->rebuild();
   });
@@ -50,12 +65,16 @@ void BM_Rebuild(benchmark::State& state) {
 
 // One whole step as advance() runs it (rebuilds included when the skin rule asks).
 void BM_Step(benchmark::State& state) {
-  auto sim = settled_muller(static_cast<int>(state.range(0)));
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  set_bridges(state, *sim);
   for (auto _ : state) sim->advance(1);
   set_rate(state, *sim);
 }
 
-#define WETBED_THREADS ->Arg(1)->Arg(2)->Arg(0)->UseRealTime()->Unit(benchmark::kMicrosecond)
+// {threads, bed}: 1, 2 and all threads, dry and wet.
+#define WETBED_THREADS                                                          \
+  ->ArgsProduct({{1, 2, 0}, {0, 1}})->ArgNames({"threads", "wet"})->UseRealTime() \
+      ->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_PairPass) WETBED_THREADS;
 BENCHMARK(BM_Gather) WETBED_THREADS;
 BENCHMARK(BM_Rebuild) WETBED_THREADS;

@@ -11,11 +11,15 @@
 namespace wetbed::bench {
 namespace {
 
-constexpr double settle_time = 0.4;  // s: KE below 1e-9 J (tests/physics/settled_bed_test)
+// s of settling: the kinetic energy is below 1e-9 J by then (tests/physics/settled_bed_test;
+// the viscous bridges bring the wet bed to rest sooner).
+double settle_time(Bed bed) { return bed == Bed::Dry ? 0.4 : 0.3; }
+const char* case_stem(Bed bed) { return bed == Bed::Dry ? "settle" : "settle_wet_1e-4"; }
 
-std::string cache_path() {
-  if (const char* p = std::getenv("WETBED_BENCH_CACHE")) return p;
-  return "settled_muller.bin";
+std::string cache_path(Bed bed) {
+  const std::string name = std::string("settled_") + case_stem(bed) + ".bin";
+  if (const char* p = std::getenv("WETBED_BENCH_CACHE")) return std::string(p) + "/" + name;
+  return name;
 }
 
 using State = std::vector<double>;  // 9 values per particle, id order
@@ -69,18 +73,21 @@ void save(const std::string& path, const std::string& toml, const State& s) {
 
 }  // namespace
 
-std::unique_ptr<Simulation> settled_muller(int threads) {
-  static State state;
-  static io::ResolvedCase rc = io::load_case(WETBED_SOURCE_DIR "/cases/muller/settle.toml");
+std::unique_ptr<Simulation> settled_muller(Bed bed, int threads) {
+  static State states[2];
+  State& state = states[bed == Bed::Dry ? 0 : 1];
+  const io::ResolvedCase rc = io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/") +
+                                            case_stem(bed) + ".toml");
   auto sim = std::make_unique<Simulation>(rc.scene, threads);
   const std::size_t n = sim->particles().size();
-  if (state.empty() && !load(cache_path(), rc.resolved_toml, n, state)) {
-    std::fprintf(stderr, "settling the Müller bed for %.1f s (once; cached in %s)...\n",
-                 settle_time, cache_path().c_str());
+  const std::string cache = cache_path(bed);
+  if (state.empty() && !load(cache, rc.resolved_toml, n, state)) {
+    std::fprintf(stderr, "settling %s for %.1f s (once; cached in %s)...\n", case_stem(bed),
+                 settle_time(bed), cache.c_str());
     Simulation settle(rc.scene, 0);
-    settle.advance(static_cast<std::int64_t>(settle_time / rc.scene.dt));
+    settle.advance(static_cast<std::int64_t>(settle_time(bed) / rc.scene.dt));
     state = capture(settle.particles());
-    save(cache_path(), rc.resolved_toml, state);
+    save(cache, rc.resolved_toml, state);
   }
   restore(state, sim->mutable_particles());
   sim->refresh_forces();

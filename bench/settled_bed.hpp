@@ -1,7 +1,8 @@
 #pragma once
-// The settled 9240-particle Müller bed that the benchmarks run on. Settling takes about
-// a minute, so the state (positions, velocities, angular velocities in id order) is cached
-// in a file, by default build/<preset>/bench/settled_muller.bin beside the binary, or
+// The settled 9240-particle Müller beds that the benchmarks run on, dry
+// (cases/muller/settle.toml) and wet (settle_wet_1e-4.toml). Settling takes one to three
+// minutes, so the state (positions, velocities, angular velocities in id order) is cached
+// in settled_<case>.bin in the working directory, or in the directory
 // $WETBED_BENCH_CACHE. The cache carries the case's resolved TOML and is ignored when the
 // case changes.
 #include <memory>
@@ -10,7 +11,9 @@
 
 namespace wetbed::bench {
 
+enum class Bed { Dry, Wet };
+
 // A fresh simulation of the settled bed with `threads` threads (0 = all).
-std::unique_ptr<Simulation> settled_muller(int threads);
+std::unique_ptr<Simulation> settled_muller(Bed bed, int threads);
 
 }  // namespace wetbed::bench

@@ -17,8 +17,12 @@ struct BridgeConstants {
   bool contact_formation = false;  // BridgeFormation::Contact
   bool reduced_lubrication = false;
   bool wall_bridges = false;
+  // Equal spheres (every particle of radius uniform_radius) share one bridge geometry,
+  // so the pair pass need not take a cube root per pair.
+  double uniform_radius = -1.0, uniform_volume = 0.0, uniform_h_cr = 0.0;
+  double uniform_wall_volume = 0.0, uniform_wall_h_cr = 0.0;
 
-  static BridgeConstants from(const Liquid& q) {
+  static BridgeConstants from(const Liquid& q, double uniform_radius = -1.0) {
     BridgeConstants c;
     c.liquid_per_volume = q.relative_volume;
     c.gamma = q.surface_tension;
@@ -28,6 +32,13 @@ struct BridgeConstants {
     c.contact_formation = q.formation == BridgeFormation::Contact;
     c.reduced_lubrication = q.lubrication_radius == LubricationRadius::Reduced;
     c.wall_bridges = q.wall_bridges;
+    if (uniform_radius > 0.0) {
+      c.uniform_radius = uniform_radius;
+      c.uniform_volume = c.pair_volume(uniform_radius, uniform_radius);
+      c.uniform_h_cr = kernels::rupture_distance(c.theta, c.uniform_volume);
+      c.uniform_wall_volume = c.wall_volume(uniform_radius);
+      c.uniform_wall_h_cr = kernels::rupture_distance(c.theta, c.uniform_wall_volume);
+    }
     return c;
   }
 
@@ -40,6 +51,28 @@ struct BridgeConstants {
     return (particle_liquid(r_i) + particle_liquid(r_j)) / 12.0;
   }
   double wall_volume(double r) const { return particle_liquid(r) / 12.0; }
+
+  // Volume and rupture distance of the bridge between spheres of radii r_i, r_j.
+  void pair_geometry(double r_i, double r_j, double& volume, double& h_cr) const {
+    if (r_i == uniform_radius && r_j == uniform_radius) {
+      volume = uniform_volume;
+      h_cr = uniform_h_cr;
+    } else {
+      volume = pair_volume(r_i, r_j);
+      h_cr = kernels::rupture_distance(theta, volume);
+    }
+  }
+
+  // The same for a particle-wall bridge.
+  void wall_geometry(double r, double& volume, double& h_cr) const {
+    if (r == uniform_radius) {
+      volume = uniform_wall_volume;
+      h_cr = uniform_wall_h_cr;
+    } else {
+      volume = wall_volume(r);
+      h_cr = kernels::rupture_distance(theta, volume);
+    }
+  }
 
   // Whether a bridge joins a pair at gap h, given whether one did before (MODEL.md 2).
   bool exists(double h, double h_cr, bool before) const {

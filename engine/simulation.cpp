@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -38,10 +39,13 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 void Simulation::initialise() {
   pp_ = ContactConstants::from(scene_.particle_material);
   pw_ = ContactConstants::from(scene_.wall_material);
-  bridge_ = BridgeConstants::from(scene_.liquid);
   wet_ = scene_.liquid.wet();
-  double r_max = 0.0;
-  for (const double r : p_.radius) r_max = std::max(r_max, r);
+  double r_max = 0.0, r_min = std::numeric_limits<double>::infinity();
+  for (const double r : p_.radius) {
+    r_max = std::max(r_max, r);
+    r_min = std::min(r_min, r);
+  }
+  bridge_ = BridgeConstants::from(scene_.liquid, r_min == r_max ? r_max : -1.0);
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
   h_cr_max_ = wet_ ? kernels::rupture_distance(bridge_.theta, bridge_.pair_volume(r_max, r_max))
@@ -227,8 +231,9 @@ void Simulation::pair_pass_impl(double spring_dt) {
       bool bridged = false;
       double volume = 0.0;
       if constexpr (Wet) {
-        volume = bc.pair_volume(r_i, r_j);
-        bridged = bc.exists(gap, kernels::rupture_distance(bc.theta, volume), bridged_before);
+        double h_cr = 0.0;
+        bc.pair_geometry(r_i, r_j, volume, h_cr);
+        bridged = bc.exists(gap, h_cr, bridged_before);
         tally.formed += bridged && !bridged_before;
         tally.ruptured += bridged_before && !bridged;
         tally.alive += bridged;
@@ -328,8 +333,7 @@ void Simulation::gather_impl(bool kick) {
       const double sqrt_m = std::sqrt(p.mass[i]);
       [[maybe_unused]] double wall_volume = 0.0, wall_h_cr = 0.0;
       if constexpr (WallBridges) {
-        wall_volume = bc.wall_volume(r);
-        wall_h_cr = kernels::rupture_distance(bc.theta, wall_volume);
+        bc.wall_geometry(r, wall_volume, wall_h_cr);
       }
       for (int a = 0; a < 3; ++a) {
         const bool low = pos[a] < 0.5 * box[a];

@@ -42,6 +42,13 @@ inline double half_filling_angle(double h, double r, double volume) {
   return std::sqrt(2.0 * immersion_height(h, r, volume) / r);
 }
 
+// sin(phi) sin(phi + theta), the second term of eq. 13 and 16, from one sin/cos pair:
+// sin(phi + theta) = sin(phi) cos(theta) + cos(phi) sin(theta).
+inline double meniscus_factor(double phi, double theta) {
+  const double s = std::sin(phi), c = std::cos(phi);
+  return s * (s * std::cos(theta) + c * std::sin(theta));
+}
+
 // Capillary force between two spheres (eq. 13), negative (attractive):
 //   F = -2 pi gamma R cos(theta) / (1 + H/(2d)) - 2 pi gamma R sin(phi) sin(phi + theta).
 inline double capillary_force_pp(double h, double r, double volume, double gamma,
@@ -49,7 +56,7 @@ inline double capillary_force_pp(double h, double r, double volume, double gamma
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;
-  return -c * std::cos(theta) / (1.0 + h / (2.0 * d)) - c * std::sin(phi) * std::sin(phi + theta);
+  return -c * std::cos(theta) / (1.0 + h / (2.0 * d)) - c * meniscus_factor(phi, theta);
 }
 
 // Capillary force between a sphere and a plane (eq. 16), negative (attractive):
@@ -59,7 +66,7 @@ inline double capillary_force_pw(double h, double r, double volume, double gamma
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;
-  return -2.0 * c * std::cos(theta) / (1.0 + h / d) - c * std::sin(phi) * std::sin(phi + theta);
+  return -2.0 * c * std::cos(theta) / (1.0 + h / d) - c * meniscus_factor(phi, theta);
 }
 
 // Normal viscous (lubrication) coefficient (eq. 17): F_v,n = -c v_rn with

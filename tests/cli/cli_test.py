@@ -108,6 +108,52 @@ class RunOutputs(unittest.TestCase):
                                  b["snapshots/" + name][:].tobytes(), name)
 
 
+class WetRun(unittest.TestCase):
+    """A wet run writes the bridge columns and per-particle bridge counts (issue 3)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.proc = run(["run", CASE, "--out", cls.tmp.name, "--quiet",
+                        "--set", "particles.count=2000", "--set", "run.duration=0.05",
+                        "--set", "output.snapshot_interval=0.025",
+                        "--set", "liquid.relative_volume=1e-3"])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_bridge_series_and_counts_agree(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        with h5py.File(os.path.join(self.tmp.name, "settle.h5"), "r") as f:
+            ts = f["timeseries"]
+            alive = ts["bridges"][:] + ts["wall_bridges"][:]
+            self.assertGreater(alive[-1], 100)       # the bed has landed and is wet
+            self.assertGreater(ts["wall_bridges"][-1], 10)
+            # Formed and ruptured are per interval: their running balance is the number alive.
+            balance = np.cumsum(ts["bridges_formed"][:]) - np.cumsum(ts["bridges_ruptured"][:])
+            np.testing.assert_array_equal(balance, alive)
+            visc = ts["viscous_energy_dissipated"][:]
+            self.assertTrue(np.all(np.diff(visc) >= 0))
+            self.assertGreater(visc[-1], 0)
+            self.assertIn("capillary_energy_dissipated", ts)
+            counts = f["snapshots/bridge_count"]
+            self.assertEqual(counts.shape, (f["snapshots/time"].shape[0], 2000))
+            # Each particle-particle bridge has two ends, a wall bridge one.
+            self.assertEqual(int(counts[-1].sum()),
+                             2 * int(ts["bridges"][-1]) + int(ts["wall_bridges"][-1]))
+        with open(os.path.join(self.tmp.name, "settle.xdmf")) as fh:
+            self.assertIn("/snapshots/bridge_count", fh.read())
+
+    def test_dry_run_has_no_bridge_outputs(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = run(["run", CASE, "--out", d, "--quiet"] + SMALL)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
+                self.assertNotIn("bridges", f["timeseries"])
+                self.assertNotIn("bridge_count", f["snapshots"])
+
+
 class BadInput(unittest.TestCase):
     def check_refused(self, args, *needles):
         p = run(args)
@@ -125,6 +171,10 @@ class BadInput(unittest.TestCase):
             self.check_refused(["run", CASE, "--out", d, "--set", "material.restitution=1.5"],
                                "material.restitution", "(0, 1]")
             self.assertEqual(os.listdir(d), [])  # nothing written
+
+    def test_bad_liquid_refused(self):
+        self.check_refused(["run", CASE, "--set", "liquid.contact_angle=2.0"],
+                           "liquid.contact_angle", "[0, pi/2]")
 
     def test_missing_file(self):
         self.check_refused(["run", "/nonexistent/case.toml"], "/nonexistent/case.toml")

@@ -2,6 +2,8 @@
 // reason; defaults; --set overrides; the resolved case reproduces the scene.
 #include "io/case_file.hpp"
 
+#include <numbers>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -161,6 +163,59 @@ TEST(CaseFile, MissingFileIsNamed) {
   } catch (const CaseError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/case.toml: cannot open the case file");
   }
+}
+
+}  // namespace
+}  // namespace wetbed::io
+
+namespace wetbed::io {
+namespace {
+
+// [liquid] (issue 3): bad values refused with file, key and reason.
+TEST(CaseFile, RefusesNonPhysicalLiquid) {
+  expect_refused({"liquid.relative_volume=-1e-4"}, "liquid.relative_volume", "must lie in \\[0, 1\\)");
+  expect_refused({"liquid.relative_volume=1.0"}, "liquid.relative_volume", "must lie in \\[0, 1\\).*got 1\\)");
+  expect_refused({"liquid.surface_tension=-0.07"}, "liquid.surface_tension", "must be >= 0 N/m");
+  expect_refused({"liquid.viscosity=-1e-3"}, "liquid.viscosity", "must be >= 0 Pa s");
+  expect_refused({"liquid.contact_angle=-0.1"}, "liquid.contact_angle", "must lie in \\[0, pi/2\\] rad");
+  expect_refused({"liquid.contact_angle=1.6"}, "liquid.contact_angle", "must lie in \\[0, pi/2\\] rad \\(got 1.6\\)");
+  expect_refused({"liquid.h_min=0"}, "liquid.h_min", "must be > 0 m");
+  expect_refused({"liquid.formation=\"always\""}, "liquid.formation", "must be one of \"paper\", \"contact\"");
+  expect_refused({"liquid.lubrication_radius=\"half\""}, "liquid.lubrication_radius",
+                 "must be one of \"paper\", \"reduced\"");
+}
+
+TEST(CaseFile, LiquidDefaultsFollowModelMd) {
+  const ResolvedCase dry = load_case_text(valid_case, "dry.toml");
+  EXPECT_FALSE(dry.scene.liquid.wet());
+  const ResolvedCase wet = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-4"});
+  const Liquid& q = wet.scene.liquid;
+  EXPECT_TRUE(q.wet());
+  EXPECT_EQ(q.surface_tension, 0.0728);
+  EXPECT_EQ(q.contact_angle, 0.0);
+  EXPECT_EQ(q.viscosity, 1.0e-3);
+  EXPECT_EQ(q.h_min, 1.0e-5);
+  EXPECT_EQ(q.formation, BridgeFormation::Paper);
+  EXPECT_EQ(q.lubrication_radius, LubricationRadius::Paper);
+  EXPECT_NE(wet.resolved_toml.find("[liquid]"), std::string::npos);
+  EXPECT_NE(wet.resolved_toml.find("relative_volume = 1e-04"), std::string::npos);
+  // Water's lubrication is slower than the contact: dt stays t_c/20 of the contact.
+  EXPECT_EQ(wet.scene.dt, dry.scene.dt);
+  EXPECT_EQ(wet.scene.dt_bound, TimeStepBound::Contact);
+}
+
+// A viscous liquid makes the explicit lubrication force the fastest time scale: the
+// automatic dt follows it (10 m_eff/c_n at H_min, MODEL.md 6 in spirit), and an explicit
+// dt above its stability limit 2 m_eff/c_n is refused.
+TEST(CaseFile, ViscousLiquidBoundsTheTimeStep) {
+  const double r = 0.6e-3, m = 1000.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double c_n = 6.0 * std::numbers::pi * 1.0 * r * r / 1e-5;  // mu = 1 Pa s
+  const ResolvedCase rc = load_case_text(valid_case, "honey.toml",
+                                         {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0"});
+  EXPECT_EQ(rc.scene.dt_bound, TimeStepBound::Viscous);
+  EXPECT_NEAR(rc.scene.dt, 10.0 * 0.5 * m / c_n / 20.0, 1e-12 * rc.scene.dt);
+  expect_refused({"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "run.dt=2e-6"}, "run.dt",
+                 "above the stability bound .*lubrication");
 }
 
 }  // namespace

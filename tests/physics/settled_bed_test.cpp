@@ -75,8 +75,9 @@ TEST(SettledMullerBed, FloorCarriesTheWeightWithFrictionlessWalls) {
 }
 
 // The wet Müller bed (V* = 1e-4, no gas; issue 3) settles stably: the kinetic energy
-// decays, overlaps stay small, and the bridges reach a steady count (about 3.3 per
-// particle at this liquid content). At rest the walls carry the weight here too: the
+// decays, overlaps stay small, and the bridges reach a steady count (measured: about 6
+// per particle, 28 200 in all, at this liquid content; the bed settles to 30.4 mm, looser
+// than the dry 29.9 mm). At rest the walls carry the weight here too: the
 // bridges are internal forces, and the wall bridges pull on the walls as much as the
 // walls pull on the bed.
 TEST(SettledMullerBed, WetBedSettlesStablyWithBridges) {
