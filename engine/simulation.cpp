@@ -279,9 +279,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
           const BridgeForce bf = bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
           f_n += bf.f_n;
           f_t += bf.f_t;
-          tally.capillary_work += spring_dt * bf.capillary_power;
-          tally.viscous_work += spring_dt * bf.viscous_power;
-          ++tally.evaluations;
+          tally.add(bf, spring_dt);
           flags |= pair_flag::bridge;
         }
       }
@@ -381,9 +379,7 @@ void Simulation::gather_impl(bool kick) {
             const BridgeForce bf = bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
             f_n += bf.f_n;
             f_t += bf.f_t;
-            tally.capillary_work += spring_dt * bf.capillary_power;
-            tally.viscous_work += spring_dt * bf.viscous_power;
-            ++tally.evaluations;
+            tally.add(bf, spring_dt);
           }
         }
         if (a == 2 && low) floor_force += f_n;

@@ -44,6 +44,12 @@ struct BridgeTally {
   std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
   double capillary_work = 0.0, viscous_work = 0.0;
 
+  // One bridge force acting for dt.
+  void add(const BridgeForce& bf, double dt) {
+    capillary_work += dt * bf.capillary_power;
+    viscous_work += dt * bf.viscous_power;
+    ++evaluations;
+  }
   // One more step of the same block: events and work add up, `alive` is replaced.
   void add_step(const BridgeTally& t) {
     const std::int64_t now = t.alive;
