@@ -41,6 +41,16 @@ void PairTable::push_slot(Key k) {
   flags.push_back(0);
 }
 
+void PairTable::resize_unindexed(std::size_t n) {
+  indexed_ = false;
+  erased_ = 0;
+  keys_.resize(n);
+  spring_x.resize(n);
+  spring_y.resize(n);
+  spring_z.resize(n);
+  flags.resize(n);
+}
+
 std::int32_t PairTable::append_unindexed(Key k) {
   indexed_ = false;
   push_slot(k);

@@ -57,6 +57,20 @@ class PairTable {
   // until the next compact(); find/insert/erase must not be used meanwhile.
   std::int32_t append_unindexed(Key k);
   void reserve(std::size_t n);
+  // The parallel bulk path: n unindexed slots whose keys and state the caller then sets
+  // (each slot from one thread) with set_unindexed(). Contents are unspecified until set.
+  void resize_unindexed(std::size_t n);
+  // Slot s gets key k and the state of `from_slot` of `other`, or zero state when
+  // from_slot is npos.
+  void set_unindexed(std::int32_t s, Key k, const PairTable& other, std::int32_t from_slot) {
+    keys_[s] = k;
+    if (from_slot == npos) {
+      spring_x[s] = spring_y[s] = spring_z[s] = 0.0;
+      flags[s] = 0;
+    } else {
+      copy_state(s, other, from_slot);
+    }
+  }
 
   // Drop erased slots and, if live_only, slots whose flags are zero; renumber the rest
   // densely (order kept) and rebuild the hash index over them.

@@ -157,22 +157,26 @@ void Simulation::rebuild() {
   }
   build_pair_list(p_, grid_, reach_, pairs_, workspace_);
 
-  // Carry live pair state (springs, contact and bridge flags) over by stable-id key.
+  // Carry live pair state (springs, contact and bridge flags) over by stable-id key:
+  // pair k of the new list owns slot k; the old table is only read (find is const).
   table_.compact(/*live_only=*/true);
-  spare_table_.clear();
-  spare_table_.reserve(pairs_.size());
-  std::size_t carried = 0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const PairTable::Key key = PairTable::key(p_.id[pairs_.first[k]], p_.id[pairs_.second[k]]);
-    const std::int32_t slot = spare_table_.append_unindexed(key);
-    pairs_.slot[k] = slot;
-    const std::int32_t old = table_.find(key);
-    if (old != PairTable::npos) {
-      spare_table_.copy_state(slot, table_, old);
-      ++carried;
+  const std::size_t n_pairs = pairs_.size();
+  spare_table_.resize_unindexed(n_pairs);
+  block_carried_.assign(block_count(n_pairs, pair_block), 0);
+  const PairTable& old_table = table_;
+  for_each_block(n_pairs, pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    std::int64_t carried = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const PairTable::Key key = PairTable::key(p_.id[pairs_.first[k]], p_.id[pairs_.second[k]]);
+      const std::int32_t old = old_table.find(key);
+      const auto slot = static_cast<std::int32_t>(k);
+      spare_table_.set_unindexed(slot, key, old_table, old);
+      pairs_.slot[k] = slot;
+      carried += old != PairTable::npos;
     }
-  }
-  history_lost_ += static_cast<std::int64_t>(table_.size() - carried);
+    block_carried_[b] = carried;
+  });
+  history_lost_ += static_cast<std::int64_t>(table_.size()) - sum_in_order(block_carried_);
   std::swap(table_, spare_table_);
 
   pair_force_.resize(pairs_.size());

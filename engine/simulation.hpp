@@ -144,6 +144,7 @@ class Simulation {
   std::vector<double> block_floor_force_;
   std::vector<Vec3> block_wall_force_;
   std::vector<std::int32_t> block_wall_contacts_;
+  std::vector<std::int64_t> block_carried_;  // pair states carried at a rebuild, per block
   // Wet scenes only: per pair block (folded into the total at each rebuild, when the
   // blocks change) and per particle block.
   std::vector<BridgeTally> pair_tally_, wall_tally_;
