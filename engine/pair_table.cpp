@@ -51,12 +51,6 @@ void PairTable::resize_unindexed(std::size_t n) {
   flags.resize(n);
 }
 
-std::int32_t PairTable::append_unindexed(Key k) {
-  indexed_ = false;
-  push_slot(k);
-  return static_cast<std::int32_t>(keys_.size() - 1);
-}
-
 void PairTable::rebuild_index(std::size_t min_capacity) {
   index_.assign(next_pow2(2 * min_capacity), empty_bucket);
   tombstones_ = 0;

@@ -53,12 +53,11 @@ class PairTable {
   // Remove key k (its slot becomes a hole until compact()). False if absent.
   bool erase(Key k);
 
-  // Bulk path for a rebuild: append a slot without indexing it. The table is unindexed
-  // until the next compact(); find/insert/erase must not be used meanwhile.
-  std::int32_t append_unindexed(Key k);
   void reserve(std::size_t n);
-  // The parallel bulk path: n unindexed slots whose keys and state the caller then sets
-  // (each slot from one thread) with set_unindexed(). Contents are unspecified until set.
+  // Bulk path for a rebuild: n unindexed slots whose keys and state the caller then sets
+  // (each slot from one thread) with set_unindexed(). Contents are unspecified until set;
+  // the table is unindexed until the next compact(), and find/insert/erase must not be
+  // used meanwhile.
   void resize_unindexed(std::size_t n);
   // Slot s gets key k and the state of `from_slot` of `other`, or zero state when
   // from_slot is npos.
