@@ -30,6 +30,22 @@ struct Diagnostics {
   std::int64_t bridge_evaluations = 0;  // bridge force evaluations in the passes
   double capillary_work = 0.0;        // J taken out of the motion by capillary forces
   double viscous_work = 0.0;          // J dissipated by the viscous forces (>= 0)
+
+  // Gas (scenes with gas; zero otherwise), from the last gas step.
+  bool gas = false;
+  std::int64_t gas_steps = 0;
+  double superficial_velocity = 0.0;  // U at the inlet, m/s
+  double pressure_drop = 0.0;         // bottom minus top cell layer, Pa
+  std::int64_t momentum_iterations = 0;  // CG iterations of the three velocity solves
+  double momentum_residual = 0.0;     // relative residual, largest of the three
+  std::int64_t pressure_iterations = 0;  // CG iterations of the pressure solve (0: direct)
+  double pressure_residual = 0.0;     // relative residual of the pressure solve
+  double mass_residual = 0.0;         // max |d(eps)/dt + div(eps u)| h_z over cells, m/s
+  double gas_cfl = 0.0;               // max |u| dt_g / h over faces
+  double min_void_fraction = 1.0;     // over cells
+  std::int64_t void_fraction_clamps = 0;  // cells clamped at eps_min, since t = 0
+  double drag_on_particles_z = 0.0;   // sum of particle drag forces along z, N
+  double drag_imbalance = 0.0;        // |drag on particles - drag on gas| / |drag|
 };
 
 }  // namespace wetbed

@@ -28,6 +28,9 @@ class ParticleStore {
   // Wet scenes only (empty otherwise): bit a set when a liquid bridge joins the particle
   // to the nearer wall of axis a.
   Ints wall_bridge;
+  // Scenes with gas only (empty otherwise): the gas force (drag and pressure gradient),
+  // fixed between gas steps, N.
+  Reals gas_fx, gas_fy, gas_fz;
 
   void resize(std::size_t n);
   std::size_t size() const { return id.size(); }
@@ -61,6 +64,8 @@ class ParticleStore {
     f(id);
     f(tag);
     if (!wall_bridge.empty()) f(wall_bridge);
+    if (!gas_fx.empty())
+      for (Reals* a : {&gas_fx, &gas_fy, &gas_fz}) f(*a);
   }
 
  private:

@@ -3,6 +3,8 @@
 // already validated by the case reader (io/case_file). The engine never reads files.
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kernels/vec.hpp"
 
@@ -50,6 +52,48 @@ struct Liquid {
   bool wet() const { return relative_volume > 0.0; }
 };
 
+// The gas phase (MODEL.md 3, 4). A scene without gas builds no grid and runs no coupling.
+enum class DragLaw {
+  Paper,  // eq. 22: Ergun below eps = 0.8, Wen-Yu above (discontinuous)
+  Blend,  // Huilin-Gidaspow arctan blend of the same two branches
+};
+enum class VoidFraction {
+  Trilinear,  // cloud-in-cell from the centre, folded back at walls
+  Centroid,   // all of a particle in the cell holding its centre
+};
+enum class GasSolverKind { Auto, Cholesky, ConjugateGradient };
+
+struct Gas {
+  bool enabled = false;
+  int cells[3] = {0, 0, 0};      // MAC grid cells along x, y, z
+  double density = 1.205;        // rho_g, kg/m^3
+  double viscosity = 1.8e-5;     // mu_g, Pa s
+  double dt = 1e-4;              // gas step, s: a whole multiple of the particle step
+  // Superficial inflow velocity at the bottom, piecewise linear in time through these
+  // (t, U) points and constant beyond the ends; one point = constant U.
+  std::vector<std::pair<double, double>> inflow{{0.0, 0.0}};
+  bool free_slip_y = false;      // walls of the thin (y) direction free-slip, else no-slip
+  DragLaw drag = DragLaw::Paper;
+  VoidFraction void_fraction = VoidFraction::Trilinear;
+  double eps_min = 0.3;          // void fraction clamp (counted)
+  GasSolverKind solver = GasSolverKind::Auto;
+  double tolerance = 1e-10;      // relative residual of the iterative solves
+  int max_iterations = 2000;
+  int substeps = 1;              // particle steps per gas step (resolved)
+
+  double superficial_velocity(double t) const {
+    if (inflow.empty()) return 0.0;
+    if (t <= inflow.front().first) return inflow.front().second;
+    for (std::size_t k = 1; k < inflow.size(); ++k)
+      if (t <= inflow[k].first) {
+        const auto [t0, u0] = inflow[k - 1];
+        const auto [t1, u1] = inflow[k];
+        return t1 > t0 ? u0 + (u1 - u0) * (t - t0) / (t1 - t0) : u1;
+      }
+    return inflow.back().second;
+  }
+};
+
 // Why the particle time step has the value it has (reported by every run).
 enum class TimeStepBound { Explicit, Contact, Viscous };
 
@@ -64,6 +108,7 @@ struct Scene {
   Material wall_material;
   bool rotation = true;   // integrate angular velocity (spheres always carry it)
   Liquid liquid;          // dry unless liquid.relative_volume > 0
+  Gas gas;                // no gas unless gas.enabled
 
   Packing packing;
 

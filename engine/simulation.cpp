@@ -65,7 +65,43 @@ void Simulation::initialise() {
   block_floor_force_.assign(nb, 0.0);
   block_wall_force_.assign(nb, Vec3::Zero());
   block_wall_contacts_.assign(nb, 0);
+  if (scene_.gas.enabled) {
+    for (auto* a : {&p_.gas_fx, &p_.gas_fy, &p_.gas_fz}) a->assign(p_.size(), 0.0);
+    gas_ = std::make_unique<GasCoupling>(scene_, p_.size());
+    next_gas_step_ = step_;
+  }
   refresh_forces();
+}
+
+void Simulation::gas_step() {
+  ParticleStore& p = p_;
+  arena_->execute([&] {
+    // p.f holds the gas force of the last step: swap it for the new one, so that the
+    // next half kick sees the forces of this instant.
+    for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) {
+        p.fx[i] -= p.gas_fx[i];
+        p.fy[i] -= p.gas_fy[i];
+        p.fz[i] -= p.gas_fz[i];
+      }
+    });
+    gas_->step(p, time(), scene_.dt * scene_.gas.substeps);
+    const GasStepStats& st = gas_->report().solve;
+    if (!st.converged || !std::isfinite(gas_->report().pressure_drop)) {
+      std::ostringstream msg;
+      msg << "the gas solve did not converge (velocity residual " << st.momentum_residual
+          << ", pressure residual " << st.pressure_residual << " after " << st.pressure_iterations
+          << " iterations; tolerance " << scene_.gas.tolerance << ")";
+      throw SimulationError(step_, msg.str());
+    }
+    for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) {
+        p.fx[i] += p.gas_fx[i];
+        p.fy[i] += p.gas_fy[i];
+        p.fz[i] += p.gas_fz[i];
+      }
+    });
+  });
 }
 
 void Simulation::refresh_forces() {
@@ -79,6 +115,10 @@ void Simulation::refresh_forces() {
 void Simulation::advance(std::int64_t steps) {
   arena_->execute([&] {
     for (std::int64_t s = 0; s < steps; ++s) {
+      if (gas_ && step_ == next_gas_step_) {
+        gas_step();
+        next_gas_step_ += scene_.gas.substeps;
+      }
       kick_drift();
       check_box_and_rebuild_rule();
       pair_pass(scene_.dt);
@@ -199,8 +239,14 @@ void Simulation::pair_pass(double spring_dt) {
 }
 
 void Simulation::gather(bool kick) {
-  if (wet_ && bridge_.wall_bridges) gather_impl<true>(kick);
-  else gather_impl<false>(kick);
+  const bool walls = wet_ && bridge_.wall_bridges;
+  if (gas_) {
+    if (walls) gather_impl<true, true>(kick);
+    else gather_impl<false, true>(kick);
+  } else {
+    if (walls) gather_impl<true, false>(kick);
+    else gather_impl<false, false>(kick);
+  }
 }
 
 // Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
@@ -297,7 +343,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   });
 }
 
-template <bool WallBridges>
+template <bool WallBridges, bool WithGas>
 void Simulation::gather_impl(bool kick) {
   const double h = 0.5 * scene_.dt;
   const bool rotation = scene_.rotation;
@@ -317,6 +363,7 @@ void Simulation::gather_impl(bool kick) {
     for (std::size_t i = begin; i < end; ++i) {
       const double r = p.radius[i];
       Vec3 f = p.mass[i] * g;
+      if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
       Vec3 t = Vec3::Zero();
       for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
         const PairForce& pf = pair_force_[k];
@@ -475,6 +522,24 @@ Diagnostics Simulation::diagnostics() {
     d.bridge_evaluations = pairs.evaluations + walls.evaluations;
     d.capillary_work = pairs.capillary_work + walls.capillary_work;
     d.viscous_work = pairs.viscous_work + walls.viscous_work;
+  }
+  if (gas_) {
+    const GasReport& r = gas_->report();
+    d.gas = true;
+    d.gas_steps = r.steps;
+    d.superficial_velocity = r.superficial_velocity;
+    d.pressure_drop = r.pressure_drop;
+    d.momentum_iterations = r.solve.momentum_iterations;
+    d.momentum_residual = r.solve.momentum_residual;
+    d.pressure_iterations = r.solve.pressure_iterations;
+    d.pressure_residual = r.solve.pressure_residual;
+    d.mass_residual = r.solve.mass_residual;
+    d.gas_cfl = r.solve.cfl;
+    d.min_void_fraction = r.min_eps;
+    d.void_fraction_clamps = r.eps_clamps;
+    d.drag_on_particles_z = r.drag_on_particles.z();
+    const double scale = r.drag_on_particles.norm();
+    d.drag_imbalance = scale > 0.0 ? (r.drag_on_particles - r.drag_on_gas).norm() / scale : 0.0;
   }
   return d;
 }

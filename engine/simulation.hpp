@@ -22,6 +22,7 @@
 #include "engine/cell_grid.hpp"
 #include "engine/contact_model.hpp"
 #include "engine/diagnostics.hpp"
+#include "engine/gas_coupling.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/pair_table.hpp"
 #include "engine/particle_store.hpp"
@@ -105,6 +106,11 @@ class Simulation {
   void gather(bool kick);
 
   bool wet() const { return wet_; }
+  // The gas phase, or nullptr for a scene without gas.
+  const GasCoupling* gas() const { return gas_.get(); }
+  // One gas step with the particles as they are (advance() calls it every
+  // scene.gas.substeps particle steps; tests of frozen beds call it directly).
+  void gas_step();
   // Liquid bridges (pairs and walls) of each particle, by index. Wet scenes only.
   std::vector<std::int32_t> bridge_counts() const;
   // Bytes of bridge state held (wall-bridge flags; pair bridges share the PairTable's
@@ -115,7 +121,7 @@ class Simulation {
   void initialise();
   template <bool Wet>
   void pair_pass_impl(double spring_dt);
-  template <bool WallBridges>
+  template <bool WallBridges, bool WithGas>
   void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
 
@@ -149,6 +155,9 @@ class Simulation {
   // blocks change) and per particle block.
   std::vector<BridgeTally> pair_tally_, wall_tally_;
   BridgeTally pair_tally_total_;
+  // Scenes with gas only.
+  std::unique_ptr<GasCoupling> gas_;
+  std::int64_t next_gas_step_ = 0;  // particle step at which the next gas step runs
 };
 
 }  // namespace wetbed

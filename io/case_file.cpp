@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -176,6 +177,12 @@ class Reader {
     if (auto v = n->value_exact<std::int64_t>()) return static_cast<double>(*v);
     fail(key, fmt::format("must be a number{} or \"auto\"", unit_suffix(unit)));
     return std::nullopt;
+  }
+
+  // The raw node at key (nullptr when absent), for values of a shape of their own.
+  toml::node* raw(const std::string& key) {
+    known_.insert(key);
+    return node(key);
   }
 
   template <class T>
@@ -380,6 +387,125 @@ void read_liquid(Reader& r, Scene& s) {
   if (auto v = r.boolean("liquid.wall_bridges", true)) q.wall_bridges = *v;
 }
 
+void read_gas(Reader& r, Scene& s, bool geometry_ok) {
+  Gas& g = s.gas;
+  toml::node* table = r.raw("gas");
+  if (!table) return;
+  if (!table->is_table()) {
+    r.fail("gas", "must be a table ([gas])");
+    return;
+  }
+  g.enabled = true;
+  if (toml::node* n = r.raw("gas.cells")) {
+    const toml::array* a = n->as_array();
+    bool good = a && a->size() == 3;
+    for (std::size_t k = 0; good && k < 3; ++k) {
+      auto v = (*a)[k].value_exact<std::int64_t>();
+      if (!v || *v < 2 || *v > 100000) good = false;
+      else g.cells[k] = static_cast<int>(*v);
+    }
+    if (!good) r.fail("gas.cells", "must be three integers >= 2 (cells along x, y, z)");
+  } else {
+    r.fail("gas.cells", "is required with [gas] (three integers: cells along x, y, z)");
+  }
+  if (auto v = r.real("gas.density", 1.205, "kg/m^3")) {
+    g.density = *v;
+    if (!(*v > 0.0)) r.fail("gas.density", "must be > 0 kg/m^3 (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("gas.viscosity", 1.8e-5, "Pa s")) {
+    g.viscosity = *v;
+    if (!(*v > 0.0)) r.fail("gas.viscosity", "must be > 0 Pa s (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.real("gas.dt", 1e-4, "s")) {
+    g.dt = *v;
+    if (!(*v > 0.0)) r.fail("gas.dt", "must be > 0 s (got " + format_number(*v) + ")");
+  }
+  const bool constant = r.has("gas.superficial_velocity");
+  toml::node* schedule = r.raw("gas.inflow");
+  if (constant && schedule) {
+    r.fail("gas.inflow", "give either gas.superficial_velocity (constant U) or gas.inflow "
+                         "(a schedule), not both");
+  } else if (schedule) {
+    const toml::array* a = schedule->as_array();
+    g.inflow.clear();
+    bool good = a && !a->empty();
+    double last_t = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; good && k < a->size(); ++k) {
+      const toml::array* pt = (*a)[k].as_array();
+      std::optional<double> t, u;
+      if (pt && pt->size() == 2) {
+        t = (*pt)[0].value<double>();
+        u = (*pt)[1].value<double>();
+      }
+      if (!t || !u || !std::isfinite(*t) || !std::isfinite(*u) || *t <= last_t) good = false;
+      else {
+        g.inflow.emplace_back(*t, *u);
+        last_t = *t;
+      }
+    }
+    if (!good)
+      r.fail("gas.inflow", "must be a list of [time s, U m/s] points with increasing times, "
+                           "e.g. [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]");
+  } else if (auto v = r.real("gas.superficial_velocity", 0.0, "m/s")) {
+    g.inflow = {{0.0, *v}};
+  }
+  if (auto v = r.choice("gas.y_walls", std::string("no-slip"), {"no-slip", "free-slip"}))
+    g.free_slip_y = *v == "free-slip";
+  if (auto v = r.choice("gas.drag", std::string("paper"), {"paper", "blend"}))
+    g.drag = *v == "blend" ? DragLaw::Blend : DragLaw::Paper;
+  if (auto v = r.choice("gas.void_fraction", std::string("trilinear"), {"trilinear", "centroid"}))
+    g.void_fraction = *v == "centroid" ? VoidFraction::Centroid : VoidFraction::Trilinear;
+  if (auto v = r.real("gas.eps_min", 0.3, "")) {
+    g.eps_min = *v;
+    if (!(*v > 0.0 && *v < 1.0)) r.fail("gas.eps_min", "must lie in (0, 1) (got " + format_number(*v) + ")");
+  }
+  if (auto v = r.choice("gas.solver", std::string("auto"), {"auto", "cholesky", "cg"}))
+    g.solver = *v == "cholesky" ? GasSolverKind::Cholesky
+                                : *v == "cg" ? GasSolverKind::ConjugateGradient : GasSolverKind::Auto;
+  if (auto v = r.real("gas.tolerance", 1e-10, "")) {
+    g.tolerance = *v;
+    if (!(*v > 0.0 && *v < 1e-2)) r.fail("gas.tolerance", "must lie in (0, 1e-2): the relative residual of the iterative solves");
+  }
+  if (auto v = r.integer("gas.max_iterations", 2000)) {
+    if (*v < 1) r.fail("gas.max_iterations", "must be >= 1");
+    else g.max_iterations = static_cast<int>(*v);
+  }
+  if (geometry_ok && r.ok())
+    for (int a = 0; a < 3; ++a)
+      if (s.box[a] / g.cells[a] < s.diameter) {
+        r.fail("gas.cells", fmt::format("cells along {} are {} m, smaller than a particle ({} m): the "
+                                        "volume-averaged gas needs cells of a few diameters",
+                                        "xyz"[a], format_number(s.box[a] / g.cells[a]),
+                                        format_number(s.diameter)));
+        break;
+      }
+}
+
+// The particle step divides the gas step: auto steps are rounded down to dt_g/n, given
+// steps must divide it.
+void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
+  Gas& g = s.gas;
+  if (!g.enabled || !(s.dt > 0.0) || !(g.dt > 0.0)) return;
+  const double ratio = g.dt / s.dt;
+  if (s.dt_bound == TimeStepBound::Explicit) {
+    const double n = std::round(ratio);
+    if (n < 1.0 || std::abs(ratio - n) > 1e-9 * ratio) {
+      r.fail("run.dt", fmt::format("{} s must divide gas.dt = {} s into a whole number of particle "
+                                   "steps (it gives {:.6g}); try {} s or \"auto\"",
+                                   format_number(s.dt), format_number(g.dt), ratio,
+                                   format_number(g.dt / std::ceil(ratio))));
+      return;
+    }
+    g.substeps = static_cast<int>(n);
+    return;
+  }
+  g.substeps = static_cast<int>(std::ceil(ratio * (1.0 - 1e-12)));
+  s.dt = g.dt / g.substeps;
+  r.assign("run.dt", s.dt);
+  out.notes.push_back(fmt::format("dt rounded down to {} s so that {} particle steps make one gas "
+                                  "step of {} s", format_number(s.dt), g.substeps, format_number(g.dt)));
+}
+
 void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   const double m = s.density * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
   const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness,
@@ -539,9 +665,11 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
     s.reorder_every = static_cast<int>(*v);
   }
   read_liquid(r, s);
-  const bool physics_ok = r.ok();  // particles, materials, liquid and box are valid
+  read_gas(r, s, geometry_ok);
+  const bool physics_ok = r.ok();  // particles, materials, liquid, gas and box are valid
   read_packing(r, s, physics_ok);
   read_time_step(r, s, out, physics_ok);
+  if (physics_ok) fit_gas_substeps(r, s, out);
   if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {
     s.timeseries_interval = *v;
     if (!(*v > 0.0)) r.fail("output.timeseries_interval", "must be > 0 s");

@@ -54,6 +54,25 @@ const CountColumn wet_event_columns[] = {
     {"bridges_ruptured", &Diagnostics::bridges_ruptured},
 };
 
+// Scenes with gas only: the last gas step's figures.
+const RealColumn gas_real_columns[] = {
+    {"superficial_velocity", "m/s", &Diagnostics::superficial_velocity},
+    {"pressure_drop", "Pa", &Diagnostics::pressure_drop},
+    {"momentum_residual", "", &Diagnostics::momentum_residual},
+    {"pressure_residual", "", &Diagnostics::pressure_residual},
+    {"mass_residual", "m/s", &Diagnostics::mass_residual},
+    {"gas_cfl", "", &Diagnostics::gas_cfl},
+    {"min_void_fraction", "", &Diagnostics::min_void_fraction},
+    {"drag_on_particles_z", "N", &Diagnostics::drag_on_particles_z},
+    {"drag_imbalance", "", &Diagnostics::drag_imbalance},
+};
+const CountColumn gas_count_columns[] = {
+    {"gas_steps", &Diagnostics::gas_steps},
+    {"momentum_iterations", &Diagnostics::momentum_iterations},
+    {"pressure_iterations", &Diagnostics::pressure_iterations},
+    {"void_fraction_clamps", &Diagnostics::void_fraction_clamps},
+};
+
 const std::vector<XdmfArray> snapshot_arrays = {
     {"velocity", "/snapshots/velocity", 3, true, false},
     {"angular_velocity", "/snapshots/angular_velocity", 3, true, false},
@@ -96,20 +115,23 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 struct RunOutput::Series {
-  std::vector<h5::RowSeries> reals, counts, wet_reals, wet_counts, wet_events;
+  std::vector<h5::RowSeries> reals, counts, wet_reals, wet_counts, wet_events, gas_reals, gas_counts;
+  h5::RowSeries gas_eps, gas_pressure, gas_velocity;
   std::vector<std::int64_t> last_events;  // totals at the previous record
   h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity, bridge_count;
 };
 
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
                      const std::string& command_line)
-    : particles_(sim.particles().size()), wet_(sim.wet()), series_(std::make_unique<Series>()) {
+    : particles_(sim.particles().size()), wet_(sim.wet()), gas_(sim.gas() != nullptr),
+      series_(std::make_unique<Series>()) {
   std::filesystem::create_directories(directory);
   const std::filesystem::path dir(directory);
   h5_name_ = rc.name + ".h5";
   h5_path_ = (dir / h5_name_).string();
   xdmf_path_ = (dir / (rc.name + ".xdmf")).string();
   json_path_ = (dir / (rc.name + ".summary.json")).string();
+  gas_xdmf_path_ = (dir / (rc.name + ".gas.xdmf")).string();
   write_text_file((dir / (rc.name + ".resolved.toml")).string(), rc.resolved_toml);
 
   file_ = h5::File::create(h5_path_);
@@ -154,6 +176,27 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
       series_->wet_events.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
     series_->last_events.assign(std::size(wet_event_columns), 0);
   }
+  if (gas_) {
+    for (const RealColumn& col : gas_real_columns)
+      series_->gas_reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
+    for (const CountColumn& col : gas_count_columns)
+      series_->gas_counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+    const GasGrid& grid = sim.gas()->grid();
+    grid_ = grid;
+    const hid_t gg = file_.group("/gas");
+    h5::write_array(gg, "cells", std::vector<std::int64_t>{grid.n[0], grid.n[1], grid.n[2]}, {3});
+    h5::write_array(gg, "spacing", std::vector<double>{grid.h[0], grid.h[1], grid.h[2]}, {3});
+    h5::write_attribute(gg, "layout", std::string("cell-centred arrays indexed [frame][z][y][x]"));
+    file_.group("/snapshots");
+    const hid_t sg = file_.group("/snapshots/gas");
+    const std::vector<hsize_t> cells{static_cast<hsize_t>(grid.n[2]), static_cast<hsize_t>(grid.n[1]),
+                                     static_cast<hsize_t>(grid.n[0])};
+    std::vector<hsize_t> cells3 = cells;
+    cells3.push_back(3);
+    series_->gas_eps = h5::RowSeries(sg, "void_fraction", H5T_NATIVE_DOUBLE, cells, 1);
+    series_->gas_pressure = h5::RowSeries(sg, "pressure", H5T_NATIVE_DOUBLE, cells, 1);
+    series_->gas_velocity = h5::RowSeries(sg, "velocity", H5T_NATIVE_DOUBLE, cells3, 1);
+  }
   const hid_t snap = file_.group("/snapshots");
   series_->frame_time = h5::RowSeries(snap, "time", H5T_NATIVE_DOUBLE, {}, 64);
   series_->frame_step = h5::RowSeries(snap, "step", H5T_NATIVE_INT64, {}, 64);
@@ -172,6 +215,8 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   for (const RealColumn& col : real_columns) unit(col);
   if (wet_)
     for (const RealColumn& col : wet_real_columns) unit(col);
+  if (gas_)
+    for (const RealColumn& col : gas_real_columns) unit(col);
   file_.start_swmr();
   file_.flush();
 }
@@ -193,6 +238,12 @@ void RunOutput::record(const Diagnostics& d) {
       series_->wet_events[k].append_value(total - series_->last_events[k]);
       series_->last_events[k] = total;
     }
+  }
+  if (gas_) {
+    for (std::size_t k = 0; k < std::size(gas_real_columns); ++k)
+      series_->gas_reals[k].append_value(d.*gas_real_columns[k].field);
+    for (std::size_t k = 0; k < std::size(gas_count_columns); ++k)
+      series_->gas_counts[k].append_value(d.*gas_count_columns[k].field);
   }
   file_.flush();
 }
@@ -220,12 +271,35 @@ void RunOutput::snapshot(const Simulation& sim) {
       bridge_buffer_[k] = count[static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)))];
     series_->bridge_count.append(bridge_buffer_.data());
   }
+  if (gas_) {
+    // Cell-centred gas fields; the velocity is the mean of the two faces of each axis.
+    const GasSolver& g = sim.gas()->solver();
+    series_->gas_eps.append(g.eps.data());
+    series_->gas_pressure.append(g.p.data());
+    const std::size_t cells = g.eps.size();
+    buffer_.assign(3 * cells, 0.0);
+    for (int k = 0; k < grid_.n[2]; ++k)
+      for (int j = 0; j < grid_.n[1]; ++j)
+        for (int i = 0; i < grid_.n[0]; ++i) {
+          const std::size_t c = static_cast<std::size_t>(grid_.cell(i, j, k));
+          const int lo[3][3] = {{i, j, k}, {i, j, k}, {i, j, k}};
+          for (int a = 0; a < 3; ++a) {
+            int hi[3] = {lo[a][0], lo[a][1], lo[a][2]};
+            ++hi[a];
+            buffer_[3 * c + static_cast<std::size_t>(a)] =
+                0.5 * (g.u[a][static_cast<std::size_t>(grid_.face(a, lo[a][0], lo[a][1], lo[a][2]))] +
+                       g.u[a][static_cast<std::size_t>(grid_.face(a, hi[0], hi[1], hi[2]))]);
+          }
+        }
+    series_->gas_velocity.append(buffer_.data());
+  }
   series_->frame_time.append_value(sim.time());
   series_->frame_step.append_value(static_cast<std::int64_t>(sim.step()));
   file_.flush();
   frame_times_.push_back(sim.time());
   write_particle_xdmf(xdmf_path_, h5_name_, particles_, frame_times_,
                       wet_ ? wet_snapshot_arrays() : snapshot_arrays);
+  if (gas_) write_gas_xdmf(gas_xdmf_path_, h5_name_, grid_.n, grid_.h, frame_times_);
 }
 
 void RunOutput::finish(const RunSummary& s) {
@@ -248,6 +322,10 @@ void RunOutput::finish(const RunSummary& s) {
     for (const CountColumn& col : wet_count_columns) h5::write_attribute(g, col.name, d.*col.field);
     for (const CountColumn& col : wet_event_columns) h5::write_attribute(g, col.name, d.*col.field);
   }
+  if (gas_) {
+    for (const RealColumn& col : gas_real_columns) h5::write_attribute(g, col.name, d.*col.field);
+    for (const CountColumn& col : gas_count_columns) h5::write_attribute(g, col.name, d.*col.field);
+  }
   f.close();
 
   std::string json = "{\n";
@@ -263,6 +341,10 @@ void RunOutput::finish(const RunSummary& s) {
     for (const RealColumn& col : wet_real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
     for (const CountColumn& col : wet_count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
     for (const CountColumn& col : wet_event_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+  }
+  if (gas_) {
+    for (const RealColumn& col : gas_real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
+    for (const CountColumn& col : gas_count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
   }
   json += "\n}\n";
   write_text_file(json_path_, json);

@@ -3,7 +3,8 @@
 //   <name>.h5            the resolved case (/case), time series (/timeseries/*), particle
 //                        snapshots (/snapshots/*), static particle data (/particles/*),
 //                        and at the end a /summary group;
-//   <name>.xdmf          the ParaView view of the snapshots;
+//   <name>.xdmf          the ParaView view of the particle snapshots;
+//   <name>.gas.xdmf      the ParaView view of the gas fields (scenes with gas);
 //   <name>.resolved.toml the case with every default, runnable as it is;
 //   <name>.summary.json  the summary for scripts.
 // Each record is flushed as it is written (SWMR file), so a killed run leaves a file
@@ -46,9 +47,11 @@ class RunOutput {
 
  private:
   struct Series;
-  std::string h5_path_, xdmf_path_, json_path_, h5_name_;
+  std::string h5_path_, xdmf_path_, json_path_, h5_name_, gas_xdmf_path_;
   std::size_t particles_ = 0;
   bool wet_ = false;
+  bool gas_ = false;
+  GasGrid grid_;
   h5::File file_;
   std::unique_ptr<Series> series_;
   std::vector<double> frame_times_;

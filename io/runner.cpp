@@ -45,7 +45,20 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
                "ruptured; dissipated {:.4g} J viscous, {:.4g} J capillary\n",
                d.bridges, d.wall_bridges, d.bridges_formed, d.bridges_ruptured, d.viscous_work,
                d.capillary_work);
-  fmt::print("  output            {} (+ .xdmf for ParaView, .summary.json, .resolved.toml)\n", h5);
+  if (d.gas) {
+    const double area = sc.box.x() * sc.box.y();
+    fmt::print("  gas               U = {:.4g} m/s; pressure drop {:.4g} Pa = {:.4f} x the bed weight "
+               "per area ({:.4g} Pa); {} gas steps of {:.4g} s ({} particle steps each)\n",
+               d.superficial_velocity, d.pressure_drop, d.pressure_drop * area / w, s.weight / area,
+               d.gas_steps, sc.gas.dt, sc.gas.substeps);
+    fmt::print("  gas solver        last step: {} velocity + {} pressure iterations, residuals {:.2g} / "
+               "{:.2g}, mass residual {:.2g} m/s, CFL {:.3g}; min void fraction {:.3f}, {} eps clamps; "
+               "drag imbalance {:.2g}\n",
+               d.momentum_iterations, d.pressure_iterations, d.momentum_residual, d.pressure_residual,
+               d.mass_residual, d.gas_cfl, d.min_void_fraction, d.void_fraction_clamps, d.drag_imbalance);
+  }
+  fmt::print("  output            {} (+ .xdmf for ParaView{}, .summary.json, .resolved.toml)\n", h5,
+             d.gas ? ", .gas.xdmf for the gas fields" : "");
   std::fflush(stdout);
 }
 
@@ -90,8 +103,9 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
         last = sim->diagnostics();
         output.record(last);
         progress.update(sim->time(), sim->step(),
-                        fmt::format("contacts {}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
+                        fmt::format("contacts {}{}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
                                     last.wet ? fmt::format("  bridges {}", last.bridges + last.wall_bridges) : "",
+                                    last.gas ? fmt::format("  dp {:.1f} Pa", last.pressure_drop) : "",
                                     last.kinetic_energy));
       }
       if (sim->step() % snap_every == 0 || sim->step() == total) {

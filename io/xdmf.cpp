@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -56,6 +57,54 @@ void write_particle_xdmf(const std::string& path, const std::string& h5_name, st
         out << fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n        ",
                            a.name, a.components > 1 ? "Vector" : "Scalar")
             << data_item(h5_name, a, f, frames, n) << "\n      </Attribute>\n";
+      out << "    </Grid>\n";
+    }
+    out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void write_gas_xdmf(const std::string& path, const std::string& h5_name,
+                    const std::array<int, 3>& cells, const std::array<double, 3>& spacing,
+                    const std::vector<double>& frame_times) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    const std::size_t frames = frame_times.size();
+    const std::string dims = fmt::format("{} {} {}", cells[2], cells[1], cells[0]);
+    auto slab = [&](std::size_t f, const char* name, int comp) {
+      const std::string c = comp > 1 ? " 3" : "";
+      const int rank = comp > 1 ? 5 : 4;
+      const std::string start = comp > 1 ? fmt::format("{} 0 0 0 0", f) : fmt::format("{} 0 0 0", f);
+      const std::string stride = comp > 1 ? "1 1 1 1 1" : "1 1 1 1";
+      const std::string count = fmt::format("1 {}{}", dims, c);
+      return fmt::format(
+          "<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}{}\" Type=\"HyperSlab\">\n"
+          "          <DataItem Dimensions=\"3 {}\" Format=\"XML\">{} {} {}</DataItem>\n"
+          "          <DataItem Dimensions=\"{} {}{}\" NumberType=\"Float\" Precision=\"8\" "
+          "Format=\"HDF\">{}:/snapshots/gas/{}</DataItem>\n        </DataItem>",
+          dims, c, rank, start, stride, count, frames, dims, c, h5_name, name);
+    };
+    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+           "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+           "    <Grid Name=\"gas\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t f = 0; f < frames; ++f) {
+      out << fmt::format("    <Grid Name=\"gas{}\" GridType=\"Uniform\">\n", f)
+          << fmt::format("      <Time Value=\"{:.9g}\"/>\n", frame_times[f])
+          << fmt::format("      <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n",
+                         cells[2] + 1, cells[1] + 1, cells[0] + 1)
+          << "      <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+          << "        <DataItem Dimensions=\"3\" Format=\"XML\">0 0 0</DataItem>\n"
+          << fmt::format("        <DataItem Dimensions=\"3\" Format=\"XML\">{:.9g} {:.9g} {:.9g}</DataItem>\n",
+                         spacing[2], spacing[1], spacing[0])
+          << "      </Geometry>\n";
+      for (const auto& [name, comp] : {std::pair<const char*, int>{"void_fraction", 1},
+                                       {"pressure", 1}, {"velocity", 3}})
+        out << fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Cell\">\n        ",
+                           name, comp > 1 ? "Vector" : "Scalar")
+            << slab(f, name, comp) << "\n      </Attribute>\n";
       out << "    </Grid>\n";
     }
     out << "    </Grid>\n  </Domain>\n</Xdmf>\n";

@@ -1,6 +1,7 @@
 #pragma once
 // The XDMF (version 2) sidecar that lets ParaView open a run's particle snapshots: a
 // temporal collection of point clouds whose arrays are hyperslabs of the HDF5 datasets.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,12 @@ struct XdmfArray {
 void write_particle_xdmf(const std::string& path, const std::string& h5_name,
                          std::size_t particles, const std::vector<double>& frame_times,
                          const std::vector<XdmfArray>& arrays);
+
+// The gas fields of each snapshot (void_fraction, pressure, velocity under
+// /snapshots/gas, cell-centred, [frame][z][y][x]) on a uniform grid of `cells` cells of
+// size `spacing` from the origin.
+void write_gas_xdmf(const std::string& path, const std::string& h5_name,
+                    const std::array<int, 3>& cells, const std::array<double, 3>& spacing,
+                    const std::vector<double>& frame_times);
 
 }  // namespace wetbed::io

@@ -15,12 +15,13 @@ function(wetbed_test name)
   endif()
 endfunction()
 
-wetbed_test(kernel_tests kernels/contact_test.cpp kernels/bridge_test.cpp)
+wetbed_test(kernel_tests kernels/contact_test.cpp kernels/bridge_test.cpp kernels/drag_test.cpp)
 wetbed_test(engine_tests engine/pair_table_test.cpp engine/neighbor_test.cpp
   engine/determinism_test.cpp engine/bridge_state_test.cpp)
 wetbed_test(physics_tests physics/collision_test.cpp physics/wet_collision_test.cpp
   physics/wet_wall_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)
+wetbed_test(gas_tests gas/poiseuille_test.cpp gas/coupling_test.cpp)
 wetbed_test(io_tests io/case_file_test.cpp)
 
 # End-to-end: the command line, its exit codes and its output files, read back by h5py.

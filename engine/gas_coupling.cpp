@@ -1,0 +1,201 @@
+#include "engine/gas_coupling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/parallel.hpp"
+#include "kernels/cic.hpp"
+#include "kernels/drag.hpp"
+
+namespace wetbed {
+
+namespace {
+constexpr std::size_t particle_block = 512;
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+}  // namespace
+
+GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
+    : scene_(scene), grid_(scene.box, scene.gas.cells), solver_(grid_, scene.gas, scene.gravity) {
+  c_p_.assign(particle_count, 0.0);
+  eps_p_.assign(particle_count, 1.0);
+  solid_volume_.assign(static_cast<std::size_t>(grid_.cell_count()), 0.0);
+  block_drag_.assign(block_count(particle_count, particle_block), Vec3::Zero());
+}
+
+// f(face, weight) for the 8 faces of component a around (x, y, z); the weights sum to 1.
+template <class F>
+void GasCoupling::for_face_weights(int a, double x, double y, double z, F&& f) const {
+  const double q[3] = {x, y, z};
+  kernels::AxisWeights w[3];
+  for (int b = 0; b < 3; ++b)
+    w[b] = b == a ? kernels::axis_weights(q[b], grid_.h[b], 0.0, grid_.first_free(a), grid_.last_free(a))
+                  : kernels::axis_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const double wt = (i ? w[0].w1 : w[0].w0) * (j ? w[1].w1 : w[1].w0) * (k ? w[2].w1 : w[2].w0);
+        f(grid_.face(a, i ? w[0].m1 : w[0].m0, j ? w[1].m1 : w[1].m0, k ? w[2].m1 : w[2].m0), wt);
+      }
+}
+
+template <class F>
+void GasCoupling::for_cell_weights(double x, double y, double z, F&& f) const {
+  const double q[3] = {x, y, z};
+  const bool centroid = scene_.gas.void_fraction == VoidFraction::Centroid;
+  kernels::AxisWeights w[3];
+  for (int b = 0; b < 3; ++b)
+    w[b] = centroid ? kernels::nearest_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1)
+                    : kernels::axis_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const double wt = (i ? w[0].w1 : w[0].w0) * (j ? w[1].w1 : w[1].w0) * (k ? w[2].w1 : w[2].w0);
+        if (wt != 0.0)
+          f(grid_.cell(i ? w[0].m1 : w[0].m0, j ? w[1].m1 : w[1].m0, k ? w[2].m1 : w[2].m0), wt);
+      }
+}
+
+void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
+  std::fill(solid_volume_.begin(), solid_volume_.end(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v = sphere_volume(p.radius[i]);
+    for_cell_weights(p.x[i], p.y[i], p.z[i], [&](int c, double w) {
+      solid_volume_[static_cast<std::size_t>(c)] += w * v;
+    });
+  }
+  const double vc = grid_.cell_volume();
+  std::vector<double>& eps = solver_.eps;
+  report_.min_eps = 1.0;
+  report_.max_eps = 0.0;
+  for (std::size_t c = 0; c < eps.size(); ++c) {
+    eps[c] = 1.0 - solid_volume_[c] / vc;
+    if (eps[c] < scene_.gas.eps_min) {
+      eps[c] = scene_.gas.eps_min;
+      ++report_.eps_clamps;
+    }
+    report_.min_eps = std::min(report_.min_eps, eps[c]);
+    report_.max_eps = std::max(report_.max_eps, eps[c]);
+  }
+}
+
+void GasCoupling::step(ParticleStore& p, double t, double dt) {
+  const Gas& gas = scene_.gas;
+  const double u_in = gas.superficial_velocity(t);
+  solver_.eps_old = solver_.eps;
+  deposit_void_fraction(p);
+  if (!started_) {
+    solver_.start(u_in);  // eps_old = eps: the particles were not moving before t = 0
+    started_ = true;
+  }
+  const std::size_t n = p.size();
+  // 2. eps, slip and drag coefficient of each particle with the current gas field.
+  const auto& uf = solver_.u;
+  const std::vector<double>& eps = solver_.eps;
+  const bool blend = gas.drag == DragLaw::Blend;
+  for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      double e = 0.0;
+      for_cell_weights(p.x[i], p.y[i], p.z[i], [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
+      e = std::clamp(e, gas.eps_min, 1.0 - 1e-12);
+      Vec3 ug = Vec3::Zero();
+      for (int a = 0; a < 3; ++a)
+        for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) { ug[a] += w * uf[a][static_cast<std::size_t>(f)]; });
+      const double slip = (ug - p.velocity(i)).norm();
+      const double d = 2.0 * p.radius[i];
+      const double beta = blend ? kernels::beta_blend(gas.density, gas.viscosity, e, d, slip)
+                                : kernels::beta_paper(gas.density, gas.viscosity, e, d, slip);
+      eps_p_[i] = e;
+      c_p_[i] = sphere_volume(p.radius[i]) * beta / (1.0 - e);
+    }
+  });
+  // 3. The drag as A u - B on the faces (serial: a fixed summation order).
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double>& da = solver_.drag_a[a];
+    std::vector<double>& db = solver_.drag_b[a];
+    std::fill(da.begin(), da.end(), 0.0);
+    std::fill(db.begin(), db.end(), 0.0);
+    const ParticleStore::Reals& v = a == 0 ? p.vx : a == 1 ? p.vy : p.vz;
+    for (std::size_t i = 0; i < n; ++i)
+      for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) {
+        const std::size_t fs = static_cast<std::size_t>(f);
+        da[fs] += w * c_p_[i];
+        db[fs] += w * c_p_[i] * v[i];
+      });
+    const auto dims = grid_.face_dims(a);
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i) {
+          const int m = a == 0 ? i : a == 1 ? j : k;
+          const std::size_t fs = static_cast<std::size_t>(grid_.face(a, i, j, k));
+          const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
+          da[fs] *= inv_v;
+          db[fs] *= inv_v;
+        }
+  }
+  // 4. The gas step.
+  report_.solve = solver_.step(dt, u_in);
+  report_.time = t;
+  report_.superficial_velocity = u_in;
+  report_.pressure_drop = solver_.pressure_drop();
+  ++report_.steps;
+  // 5. The gas force on each particle, fixed until the next gas step.
+  const auto& gp = solver_.grad_p;
+  for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    Vec3 drag_sum = Vec3::Zero();
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 ug = Vec3::Zero(), grad = Vec3::Zero();
+      for (int a = 0; a < 3; ++a)
+        for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) {
+          ug[a] += w * uf[a][static_cast<std::size_t>(f)];
+          grad[a] += w * gp[a][static_cast<std::size_t>(f)];
+        });
+      const Vec3 drag = c_p_[i] * (ug - p.velocity(i));
+      const Vec3 force = drag - sphere_volume(p.radius[i]) * grad;
+      drag_sum += drag;
+      p.gas_fx[i] = force.x();
+      p.gas_fy[i] = force.y();
+      p.gas_fz[i] = force.z();
+    }
+    block_drag_[b] = drag_sum;
+  });
+  report_.drag_on_particles = Vec3::Zero();
+  for (const Vec3& d : block_drag_) report_.drag_on_particles += d;
+  report_.drag_on_gas = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const auto dims = grid_.face_dims(a);
+    double sum = 0.0;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i) {
+          const int m = a == 0 ? i : a == 1 ? j : k;
+          if (!grid_.free_face(a, m)) continue;
+          const std::size_t fs = static_cast<std::size_t>(grid_.face(a, i, j, k));
+          sum += grid_.face_volume(a, m) * (solver_.drag_a[a][fs] * uf[a][fs] - solver_.drag_b[a][fs]);
+        }
+    report_.drag_on_gas[a] = sum;
+  }
+}
+
+Vec3 GasCoupling::gas_velocity_at(const Vec3& x) const {
+  Vec3 u = Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    for_face_weights(a, x.x(), x.y(), x.z(), [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
+  return u;
+}
+
+Vec3 GasCoupling::pressure_gradient_at(const Vec3& x) const {
+  Vec3 g = Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    for_face_weights(a, x.x(), x.y(), x.z(), [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
+  return g;
+}
+
+double GasCoupling::void_fraction_at(const Vec3& x) const {
+  double e = 0.0;
+  for_cell_weights(x.x(), x.y(), x.z(), [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
+  return e;
+}
+
+}  // namespace wetbed

@@ -1,0 +1,54 @@
+#pragma once
+// The staggered (MAC) grid of the gas (MODEL.md 3): pressure and void fraction at cell
+// centres, velocity component a on the faces normal to axis a. Cells are uniform along
+// each axis and span the box. Index helpers only; the fields live in GasSolver.
+#include <array>
+#include <cstddef>
+
+#include "kernels/vec.hpp"
+
+namespace wetbed {
+
+struct GasGrid {
+  std::array<int, 3> n{0, 0, 0};       // cells per axis
+  std::array<double, 3> h{0, 0, 0};    // cell size per axis, m
+
+  GasGrid() = default;
+  GasGrid(const Vec3& box, const int cells[3]) {
+    for (int a = 0; a < 3; ++a) {
+      n[a] = cells[a];
+      h[a] = box[a] / cells[a];
+    }
+  }
+
+  int cell_count() const { return n[0] * n[1] * n[2]; }
+  double cell_volume() const { return h[0] * h[1] * h[2]; }
+  int cell(int i, int j, int k) const { return i + n[0] * (j + n[1] * k); }
+
+  // Faces of component a: n + 1 along a, n along the others.
+  std::array<int, 3> face_dims(int a) const {
+    std::array<int, 3> d = n;
+    ++d[a];
+    return d;
+  }
+  int face_count(int a) const {
+    const auto d = face_dims(a);
+    return d[0] * d[1] * d[2];
+  }
+  int face(int a, int i, int j, int k) const {
+    const auto d = face_dims(a);
+    return i + d[0] * (j + d[1] * k);
+  }
+
+  // Faces of component a whose velocity is an unknown, by index along a: the side walls
+  // (x, y) and the inlet (z = 0) are fixed; the outlet face (z = top) is free.
+  int first_free(int) const { return 1; }
+  int last_free(int a) const { return a == 2 ? n[2] : n[a] - 1; }
+  bool free_face(int a, int m) const { return m >= first_free(a) && m <= last_free(a); }
+  // Control volume of a face (the half cell of the outlet face), m^3.
+  double face_volume(int a, int m) const {
+    return (a == 2 && m == n[2]) ? 0.5 * cell_volume() : cell_volume();
+  }
+};
+
+}  // namespace wetbed

@@ -1,0 +1,60 @@
+#pragma once
+// A symmetric positive definite sparse system whose pattern is fixed (a stencil on the gas
+// grid) and whose values are refilled every gas step: diagonal entries plus one
+// coefficient per edge (r, c), entering as -coef at (r, c) and (c, r). The pattern is
+// assembled once; refills write the value array in place. Solved with Eigen: a sparse
+// LDL^T factorisation (small grids) or preconditioned conjugate gradients.
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+namespace wetbed {
+
+struct LinearSolveStats {
+  int iterations = 0;     // 0 for a direct solve
+  double residual = 0.0;  // |b - A x| / |b| after the solve
+};
+
+class SparseSpd {
+ public:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  using Vector = Eigen::VectorXd;
+
+  // rows unknowns, edges (r, c) with r != c. direct: LDL^T, else CG with an incomplete
+  // Cholesky (strong = true) or a diagonal preconditioner.
+  void set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct, bool strong);
+
+  int rows() const { return rows_; }
+  std::size_t edge_count() const { return edges_.size(); }
+  // Refill: diag[r] and coef[e] for edge e (in the order given to set_pattern).
+  std::vector<double>& diag() { return diag_; }
+  std::vector<double>& coef() { return coef_; }
+
+  // Writes the refilled values into the matrix and solves A x = b (x holds the initial
+  // guess for the iterative solvers). Returns false if the solver failed.
+  bool solve(const Vector& b, Vector& x, double tolerance, int max_iterations,
+             LinearSolveStats& stats);
+
+  const Matrix& matrix() const { return a_; }
+
+ private:
+  void refill();
+
+  int rows_ = 0;
+  bool direct_ = true, strong_ = false;
+  std::vector<std::pair<int, int>> edges_;
+  std::vector<double> diag_, coef_;
+  std::vector<int> diag_pos_, edge_pos_rc_, edge_pos_cr_;
+  Matrix a_;
+  std::unique_ptr<Eigen::SimplicialLDLT<Matrix>> ldlt_;
+  std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
+                                           Eigen::IncompleteCholesky<double>>> cg_ic_;
+  std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper>> cg_diag_;
+};
+
+}  // namespace wetbed

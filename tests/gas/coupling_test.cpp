@@ -1,0 +1,226 @@
+// Gas-particle coupling (MODEL.md 4, 8): void fraction, continuity with moving particles,
+// momentum exchange, a fixed bed against Ergun, one sphere's terminal velocity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "engine/packing.hpp"
+#include "engine/simulation.hpp"
+#include "kernels/drag.hpp"
+#include "test_support.hpp"
+
+namespace wetbed {
+namespace {
+
+Scene gas_scene(Vec3 box, std::array<int, 3> cells, double u_in) {
+  Scene s = test::paper_particle_scene(box);
+  s.gravity = Vec3(0.0, 0.0, -9.81);
+  s.gas.enabled = true;
+  for (int a = 0; a < 3; ++a) s.gas.cells[a] = cells[a];
+  s.gas.inflow = {{0.0, u_in}};
+  s.gas.dt = 1e-4;
+  s.dt = 4e-6;  // t_c/19 of the paper's contact
+  s.gas.substeps = 25;
+  return s;
+}
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+TEST(GasCoupling, SceneWithoutGasBuildsNoGrid) {
+  Scene s = test::paper_particle_scene();
+  s.particle_count = 50;
+  s.packing.region_min = Vec3::Constant(0.001);
+  s.packing.region_max = Vec3::Constant(0.019);
+  Simulation sim(s, 1);
+  sim.advance(10);
+  EXPECT_EQ(sim.gas(), nullptr);
+  EXPECT_TRUE(sim.particles().gas_fx.empty());
+  EXPECT_FALSE(sim.diagnostics().gas);
+  EXPECT_EQ(sim.diagnostics().gas_steps, 0);
+}
+
+// Deposited solid volume equals the particles' volume exactly, walls included (fold-back),
+// for both weightings.
+TEST(GasCoupling, VoidFractionHoldsTheSolidVolume) {
+  for (VoidFraction method : {VoidFraction::Trilinear, VoidFraction::Centroid}) {
+    Scene s = gas_scene(Vec3(0.012, 0.010, 0.030), {4, 4, 10}, 0.0);
+    s.gas.void_fraction = method;
+    s.particle_count = 300;
+    s.packing.region_min = Vec3::Constant(0.0006);  // touching the walls
+    s.packing.region_max = Vec3(0.0114, 0.0094, 0.0294);
+    Simulation sim(s, 1);
+    sim.advance(1);
+    const GasSolver& g = sim.gas()->solver();
+    double solid = 0.0;
+    for (double e : g.eps) solid += (1.0 - e) * g.grid().cell_volume();
+    const double expected = 300 * sphere_volume(0.6e-3);
+    EXPECT_NEAR(solid, expected, 1e-12 * expected);
+    EXPECT_EQ(sim.diagnostics().void_fraction_clamps, 0);
+  }
+}
+
+// Moving particles change eps every step; the corrected gas satisfies
+// d(eps)/dt + div(eps u) = 0 in every cell (direct solver: round-off; CG: its tolerance),
+// and the drag the particles take equals the drag the gas gives up.
+void check_continuity_and_momentum(GasSolverKind solver, double mass_tolerance) {
+  Scene s = gas_scene(Vec3(0.012, 0.010, 0.030), {4, 4, 10}, 0.5);
+  s.gas.solver = solver;
+  s.gas.tolerance = 1e-10;
+  s.particle_count = 400;
+  s.packing.region_min = Vec3::Constant(0.0006);
+  s.packing.region_max = Vec3(0.0114, 0.0094, 0.0200);
+  s.packing.initial_speed = 0.3;
+  Simulation sim(s, 2);
+  double worst_mass = 0.0, worst_momentum = 0.0;
+  for (int gas_step = 0; gas_step < 20; ++gas_step) {
+    // Positions by id at the gas step (the start of the advance), for the check after.
+    const ParticleStore& p = sim.particles();
+    std::vector<Vec3> at_step(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) at_step[static_cast<std::size_t>(p.id[i])] = p.position(i);
+    sim.advance(s.gas.substeps);
+    const GasCoupling& gc = *sim.gas();
+    const GasSolver& g = gc.solver();
+    const std::vector<double> res = g.continuity_residual(s.gas.dt, 0.5);
+    for (double r : res) worst_mass = std::max(worst_mass, std::abs(r) * g.grid().h[2]);
+    // Particle side: F_gas + V_p grad p is the drag, with the field of the step.
+    Vec3 on_particles = Vec3::Zero();
+    double scale = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 x = at_step[static_cast<std::size_t>(p.id[i])];
+      const Vec3 drag = Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]) +
+                        sphere_volume(p.radius[i]) * gc.pressure_gradient_at(x);
+      on_particles += drag;
+      scale += drag.norm();
+    }
+    // Gas side: sum over the free faces of V_f (A u - B).
+    Vec3 on_gas = Vec3::Zero();
+    const GasGrid& grid = g.grid();
+    for (int a = 0; a < 3; ++a) {
+      const auto d = grid.face_dims(a);
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            const int m = a == 0 ? i : a == 1 ? j : k;
+            if (!grid.free_face(a, m)) continue;
+            const std::size_t f = static_cast<std::size_t>(grid.face(a, i, j, k));
+            on_gas[a] += grid.face_volume(a, m) * (g.drag_a[a][f] * g.u[a][f] - g.drag_b[a][f]);
+          }
+    }
+    worst_momentum = std::max(worst_momentum, (on_particles - on_gas).norm() / scale);
+  }
+  std::printf("  continuity: max |d(eps)/dt + div(eps u)| h_z = %.2e m/s (U = 0.5 m/s); "
+              "momentum imbalance %.2e of sum |drag|\n", worst_mass, worst_momentum);
+  EXPECT_LT(worst_mass, mass_tolerance);
+  // Both sums hold the same products in a different order: round-off, a few ulp per term.
+  EXPECT_LT(worst_momentum, 1e-12);
+  EXPECT_LT(sim.diagnostics().drag_imbalance, 1e-12);
+}
+
+TEST(GasCoupling, ContinuityAndMomentumEveryStepDirect) {
+  check_continuity_and_momentum(GasSolverKind::Cholesky, 1e-13);
+}
+
+TEST(GasCoupling, ContinuityAndMomentumEveryStepConjugateGradient) {
+  // Relative tolerance 1e-10 on the pressure system: the residual of a cell is bounded
+  // by the tolerance times the norm of the divergence of the prediction (~U/h, 160 cells).
+  check_continuity_and_momentum(GasSolverKind::ConjugateGradient, 1e-8);
+}
+
+// Frozen spheres at void fraction about 0.4: the steady pressure gradient through the bed
+// against Ergun's at the bed's measured void fraction (MODEL.md 8). The spheres are
+// placed one per cell of a 17 x 9 x 17 lattice, uniformly at random inside it
+// (stratified sampling): a random arrangement with a void fraction that is the same in
+// every gas cell. They may overlap; the gas sees only eps and the centres.
+TEST(GasCoupling, FixedBedPressureDropFollowsErgun) {
+  const Vec3 box(0.020, 0.010, 0.040);
+  const double bed = 0.020;
+  const int strata[3] = {17, 9, 17};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Vec3> x, v;
+  for (int k = 0; k < strata[2]; ++k)
+    for (int j = 0; j < strata[1]; ++j)
+      for (int i = 0; i < strata[0]; ++i) {
+        const double q[3] = {(i + unit(rng)) / strata[0] * box.x(), (j + unit(rng)) / strata[1] * box.y(),
+                             (k + unit(rng)) / strata[2] * bed};
+        x.emplace_back(q[0], q[1], q[2]);
+        v.emplace_back(Vec3::Zero());
+      }
+  for (double u_in : {0.1, 0.3, 0.6}) {
+    Scene s = gas_scene(box, {5, 2, 10}, u_in);
+    s.gravity = Vec3::Zero();  // the gas's own weight is no part of Ergun's law
+    s.particle_count = static_cast<int>(x.size());
+    Simulation sim(s, ParticleStore(particles_at(s, x, v)), 2);
+    const GasSolver& g = sim.gas()->solver();
+    const GasGrid& grid = g.grid();
+    // Layers 1..3 lie inside the bed (cells 0..4), clear of the inlet and the surface.
+    auto layer_mean = [&](const std::vector<double>& f, int k) {
+      double sum = 0.0;
+      for (int j = 0; j < grid.n[1]; ++j)
+        for (int i = 0; i < grid.n[0]; ++i) sum += f[static_cast<std::size_t>(grid.cell(i, j, k))];
+      return sum / (grid.n[0] * grid.n[1]);
+    };
+    // Steady in the bed (the freeboard's wall boundary layers keep growing for seconds,
+    // but they do not change the bed's gradient).
+    double gradient = 0.0, last = 0.0;
+    int steps = 0;
+    for (; steps < 500; ++steps) {
+      sim.gas_step();
+      gradient = (layer_mean(g.p, 1) - layer_mean(g.p, 3)) / (2.0 * grid.h[2]);
+      if (steps > 10 && std::abs(gradient - last) < 1e-9 * gradient) break;
+      last = gradient;
+    }
+    EXPECT_LT(steps, 500) << "the fixed bed did not reach a steady state";
+    // The void fraction the gas crosses between the two layer centres.
+    const double eps = 0.25 * layer_mean(g.eps, 1) + 0.5 * layer_mean(g.eps, 2) + 0.25 * layer_mean(g.eps, 3);
+    const double ergun = kernels::ergun_pressure_gradient(s.gas.density, s.gas.viscosity, eps,
+                                                          s.diameter, u_in);
+    std::printf("  U = %.1f m/s: eps %.4f, -dp/dz %.1f Pa/m vs Ergun %.1f Pa/m (ratio %.4f) after "
+                "%d gas steps\n", u_in, eps, gradient, ergun, gradient / ergun, steps);
+    EXPECT_NEAR(eps, 0.41, 0.02);
+    EXPECT_NEAR(gradient / ergun, 1.0, 0.05);
+  }
+}
+
+// One sphere of 0.1 mm falling from rest in still air reaches the slip at which the drag
+// law balances its weight less buoyancy (about 0.25 m/s, Re about 2; relaxation time
+// 0.025 s, so 0.25 s leaves e^-10 of the transient).
+TEST(GasCoupling, SingleSphereReachesTerminalVelocity) {
+  Scene s = gas_scene(Vec3(0.010, 0.010, 0.100), {5, 5, 10}, 0.0);
+  s.diameter = 1e-4;
+  s.skin = 2e-3;  // one particle: a wide skin keeps the cell grid small and rebuilds rare
+  s.dt = 1e-5;  // nothing to collide with: the step only has to resolve the drag
+  s.gas.substeps = 10;
+  s.particle_count = 1;
+  Simulation sim(s, particles_at(s, {Vec3(0.005, 0.005, 0.095)}, {Vec3::Zero()}), 1);
+  sim.advance(25000);
+  const ParticleStore& p = sim.particles();
+  const GasCoupling& gc = *sim.gas();
+  const Vec3 x = p.position(0);
+  const Vec3 slip = gc.gas_velocity_at(x) - p.velocity(0);
+  const double eps = gc.void_fraction_at(x);
+  // The balance m g (1 - rho_g/rho_p) = V_p beta(eps, w)/(1 - eps) w, solved for w.
+  const double r = 0.5 * s.diameter, vp = sphere_volume(r);
+  const double weight = s.density * vp * 9.81 * (1.0 - s.gas.density / s.density);
+  double lo = 0.0, hi = 10.0;
+  for (int it = 0; it < 200; ++it) {
+    const double w = 0.5 * (lo + hi);
+    const double drag = vp * kernels::beta_paper(s.gas.density, s.gas.viscosity, eps, s.diameter, w) /
+                        (1.0 - eps) * w;
+    (drag > weight ? hi : lo) = w;
+  }
+  const double expected = 0.5 * (lo + hi);
+  std::printf("  terminal slip %.5f m/s (particle %.5f m/s), drag law %.5f m/s, eps %.7f, "
+              "fell %.1f mm\n", slip.z(), -p.velocity(0).z(), expected, eps, 1e3 * (0.095 - x.z()));
+  EXPECT_NEAR(slip.z() / expected, 1.0, 0.02);
+  EXPECT_LT(std::abs(slip.x()) + std::abs(slip.y()), 1e-3 * expected);
+  // Still gas: the sphere itself moves at nearly the slip.
+  EXPECT_NEAR(-p.velocity(0).z() / expected, 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace wetbed
