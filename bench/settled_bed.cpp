@@ -73,12 +73,16 @@ void save(const std::string& path, const std::string& toml, const State& s) {
 
 }  // namespace
 
-std::unique_ptr<Simulation> settled_muller(Bed bed, int threads) {
+Scene muller_scene(const std::string& stem) {
+  return io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/") + stem + ".toml").scene;
+}
+
+std::unique_ptr<Simulation> settled_muller(Bed bed, int threads, const Scene* scene) {
   static State states[2];
   State& state = states[bed == Bed::Dry ? 0 : 1];
   const io::ResolvedCase rc = io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/") +
                                             case_stem(bed) + ".toml");
-  auto sim = std::make_unique<Simulation>(rc.scene, threads);
+  auto sim = std::make_unique<Simulation>(scene ? *scene : rc.scene, threads);
   const std::size_t n = sim->particles().size();
   const std::string cache = cache_path(bed);
   if (state.empty() && !load(cache, rc.resolved_toml, n, state)) {

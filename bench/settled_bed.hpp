@@ -6,6 +6,7 @@
 // $WETBED_BENCH_CACHE. The cache carries the case's resolved TOML and is ignored when the
 // case changes.
 #include <memory>
+#include <string>
 
 #include "engine/simulation.hpp"
 
@@ -13,7 +14,11 @@ namespace wetbed::bench {
 
 enum class Bed { Dry, Wet };
 
-// A fresh simulation of the settled bed with `threads` threads (0 = all).
-std::unique_ptr<Simulation> settled_muller(Bed bed, int threads);
+// A fresh simulation of the settled bed with `threads` threads (0 = all). With `scene`,
+// the simulation runs that scene (same particles; e.g. with gas) from the settled state.
+std::unique_ptr<Simulation> settled_muller(Bed bed, int threads, const Scene* scene = nullptr);
+
+// The scene of a case file in cases/muller/ (stem without .toml), resolved.
+Scene muller_scene(const std::string& stem);
 
 }  // namespace wetbed::bench

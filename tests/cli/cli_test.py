@@ -154,6 +154,67 @@ class WetRun(unittest.TestCase):
                 self.assertNotIn("bridge_count", f["snapshots"])
 
 
+class GasRun(unittest.TestCase):
+    """A run with gas writes the gas series, the gas fields and their XDMF (issue 4)."""
+
+    FLUID = os.path.join(ROOT, "cases", "muller", "fluidise_dry.toml")
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.proc = run(["run", cls.FLUID, "--out", cls.tmp.name,
+                        "--set", "particles.count=2000", "--set", "run.duration=0.02",
+                        "--set", "output.snapshot_interval=0.01"])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_gas_series_fields_and_xdmf(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertIn("pressure drop", self.proc.stdout)
+        h5 = os.path.join(self.tmp.name, "fluidise_dry.h5")
+        with h5py.File(h5, "r") as f:
+            ts = f["timeseries"]
+            frames = f["snapshots/time"].shape[0]
+            self.assertEqual(frames, 3)
+            for name in ["pressure_drop", "superficial_velocity", "pressure_iterations",
+                         "mass_residual", "gas_cfl", "void_fraction_clamps", "drag_imbalance"]:
+                self.assertIn(name, ts)
+            np.testing.assert_allclose(ts["superficial_velocity"][1:], 0.9)
+            # Every gas step conserves mass and exchanges momentum to round-off.
+            self.assertLess(ts["mass_residual"][:].max(), 1e-12)
+            self.assertLess(ts["drag_imbalance"][:].max(), 1e-12)
+            self.assertGreater(ts["pressure_drop"][-1], 0.0)
+            eps = f["snapshots/gas/void_fraction"]
+            self.assertEqual(eps.shape, (frames, 24, 3, 12))
+            self.assertEqual(f["snapshots/gas/velocity"].shape, (frames, 24, 3, 12, 3))
+            # Solid volume on the grid = the particles' volume (trilinear, folded back).
+            cell = 0.044 / 12 * 0.010 / 3 * 0.120 / 24
+            solid = ((1.0 - eps[-1]) * cell).sum()
+            np.testing.assert_allclose(solid, 2000 * np.pi / 6 * 1.2e-3 ** 3, rtol=1e-9)
+            self.assertEqual(list(f["gas/cells"][:]), [12, 3, 24])
+        tree = ET.parse(os.path.join(self.tmp.name, "fluidise_dry.gas.xdmf"))
+        with h5py.File(h5, "r") as f:
+            grids = tree.getroot().findall(".//Grid[@GridType='Uniform']")
+            self.assertEqual(len(grids), frames)
+            for item in tree.getroot().iter("DataItem"):
+                if item.get("Format") != "HDF":
+                    continue
+                name, path = item.text.strip().split(":")
+                dims = tuple(int(x) for x in item.get("Dimensions").split())
+                self.assertEqual(f[path].shape, dims, path)
+
+    def test_dry_settle_has_no_gas_outputs(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = run(["run", CASE, "--out", d, "--quiet"] + SMALL)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
+                self.assertNotIn("pressure_drop", f["timeseries"])
+                self.assertNotIn("gas", f["snapshots"])
+            self.assertFalse(os.path.exists(os.path.join(d, "settle.gas.xdmf")))
+
+
 class BadInput(unittest.TestCase):
     def check_refused(self, args, *needles):
         p = run(args)

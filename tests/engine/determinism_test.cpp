@@ -58,5 +58,38 @@ TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
   }
 }
 
+// The same with gas (U = 0.9 m/s through the agitated lattice, 4 x 3 x 8 cells): the
+// serial deposition, the single-threaded Eigen solves and per-particle forces keep the
+// bytes of particles and gas fields equal for any thread count.
+TEST(Determinism, IdenticalBytesWithGas) {
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  Scene s = agitated_lattice();
+  s.gas.enabled = true;
+  s.gas.cells[0] = 4;
+  s.gas.cells[1] = 3;
+  s.gas.cells[2] = 8;
+  s.gas.inflow = {{0.0, 0.9}};
+  s.gas.dt = 1e-4;
+  s.dt = 1e-4 / 27;
+  s.gas.substeps = 27;
+  std::vector<std::unique_ptr<Simulation>> runs;
+  for (const int threads : {1, 2, 8}) {
+    runs.push_back(std::make_unique<Simulation>(s, threads));
+    runs.back()->advance(27 * 100);  // 10 ms, 100 gas steps
+  }
+  ASSERT_EQ(runs[0]->diagnostics().gas_steps, 100);
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    ParticleStore& a = runs[0]->mutable_particles();
+    ParticleStore& b = runs[r]->mutable_particles();
+    for (auto field : {&ParticleStore::x, &ParticleStore::vz, &ParticleStore::gas_fx,
+                       &ParticleStore::gas_fz, &ParticleStore::fz})
+      EXPECT_TRUE(same_bytes(a.*field, b.*field)) << "run " << r;
+    const GasSolver& ga = runs[0]->gas()->solver();
+    const GasSolver& gb = runs[r]->gas()->solver();
+    EXPECT_EQ(std::memcmp(ga.p.data(), gb.p.data(), ga.p.size() * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(ga.u[2].data(), gb.u[2].data(), ga.u[2].size() * sizeof(double)), 0);
+  }
+}
+
 }  // namespace
 }  // namespace wetbed

@@ -220,3 +220,70 @@ TEST(CaseFile, ViscousLiquidBoundsTheTimeStep) {
 
 }  // namespace
 }  // namespace wetbed::io
+
+namespace wetbed::io {
+namespace {
+
+const std::string gas_case = valid_case + R"(
+[gas]
+cells = [12, 3, 24]
+superficial_velocity = 0.9
+)";
+
+TEST(CaseFile, GasDefaultsFollowModelMd) {
+  const ResolvedCase rc = load_case_text(gas_case, "gas.toml");
+  const Gas& g = rc.scene.gas;
+  EXPECT_TRUE(g.enabled);
+  EXPECT_EQ(g.cells[0], 12);
+  EXPECT_EQ(g.cells[2], 24);
+  EXPECT_DOUBLE_EQ(g.density, 1.205);
+  EXPECT_DOUBLE_EQ(g.viscosity, 1.8e-5);
+  EXPECT_DOUBLE_EQ(g.dt, 1e-4);
+  EXPECT_DOUBLE_EQ(g.eps_min, 0.3);
+  EXPECT_EQ(g.drag, DragLaw::Paper);
+  EXPECT_EQ(g.void_fraction, VoidFraction::Trilinear);
+  EXPECT_FALSE(g.free_slip_y);
+  EXPECT_DOUBLE_EQ(g.superficial_velocity(3.0), 0.9);
+  // t_c/20 = 3.7355e-6 s is rounded down to 1e-4/27 so that 27 steps make a gas step.
+  EXPECT_EQ(g.substeps, 27);
+  EXPECT_DOUBLE_EQ(rc.scene.dt, 1e-4 / 27);
+  // Without [gas] there is none.
+  EXPECT_FALSE(load_case_text(valid_case, "dry.toml").scene.gas.enabled);
+}
+
+TEST(CaseFile, InflowScheduleIsPiecewiseLinear) {
+  const ResolvedCase rc = load_case_text(
+      valid_case + "[gas]\ncells = [12, 3, 24]\ninflow = [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]\n",
+      "ramp.toml");
+  const Gas& g = rc.scene.gas;
+  EXPECT_DOUBLE_EQ(g.superficial_velocity(10.0), 0.9);
+  EXPECT_DOUBLE_EQ(g.superficial_velocity(20.0), 0.45);
+  EXPECT_DOUBLE_EQ(g.superficial_velocity(30.0), 0.0);
+}
+
+TEST(CaseFile, RefusesBadGasInput) {
+  auto refused = [](const std::string& extra, const std::string& key, const std::string& reason) {
+    const auto p = problems(valid_case + "[gas]\n" + extra);
+    ASSERT_EQ(p.size(), 1u) << extra << (p.empty() ? ": accepted" : ": " + p[0]);
+    EXPECT_EQ(p[0].rfind("bad.toml: " + key, 0), 0u) << p[0];
+    EXPECT_THAT(p[0], testing::ContainsRegex(reason));
+  };
+  refused("superficial_velocity = 0.9\n", "gas.cells", "is required");
+  refused("cells = [12, 3]\n", "gas.cells", "three integers");
+  refused("cells = [12, 1, 24]\n", "gas.cells", "three integers >= 2");
+  refused("cells = [100, 3, 24]\n", "gas.cells", "smaller than a particle");
+  refused("cells = [12, 3, 24]\nviscosity = -1.0\n", "gas.viscosity", "must be > 0");
+  refused("cells = [12, 3, 24]\neps_min = 1.5\n", "gas.eps_min", "must lie in");
+  refused("cells = [12, 3, 24]\ndrag = \"stokes\"\n", "gas.drag", "must be one of");
+  refused("cells = [12, 3, 24]\ninflow = [[1.0, 0.9], [0.5, 0.0]]\n", "gas.inflow", "increasing times");
+  refused("cells = [12, 3, 24]\ninflow = [[0.0, 0.9]]\nsuperficial_velocity = 0.9\n", "gas.inflow", "not both");
+  refused("cells = [12, 3, 24]\nsolverr = \"cg\"\n", "gas.solverr", "did you mean gas.solver");
+  // A given particle step must divide the gas step.
+  const auto p = problems(gas_case, {"run.dt=3e-6"});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_THAT(p[0], testing::ContainsRegex("bad.toml: run.dt \\(from --set\\): .*whole number"));
+  EXPECT_TRUE(problems(gas_case, {"run.dt=2.5e-6"}).empty());
+}
+
+}  // namespace
+}  // namespace wetbed::io

@@ -1,0 +1,75 @@
+// The gas phase (issue 4) on the settled Müller bed: one gas solve on the paper's grid
+// (12 x 3 x 24) and on grids 2x and 4x finer per axis, one whole coupling step
+// (deposition, drag, solve, particle forces), and the coupled step as advance() runs it
+// (one gas step + its 27 particle steps), dry and wet.
+//
+//   build/release/bench/wetbed_gas_bench --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "engine/gas_coupling.hpp"
+#include "settled_bed.hpp"
+
+namespace wetbed::bench {
+namespace {
+
+Scene fluidised_scene(Bed bed, int refine) {
+  Scene s = muller_scene("fluidise_dry");
+  if (bed == Bed::Wet) s.liquid = muller_scene("settle_wet_1e-4").liquid;
+  for (int& c : s.gas.cells) c *= refine;
+  return s;
+}
+
+// GasSolver::step alone (momentum predictions, pressure, correction) with the void
+// fraction and drag of the settled bed; arg: refinement per axis.
+void BM_GasSolve(benchmark::State& state) {
+  const int refine = static_cast<int>(state.range(0));
+  const Scene scene = fluidised_scene(Bed::Dry, refine);
+  auto sim = settled_muller(Bed::Dry, 1, &scene);
+  GasCoupling gas(scene, sim->particles().size());
+  ParticleStore& p = sim->mutable_particles();
+  gas.step(p, 0.0, scene.gas.dt);  // deposits eps and the drag of the settled bed
+  GasSolver& solver = gas.mutable_solver();
+  int iterations = 0;
+  for (auto _ : state) {
+    const GasStepStats st = solver.step(scene.gas.dt, 0.9);
+    iterations = st.pressure_iterations;
+  }
+  state.counters["cells"] = solver.grid().cell_count();
+  state.counters["pressure_iterations"] = iterations;
+  state.counters["direct"] = solver.direct() ? 1 : 0;
+}
+BENCHMARK(BM_GasSolve)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmark::kMicrosecond);
+
+// One coupling step: deposition, drag coefficients, the solve and the particle forces
+// (threads: 1 and 2; the deposition is serial for a fixed summation order).
+void BM_CouplingStep(benchmark::State& state) {
+  const Scene scene = fluidised_scene(Bed::Dry, 1);
+  auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)), &scene);
+  sim->in_arena([&] {
+    for (auto _ : state) sim->gas_step();
+  });
+  state.counters["particles_per_s"] = benchmark::Counter(
+      static_cast<double>(sim->particles().size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_CouplingStep)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The coupled step: one gas step and the particle steps it spans, from the settled bed
+// with U = 0.9 m/s switched on. {threads, wet}.
+void BM_CoupledStep(benchmark::State& state) {
+  const Bed bed = state.range(1) ? Bed::Wet : Bed::Dry;
+  const Scene scene = fluidised_scene(bed, 1);
+  auto sim = settled_muller(bed, static_cast<int>(state.range(0)), &scene);
+  const int sub = scene.gas.substeps;
+  for (auto _ : state) sim->advance(sub);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim->particles().size()) * sub, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["substeps"] = sub;
+}
+BENCHMARK(BM_CoupledStep)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
+    ->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+}  // namespace wetbed::bench
+
+BENCHMARK_MAIN();
