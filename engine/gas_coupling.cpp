@@ -22,46 +22,65 @@ GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
   eps_p_.assign(particle_count, 1.0);
   solid_volume_.assign(static_cast<std::size_t>(grid_.cell_count()), 0.0);
   block_drag_.assign(block_count(particle_count, particle_block), Vec3::Zero());
+  for (int a = 0; a < 3; ++a) {
+    const auto d = grid_.face_dims(a);
+    face_stride_[a] = {1, d[0], d[0] * d[1]};
+    inv_h_[a] = 1.0 / grid_.h[a];
+  }
 }
 
-// f(face, weight) for the 8 faces of component a around (x, y, z); the weights sum to 1.
-template <class F>
-void GasCoupling::for_face_weights(int a, double x, double y, double z, F&& f) const {
-  const double q[3] = {x, y, z};
-  kernels::AxisWeights w[3];
-  for (int b = 0; b < 3; ++b)
-    w[b] = b == a ? kernels::axis_weights(q[b], grid_.h[b], 0.0, grid_.first_free(a), grid_.last_free(a))
-                  : kernels::axis_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1);
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) {
-        const double wt = (i ? w[0].w1 : w[0].w0) * (j ? w[1].w1 : w[1].w0) * (k ? w[2].w1 : w[2].w0);
-        f(grid_.face(a, i ? w[0].m1 : w[0].m0, j ? w[1].m1 : w[1].m0, k ? w[2].m1 : w[2].m0), wt);
-      }
-}
-
-template <class F>
-void GasCoupling::for_cell_weights(double x, double y, double z, F&& f) const {
+inline GasCoupling::Stencil GasCoupling::stencil(double x, double y, double z) const {
   const double q[3] = {x, y, z};
   const bool centroid = scene_.gas.void_fraction == VoidFraction::Centroid;
-  kernels::AxisWeights w[3];
-  for (int b = 0; b < 3; ++b)
-    w[b] = centroid ? kernels::nearest_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1)
-                    : kernels::axis_weights(q[b], grid_.h[b], 0.5, 0, grid_.n[b] - 1);
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) {
-        const double wt = (i ? w[0].w1 : w[0].w0) * (j ? w[1].w1 : w[1].w0) * (k ? w[2].w1 : w[2].w0);
-        if (wt != 0.0)
-          f(grid_.cell(i ? w[0].m1 : w[0].m0, j ? w[1].m1 : w[1].m0, k ? w[2].m1 : w[2].m0), wt);
-      }
+  Stencil s;
+  for (int b = 0; b < 3; ++b) {
+    const double u = q[b] * inv_h_[b];
+    s.cell[b] = kernels::axis_weights(u, 0.5, 0, grid_.n[b] - 1);
+    s.face[b] = kernels::axis_weights(u, 0.0, grid_.first_free(b), grid_.last_free(b));
+    s.eps[b] = centroid ? kernels::nearest_weights(u, 0.5, 0, grid_.n[b] - 1) : s.cell[b];
+  }
+  return s;
+}
+
+// The faces of component a around the point: its own axis on the free faces, the other
+// two at cell centres. The weights sum to 1.
+template <class F>
+void GasCoupling::for_faces(const Stencil& s, int a, F&& f) const {
+  const kernels::AxisWeights* w[3];
+  for (int b = 0; b < 3; ++b) w[b] = b == a ? &s.face[b] : &s.cell[b];
+  const std::array<int, 3>& st = face_stride_[a];
+  for (int k = 0; k < 2; ++k) {
+    const int fk = (k ? w[2]->m1 : w[2]->m0) * st[2];
+    const double wk = k ? w[2]->w1 : w[2]->w0;
+    for (int j = 0; j < 2; ++j) {
+      const int fj = fk + (j ? w[1]->m1 : w[1]->m0) * st[1];
+      const double wj = wk * (j ? w[1]->w1 : w[1]->w0);
+      f(fj + w[0]->m0 * st[0], wj * w[0]->w0);
+      f(fj + w[0]->m1 * st[0], wj * w[0]->w1);
+    }
+  }
+}
+
+template <class F>
+void GasCoupling::for_cells(const Stencil& s, F&& f) const {
+  const int nx = grid_.n[0], nxy = grid_.n[0] * grid_.n[1];
+  for (int k = 0; k < 2; ++k) {
+    const int ck = (k ? s.eps[2].m1 : s.eps[2].m0) * nxy;
+    const double wk = k ? s.eps[2].w1 : s.eps[2].w0;
+    for (int j = 0; j < 2; ++j) {
+      const int cj = ck + (j ? s.eps[1].m1 : s.eps[1].m0) * nx;
+      const double wj = wk * (j ? s.eps[1].w1 : s.eps[1].w0);
+      f(cj + s.eps[0].m0, wj * s.eps[0].w0);
+      f(cj + s.eps[0].m1, wj * s.eps[0].w1);
+    }
+  }
 }
 
 void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
   std::fill(solid_volume_.begin(), solid_volume_.end(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double v = sphere_volume(p.radius[i]);
-    for_cell_weights(p.x[i], p.y[i], p.z[i], [&](int c, double w) {
+    for_cells(stencil(p.x[i], p.y[i], p.z[i]), [&](int c, double w) {
       solid_volume_[static_cast<std::size_t>(c)] += w * v;
     });
   }
@@ -96,12 +115,13 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   const bool blend = gas.drag == DragLaw::Blend;
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
+      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
       double e = 0.0;
-      for_cell_weights(p.x[i], p.y[i], p.z[i], [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
+      for_cells(st, [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
       e = std::clamp(e, gas.eps_min, 1.0 - 1e-12);
       Vec3 ug = Vec3::Zero();
       for (int a = 0; a < 3; ++a)
-        for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) { ug[a] += w * uf[a][static_cast<std::size_t>(f)]; });
+        for_faces(st, a, [&](int f, double w) { ug[a] += w * uf[a][static_cast<std::size_t>(f)]; });
       const double slip = (ug - p.velocity(i)).norm();
       const double d = 2.0 * p.radius[i];
       const double beta = blend ? kernels::beta_blend(gas.density, gas.viscosity, e, d, slip)
@@ -112,17 +132,26 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   });
   // 3. The drag as A u - B on the faces (serial: a fixed summation order).
   for (int a = 0; a < 3; ++a) {
+    std::fill(solver_.drag_a[a].begin(), solver_.drag_a[a].end(), 0.0);
+    std::fill(solver_.drag_b[a].begin(), solver_.drag_b[a].end(), 0.0);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+    const double c = c_p_[i];
+    const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
+    for (int a = 0; a < 3; ++a) {
+      double* da = solver_.drag_a[a].data();
+      double* db = solver_.drag_b[a].data();
+      const double cv = c * v[a];
+      for_faces(st, a, [&](int f, double w) {
+        da[f] += w * c;
+        db[f] += w * cv;
+      });
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
     std::vector<double>& da = solver_.drag_a[a];
     std::vector<double>& db = solver_.drag_b[a];
-    std::fill(da.begin(), da.end(), 0.0);
-    std::fill(db.begin(), db.end(), 0.0);
-    const ParticleStore::Reals& v = a == 0 ? p.vx : a == 1 ? p.vy : p.vz;
-    for (std::size_t i = 0; i < n; ++i)
-      for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) {
-        const std::size_t fs = static_cast<std::size_t>(f);
-        da[fs] += w * c_p_[i];
-        db[fs] += w * c_p_[i] * v[i];
-      });
     const auto dims = grid_.face_dims(a);
     for (int k = 0; k < dims[2]; ++k)
       for (int j = 0; j < dims[1]; ++j)
@@ -145,9 +174,10 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     Vec3 drag_sum = Vec3::Zero();
     for (std::size_t i = begin; i < end; ++i) {
+      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
       Vec3 ug = Vec3::Zero(), grad = Vec3::Zero();
       for (int a = 0; a < 3; ++a)
-        for_face_weights(a, p.x[i], p.y[i], p.z[i], [&](int f, double w) {
+        for_faces(st, a, [&](int f, double w) {
           ug[a] += w * uf[a][static_cast<std::size_t>(f)];
           grad[a] += w * gp[a][static_cast<std::size_t>(f)];
         });
@@ -181,20 +211,20 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
 Vec3 GasCoupling::gas_velocity_at(const Vec3& x) const {
   Vec3 u = Vec3::Zero();
   for (int a = 0; a < 3; ++a)
-    for_face_weights(a, x.x(), x.y(), x.z(), [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
+    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
   return u;
 }
 
 Vec3 GasCoupling::pressure_gradient_at(const Vec3& x) const {
   Vec3 g = Vec3::Zero();
   for (int a = 0; a < 3; ++a)
-    for_face_weights(a, x.x(), x.y(), x.z(), [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
+    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
   return g;
 }
 
 double GasCoupling::void_fraction_at(const Vec3& x) const {
   double e = 0.0;
-  for_cell_weights(x.x(), x.y(), x.z(), [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
+  for_cells(stencil(x.x(), x.y(), x.z()), [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
   return e;
 }
 

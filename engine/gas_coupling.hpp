@@ -23,6 +23,7 @@
 #include "engine/gas_solver.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "kernels/cic.hpp"
 
 namespace wetbed {
 
@@ -58,11 +59,17 @@ class GasCoupling {
   const std::vector<double>& particle_eps() const { return eps_p_; }
 
  private:
+  // The axis weights of one point: for the void fraction (trilinear or centroid), for
+  // cell-centred positions (the transverse axes of a face) and for the faces of each axis.
+  struct Stencil {
+    kernels::AxisWeights eps[3], cell[3], face[3];
+  };
+  Stencil stencil(double x, double y, double z) const;
+  template <class F>
+  void for_faces(const Stencil& s, int a, F&& f) const;  // f(face, weight), 8 corners
+  template <class F>
+  void for_cells(const Stencil& s, F&& f) const;         // f(cell, weight), void fraction
   void deposit_void_fraction(const ParticleStore& p);
-  template <class F>
-  void for_face_weights(int a, double x, double y, double z, F&& f) const;
-  template <class F>
-  void for_cell_weights(double x, double y, double z, F&& f) const;
 
   Scene scene_;
   GasGrid grid_;
@@ -70,6 +77,8 @@ class GasCoupling {
   std::vector<double> c_p_, eps_p_;    // per particle: drag coefficient c_i, eps_i
   std::vector<double> solid_volume_;   // per cell, m^3
   std::vector<Vec3> block_drag_;
+  std::array<std::array<int, 3>, 3> face_stride_;  // index stride of faces of a along b
+  std::array<double, 3> inv_h_;
   GasReport report_;
   bool started_ = false;
 };

@@ -6,7 +6,9 @@
 namespace wetbed {
 
 namespace {
-constexpr int direct_solver_max_cells = 20000;
+// Above this, Jacobi-preconditioned CG beats refactoring LDL^T every step (BM_GasSolve:
+// 864 cells LDL^T 0.8 ms vs CG 1.2 ms; 6912 cells 36 ms vs 18 ms).
+constexpr int direct_solver_max_cells = 3000;
 
 // Calls f(idx, f) for every index of a box of dims d, x fastest (the storage order).
 template <class F>
@@ -58,8 +60,10 @@ void GasSolver::build_patterns() {
         if (exists) edges.emplace_back(r, row_of_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]);
       }
     });
-    momentum_[a].set_pattern(static_cast<int>(face_of_row_[a].size()), std::move(edges), direct_,
-                             false);
+    // The velocity rows are dominated by rho eps/dt + A: Jacobi-preconditioned CG needs a
+    // handful of iterations, far cheaper than a factorisation (forced by solver = cholesky).
+    momentum_[a].set_pattern(static_cast<int>(face_of_row_[a].size()), std::move(edges),
+                             gas_.solver == GasSolverKind::Cholesky);
   }
   std::vector<std::pair<int, int>> edges;
   for_each_index(grid_.n, [&](const std::array<int, 3>& idx, int c) {
@@ -68,7 +72,9 @@ void GasSolver::build_patterns() {
       if (++nb[a] < grid_.n[a]) edges.emplace_back(c, grid_.cell(nb[0], nb[1], nb[2]));
     }
   });
-  pressure_.set_pattern(grid_.cell_count(), std::move(edges), direct_, true);
+  // Jacobi beats incomplete Cholesky here: Eigen refactors the latter every step and its
+  // triangular solves cost more than the iterations they save (bench: BM_GasSolve).
+  pressure_.set_pattern(grid_.cell_count(), std::move(edges), direct_);
   phi_ = SparseSpd::Vector::Zero(grid_.cell_count());
 }
 

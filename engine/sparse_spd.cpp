@@ -15,11 +15,9 @@ int entry_position(const SparseSpd::Matrix& a, int r, int c) {
 }
 }  // namespace
 
-void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct,
-                            bool strong) {
+void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct) {
   rows_ = rows;
   direct_ = direct;
-  strong_ = strong;
   edges_ = std::move(edges);
   std::vector<Eigen::Triplet<double, int>> t;
   t.reserve(static_cast<std::size_t>(rows) + 2 * edges_.size());
@@ -42,15 +40,12 @@ void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bo
     edge_pos_cr_[e] = entry_position(a_, edges_[e].second, edges_[e].first);
   }
   ldlt_.reset();
-  cg_ic_.reset();
-  cg_diag_.reset();
+  cg_.reset();
   if (direct_) {
     ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix>>();
     ldlt_->analyzePattern(a_);
-  } else if (strong_) {
-    cg_ic_ = std::make_unique<std::remove_reference_t<decltype(*cg_ic_)>>();
   } else {
-    cg_diag_ = std::make_unique<std::remove_reference_t<decltype(*cg_diag_)>>();
+    cg_ = std::make_unique<std::remove_reference_t<decltype(*cg_)>>();
   }
 }
 
@@ -76,19 +71,12 @@ bool SparseSpd::solve(const Vector& b, Vector& x, double tolerance, int max_iter
     ldlt_->factorize(a_);
     if (ldlt_->info() != Eigen::Success) return false;
     x = ldlt_->solve(b);
-  } else if (strong_) {
-    cg_ic_->setTolerance(tolerance);
-    cg_ic_->setMaxIterations(max_iterations);
-    cg_ic_->compute(a_);
-    if (cg_ic_->info() != Eigen::Success) return false;
-    x = cg_ic_->solveWithGuess(b, x);
-    stats.iterations = static_cast<int>(cg_ic_->iterations());
   } else {
-    cg_diag_->setTolerance(tolerance);
-    cg_diag_->setMaxIterations(max_iterations);
-    cg_diag_->compute(a_);
-    x = cg_diag_->solveWithGuess(b, x);
-    stats.iterations = static_cast<int>(cg_diag_->iterations());
+    cg_->setTolerance(tolerance);
+    cg_->setMaxIterations(max_iterations);
+    cg_->compute(a_);
+    x = cg_->solveWithGuess(b, x);
+    stats.iterations = static_cast<int>(cg_->iterations());
   }
   stats.residual = (b - a_ * x).norm() / b_norm;
   return std::isfinite(stats.residual) && (direct_ || stats.residual <= 10.0 * tolerance);

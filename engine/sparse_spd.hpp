@@ -3,7 +3,7 @@
 // grid) and whose values are refilled every gas step: diagonal entries plus one
 // coefficient per edge (r, c), entering as -coef at (r, c) and (c, r). The pattern is
 // assembled once; refills write the value array in place. Solved with Eigen: a sparse
-// LDL^T factorisation (small grids) or preconditioned conjugate gradients.
+// LDL^T factorisation (small grids) or Jacobi-preconditioned conjugate gradients.
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -25,9 +25,9 @@ class SparseSpd {
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   using Vector = Eigen::VectorXd;
 
-  // rows unknowns, edges (r, c) with r != c. direct: LDL^T, else CG with an incomplete
-  // Cholesky (strong = true) or a diagonal preconditioner.
-  void set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct, bool strong);
+  // rows unknowns, edges (r, c) with r != c. direct: LDL^T, else CG with the diagonal
+  // (Jacobi) preconditioner.
+  void set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct);
 
   int rows() const { return rows_; }
   std::size_t edge_count() const { return edges_.size(); }
@@ -46,15 +46,13 @@ class SparseSpd {
   void refill();
 
   int rows_ = 0;
-  bool direct_ = true, strong_ = false;
+  bool direct_ = true;
   std::vector<std::pair<int, int>> edges_;
   std::vector<double> diag_, coef_;
   std::vector<int> diag_pos_, edge_pos_rc_, edge_pos_cr_;
   Matrix a_;
   std::unique_ptr<Eigen::SimplicialLDLT<Matrix>> ldlt_;
-  std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
-                                           Eigen::IncompleteCholesky<double>>> cg_ic_;
-  std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper>> cg_diag_;
+  std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper>> cg_;
 };
 
 }  // namespace wetbed

@@ -15,18 +15,24 @@ struct AxisWeights {
   double w0, w1;
 };
 
-inline AxisWeights axis_weights(double x, double h, double offset, int lo, int hi) {
-  const double s = x / h - offset;
+// x in units of the spacing: x_over_h = x / h.
+inline AxisWeights axis_weights(double x_over_h, double offset, int lo, int hi) {
+  // Clamped first so that the integer conversion is safe for any input (NaN goes low).
+  double s = x_over_h - offset;
+  if (!(s >= lo - 1.0)) s = lo - 1.0;
+  if (s > hi + 1.0) s = hi + 1.0;
   const double m = std::floor(s);
-  const double f = std::clamp(s - m, 0.0, 1.0);
-  const int mi = static_cast<int>(std::clamp(m, static_cast<double>(lo) - 1.0, static_cast<double>(hi)));
+  const double f = s - m;
+  const int mi = static_cast<int>(m);
   return {std::clamp(mi, lo, hi), std::clamp(mi + 1, lo, hi), 1.0 - f, f};
 }
 
 // All the weight on the point nearest x (the centroid method for cells).
-inline AxisWeights nearest_weights(double x, double h, double offset, int lo, int hi) {
-  const int m = static_cast<int>(std::floor(x / h - offset + 0.5));
-  const int c = std::clamp(m, lo, hi);
+inline AxisWeights nearest_weights(double x_over_h, double offset, int lo, int hi) {
+  double s = x_over_h - offset + 0.5;
+  if (!(s >= lo - 1.0)) s = lo - 1.0;
+  if (s > hi + 1.0) s = hi + 1.0;
+  const int c = std::clamp(static_cast<int>(std::floor(s)), lo, hi);
   return {c, c, 1.0, 0.0};
 }
 

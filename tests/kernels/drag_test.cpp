@@ -58,21 +58,21 @@ TEST(Drag, ErgunPressureGradientIsBetaTimesInterstitialSlipOverEps) {
 TEST(CloudInCell, WeightsSumToOneAndFoldAtTheEnds) {
   // Cell centres (offset 1/2) of 4 cells of 1: a point at 1.25 lies 3/4 of the way from
   // centre 0.5 (cell 0) to 1.5 (cell 1).
-  AxisWeights w = axis_weights(1.25, 1.0, 0.5, 0, 3);
+  AxisWeights w = axis_weights(1.25, 0.5, 0, 3);
   EXPECT_EQ(w.m0, 0);
   EXPECT_EQ(w.m1, 1);
   EXPECT_DOUBLE_EQ(w.w0, 0.25);
   EXPECT_DOUBLE_EQ(w.w1, 0.75);
   // Within half a cell of a wall everything goes to the wall cell.
-  w = axis_weights(0.2, 1.0, 0.5, 0, 3);
+  w = axis_weights(0.2, 0.5, 0, 3);
   EXPECT_EQ(w.m0, 0);
   EXPECT_EQ(w.m1, 0);
   EXPECT_DOUBLE_EQ(w.w0 + w.w1, 1.0);
-  w = axis_weights(3.9, 1.0, 0.5, 0, 3);
+  w = axis_weights(3.9, 0.5, 0, 3);
   EXPECT_EQ(w.m0, 3);
   EXPECT_EQ(w.m1, 3);
   // Faces (offset 0) with only 1..3 free: a point between face 0 and 1 folds onto 1.
-  w = axis_weights(0.4, 1.0, 0.0, 1, 3);
+  w = axis_weights(0.4, 0.0, 1, 3);
   EXPECT_EQ(w.m0, 1);
   EXPECT_EQ(w.m1, 1);
   EXPECT_DOUBLE_EQ(w.w0 + w.w1, 1.0);
@@ -80,7 +80,7 @@ TEST(CloudInCell, WeightsSumToOneAndFoldAtTheEnds) {
   // (the fold-back is exact): midpoint sum over 4000 points.
   double cell[4] = {0, 0, 0, 0};
   for (int k = 0; k < 4000; ++k) {
-    const AxisWeights q = axis_weights((k + 0.5) / 1000.0, 1.0, 0.5, 0, 3);
+    const AxisWeights q = axis_weights((k + 0.5) / 1000.0, 0.5, 0, 3);
     cell[q.m0] += q.w0;
     cell[q.m1] += q.w1;
   }
