@@ -145,13 +145,16 @@ class WetRun(unittest.TestCase):
         with open(os.path.join(self.tmp.name, "settle.xdmf")) as fh:
             self.assertIn("/snapshots/bridge_count", fh.read())
 
-    def test_dry_run_has_no_bridge_outputs(self):
+    def test_dry_run_has_no_bridge_or_gas_outputs(self):
         with tempfile.TemporaryDirectory() as d:
             p = run(["run", CASE, "--out", d, "--quiet"] + SMALL)
             self.assertEqual(p.returncode, 0, p.stderr)
             with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
                 self.assertNotIn("bridges", f["timeseries"])
                 self.assertNotIn("bridge_count", f["snapshots"])
+                self.assertNotIn("pressure_drop", f["timeseries"])
+                self.assertNotIn("gas", f["snapshots"])
+            self.assertFalse(os.path.exists(os.path.join(d, "settle.gas.xdmf")))
 
 
 class GasRun(unittest.TestCase):
@@ -204,15 +207,6 @@ class GasRun(unittest.TestCase):
                 name, path = item.text.strip().split(":")
                 dims = tuple(int(x) for x in item.get("Dimensions").split())
                 self.assertEqual(f[path].shape, dims, path)
-
-    def test_dry_settle_has_no_gas_outputs(self):
-        with tempfile.TemporaryDirectory() as d:
-            p = run(["run", CASE, "--out", d, "--quiet"] + SMALL)
-            self.assertEqual(p.returncode, 0, p.stderr)
-            with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
-                self.assertNotIn("pressure_drop", f["timeseries"])
-                self.assertNotIn("gas", f["snapshots"])
-            self.assertFalse(os.path.exists(os.path.join(d, "settle.gas.xdmf")))
 
 
 class BadInput(unittest.TestCase):
