@@ -28,6 +28,7 @@ struct Diagnostics {
   std::int64_t bridges_formed = 0;    // particle-particle and particle-wall
   std::int64_t bridges_ruptured = 0;
   std::int64_t bridge_evaluations = 0;  // bridge force evaluations in the passes
+  std::int64_t h_min_clamps = 0;      // of those, at a gap below H_min (forces use H_min)
   double capillary_work = 0.0;        // J taken out of the motion by capillary forces
   double viscous_work = 0.0;          // J dissipated by the viscous forces (>= 0)
 

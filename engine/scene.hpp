@@ -117,6 +117,10 @@ struct Scene {
   TimeStepBound dt_bound = TimeStepBound::Explicit;
   double dt_factor = 20.0;  // dt = t_c / dt_factor when automatic
 
+  // Guards (MODEL.md 6): the run stops, naming the pair or particle, when an overlap
+  // exceeds this fraction of the smaller radius; 0 switches the guard off.
+  double max_overlap = 0.05;
+
   double skin = 0.0;        // neighbour-list skin, m
   int reorder_every = 10;   // Morton-reorder particles every this many rebuilds
 

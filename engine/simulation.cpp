@@ -65,6 +65,7 @@ void Simulation::initialise() {
   block_floor_force_.assign(nb, 0.0);
   block_wall_force_.assign(nb, Vec3::Zero());
   block_wall_contacts_.assign(nb, 0);
+  wall_overlap_.assign(nb, WorstOverlap{});
   if (scene_.gas.enabled) {
     for (auto* a : {&p_.gas_fx, &p_.gas_fy, &p_.gas_fz}) a->assign(p_.size(), 0.0);
     gas_ = std::make_unique<GasCoupling>(scene_, p_.size());
@@ -87,7 +88,8 @@ void Simulation::gas_step() {
     });
     gas_->step(p, time(), scene_.dt * scene_.gas.substeps);
     const GasStepStats& st = gas_->report().solve;
-    if (!st.converged || !std::isfinite(gas_->report().pressure_drop)) {
+    check_gas_fields();
+    if (!st.converged) {
       std::ostringstream msg;
       msg << "the gas solve did not converge (velocity residual " << st.momentum_residual
           << ", pressure residual " << st.pressure_residual << " after " << st.pressure_iterations
@@ -123,6 +125,7 @@ void Simulation::advance(std::int64_t steps) {
       check_box_and_rebuild_rule();
       pair_pass(scene_.dt);
       gather(true);
+      check_overlaps();
       ++step_;
     }
   });
@@ -188,6 +191,63 @@ void Simulation::check_box_and_rebuild_rule() {
   if (4.0 * max_d2 > scene_.skin * scene_.skin) rebuild();
 }
 
+void Simulation::check_overlaps() const {
+  const double limit = scene_.max_overlap;
+  if (!(limit > 0.0)) return;
+  auto worst_of = [](const std::vector<WorstOverlap>& blocks) {
+    WorstOverlap w;
+    for (const WorstOverlap& b : blocks)
+      if (b.fraction > w.fraction) w = b;
+    return w;
+  };
+  const WorstOverlap pw = worst_of(pair_overlap_), ww = worst_of(wall_overlap_);
+  if (pw.fraction <= limit && ww.fraction <= limit) return;
+  std::ostringstream msg;
+  msg.precision(4);
+  if (pw.fraction >= ww.fraction) {
+    const auto k = static_cast<std::size_t>(pw.where);
+    const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+    const double rel = (p_.velocity(i) - p_.velocity(j)).norm();
+    msg << "particles " << p_.id[i] << " and " << p_.id[j] << " overlap by "
+        << 100.0 * pw.fraction << " % of the smaller radius (limit " << 100.0 * limit
+        << " %, max_overlap); relative speed " << rel << " m/s. The contact is too soft for "
+        << "this impact or dt too large: raise material.normal_stiffness, lower run.dt, or "
+        << "raise guards.max_overlap";
+  } else {
+    const auto i = static_cast<std::size_t>(ww.where / 3);
+    const int a = static_cast<int>(ww.where % 3);
+    msg << "particle " << p_.id[i] << " overlaps the " << "xyz"[a] << " wall by "
+        << 100.0 * ww.fraction << " % of its radius (limit " << 100.0 * limit
+        << " %, max_overlap); velocity " << p_.velocity(i).transpose() << " m/s. Raise "
+        << "walls.normal_stiffness, lower run.dt, or raise guards.max_overlap";
+  }
+  throw SimulationError(step_ + 1, msg.str());
+}
+
+void Simulation::check_gas_fields() const {
+  const GasSolver& g = gas_->solver();
+  const GasGrid& grid = g.grid();
+  auto cell_name = [&](std::size_t c) {
+    const int n0 = grid.n[0], n1 = grid.n[1];
+    const int ci = static_cast<int>(c);
+    std::ostringstream s;
+    s << "cell (" << ci % n0 << ", " << (ci / n0) % n1 << ", " << ci / (n0 * n1) << ")";
+    return s.str();
+  };
+  for (std::size_t c = 0; c < g.p.size(); ++c)
+    if (!std::isfinite(g.p[c]) || !std::isfinite(g.eps[c]))
+      throw SimulationError(step_, "the gas " + std::string(std::isfinite(g.p[c]) ? "void fraction" : "pressure") +
+                                       " is not finite in " + cell_name(c));
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t f = 0; f < g.u[a].size(); ++f)
+      if (!std::isfinite(g.u[a][f])) {
+        std::ostringstream s;
+        s << "the gas velocity component " << "xyz"[a] << " is not finite on face " << f
+          << " of that component";
+        throw SimulationError(step_, s.str());
+      }
+}
+
 void Simulation::rebuild() {
   grid_.bin(p_);
   if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
@@ -222,6 +282,7 @@ void Simulation::rebuild() {
   pair_force_.resize(pairs_.size());
   pair_clamps_total_ += sum_in_order(pair_clamps_);
   pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
+  pair_overlap_.assign(block_count(pairs_.size(), pair_block), WorstOverlap{});
   if (wet_) {
     for (const BridgeTally& t : pair_tally_) pair_tally_total_ += t;
     pair_tally_total_.alive = 0;  // a count at one instant, not a total
@@ -261,6 +322,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
                                                 std::size_t b) {
     std::int64_t clamps = 0;
     BridgeTally tally;
+    WorstOverlap worst;
     for (std::size_t k = begin; k < end; ++k) {
       const std::int32_t i = pairs_.first[k], j = pairs_.second[k], s = pairs_.slot[k];
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
@@ -305,6 +367,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
       Vec3 f_t = Vec3::Zero();
       std::uint8_t flags = 0;
       if (gap < 0.0) {
+        const double r_small = std::min(r_i, r_j);
+        if (-gap > worst.fraction * r_small) worst = {-gap / r_small, static_cast<std::int64_t>(k)};
         const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
         bool clamped = false;
         f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
@@ -330,6 +394,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
           f_n += bf.f_n;
           f_t += bf.f_t;
           tally.add(bf, spring_dt);
+          tally.h_min_clamps += gap < bc.h_min;
           flags |= pair_flag::bridge;
         }
       }
@@ -339,6 +404,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
     }
     pair_clamps_[b] += clamps;
+    pair_overlap_[b] = worst;
     if constexpr (Wet) pair_tally_[b].add_step(tally);
   });
 }
@@ -360,6 +426,7 @@ void Simulation::gather_impl(bool kick) {
     std::int32_t wall_contacts = 0;
     std::int64_t clamps = 0;
     BridgeTally tally;
+    WorstOverlap worst;
     for (std::size_t i = begin; i < end; ++i) {
       const double r = p.radius[i];
       Vec3 f = p.mass[i] * g;
@@ -411,6 +478,8 @@ void Simulation::gather_impl(bool kick) {
         double f_n = 0.0;
         Vec3 f_t = Vec3::Zero();
         if (gap < 0.0) {
+          if (-gap > worst.fraction * r)
+            worst = {-gap / r, static_cast<std::int64_t>(3 * i) + a};
           bool clamped = false;
           f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
                                               clamped);
@@ -431,6 +500,7 @@ void Simulation::gather_impl(bool kick) {
             f_n += bf.f_n;
             f_t += bf.f_t;
             tally.add(bf, spring_dt);
+            tally.h_min_clamps += gap < bc.h_min;
           }
         }
         if (a == 2 && low) floor_force += f_n;
@@ -461,6 +531,7 @@ void Simulation::gather_impl(bool kick) {
     block_floor_force_[b] = floor_force;
     block_wall_force_[b] = wall_force;
     block_wall_contacts_[b] = wall_contacts;
+    wall_overlap_[b] = worst;
     wall_clamps_[b] += clamps;
     if constexpr (WallBridges) wall_tally_[b].add_step(tally);
   });
@@ -520,6 +591,7 @@ Diagnostics Simulation::diagnostics() {
     d.bridges_formed = pairs.formed + walls.formed;
     d.bridges_ruptured = pairs.ruptured + walls.ruptured;
     d.bridge_evaluations = pairs.evaluations + walls.evaluations;
+    d.h_min_clamps = pairs.h_min_clamps + walls.h_min_clamps;
     d.capillary_work = pairs.capillary_work + walls.capillary_work;
     d.viscous_work = pairs.viscous_work + walls.viscous_work;
   }

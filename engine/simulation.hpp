@@ -43,6 +43,7 @@ struct BridgeTally {
   std::int64_t formed = 0, ruptured = 0;
   std::int64_t alive = 0;        // at the last step (not summed over steps)
   std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
+  std::int64_t h_min_clamps = 0; // evaluations at a gap below H_min (forces use H_min)
   double capillary_work = 0.0, viscous_work = 0.0;
 
   // One bridge force acting for dt.
@@ -63,6 +64,7 @@ struct BridgeTally {
     ruptured += t.ruptured;
     alive += t.alive;
     evaluations += t.evaluations;
+    h_min_clamps += t.h_min_clamps;
     capillary_work += t.capillary_work;
     viscous_work += t.viscous_work;
     return *this;
@@ -124,6 +126,8 @@ class Simulation {
   template <bool WallBridges, bool WithGas>
   void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
+  void check_overlaps() const;  // the max_overlap guard, after the force passes
+  void check_gas_fields() const;
 
   Scene scene_;
   std::unique_ptr<tbb::task_arena> arena_;
@@ -151,6 +155,13 @@ class Simulation {
   std::vector<Vec3> block_wall_force_;
   std::vector<std::int32_t> block_wall_contacts_;
   std::vector<std::int64_t> block_carried_;  // pair states carried at a rebuild, per block
+  // Largest overlap / smaller radius of each pair block (and the pair) and of each
+  // particle block against the walls (and the particle, axis), for the overlap guard.
+  struct WorstOverlap {
+    double fraction = 0.0;
+    std::int64_t where = -1;  // pair index, or particle index * 3 + axis
+  };
+  std::vector<WorstOverlap> pair_overlap_, wall_overlap_;
   // Wet scenes only: per pair block (folded into the total at each rebuild, when the
   // blocks change) and per particle block.
   std::vector<BridgeTally> pair_tally_, wall_tally_;

@@ -18,6 +18,7 @@
 #include "engine/packing.hpp"
 #include "kernels/bridge.hpp"
 #include "kernels/contact.hpp"
+#include "kernels/drag.hpp"
 
 namespace wetbed::io {
 
@@ -486,6 +487,25 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
 void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
   Gas& g = s.gas;
   if (!g.enabled || !(s.dt > 0.0) || !(g.dt > 0.0)) return;
+  // The particles hold their drag for a gas step: explicit in the drag, stable for
+  // dt_g < 2 tau with tau = rho_p (1 - eps)/beta, shortest in the densest bed at the
+  // fastest inflow (MODEL.md 6). Refused above tau, noted otherwise.
+  double u_max = 0.0;
+  for (const auto& pt : g.inflow) u_max = std::max(u_max, std::abs(pt.second));
+  const double e = g.eps_min;
+  const double beta = kernels::beta_ergun(g.density, g.viscosity, e, s.diameter, u_max / e);
+  const double tau = s.density * (1.0 - e) / beta;
+  if (g.dt > tau) {
+    r.fail("gas.dt", fmt::format("{} s exceeds the particle drag relaxation time {} s (rho_p (1 - "
+                                 "eps)/beta at eps_min = {} and U = {} m/s): the drag the particles "
+                                 "hold over a gas step would overshoot; use gas.dt <= {} s",
+                                 format_number(g.dt), format_number(tau), format_number(e),
+                                 format_number(u_max), format_number(0.1 * tau)));
+    return;
+  }
+  out.notes.push_back(fmt::format("gas.dt = {} s: 1/{:.0f} of the shortest drag relaxation time "
+                                  "{} s (eps_min, U = {} m/s)", format_number(g.dt), tau / g.dt,
+                                  format_number(tau), format_number(u_max)));
   const double ratio = g.dt / s.dt;
   if (s.dt_bound == TimeStepBound::Explicit) {
     const double n = std::round(ratio);
@@ -663,6 +683,13 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   if (auto v = r.integer("neighbors.reorder_every", 10)) {
     if (*v < 0) r.fail("neighbors.reorder_every", "must be >= 0 (0 never reorders)");
     s.reorder_every = static_cast<int>(*v);
+  }
+  if (auto v = r.real("guards.max_overlap", 0.05, "")) {
+    s.max_overlap = *v;
+    if (!(*v >= 0.0 && *v < 1.0))
+      r.fail("guards.max_overlap", "must lie in [0, 1): the largest overlap as a fraction of the "
+                                   "smaller radius before the run stops (0: no guard; got " +
+                                       format_number(*v) + ")");
   }
   read_liquid(r, s);
   read_gas(r, s, geometry_ok);

@@ -48,6 +48,7 @@ const RealColumn wet_real_columns[] = {
 const CountColumn wet_count_columns[] = {
     {"bridges", &Diagnostics::bridges},
     {"wall_bridges", &Diagnostics::wall_bridges},
+    {"h_min_clamps", &Diagnostics::h_min_clamps},  // since t = 0
 };
 const CountColumn wet_event_columns[] = {
     {"bridges_formed", &Diagnostics::bridges_formed},

@@ -38,8 +38,9 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
              "together {:.4f} x\n", d.floor_force, d.floor_force / w, s.weight, d.wall_support / w);
   fmt::print("  bed height        {:.2f} mm (95 % of the particle centres below)\n",
              1e3 * d.bed_height);
-  fmt::print("  clamps            {} normal-force clamps; {} pair histories lost\n",
-             d.normal_force_clamps, d.history_lost);
+  fmt::print("  clamps            {} normal-force clamps{}{}; {} pair histories lost\n",
+             d.normal_force_clamps, d.wet ? fmt::format(", {} bridge evaluations at H < H_min", d.h_min_clamps) : "",
+             d.gas ? fmt::format(", {} void-fraction clamps", d.void_fraction_clamps) : "", d.history_lost);
   if (d.wet)
     fmt::print("  liquid bridges    {} particle-particle, {} particle-wall alive; {} formed, {} "
                "ruptured; dissipated {:.4g} J viscous, {:.4g} J capillary\n",

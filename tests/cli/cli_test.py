@@ -247,12 +247,26 @@ class Failures(unittest.TestCase):
         # which particle and step, and leave a readable file with the last snapshot.
         with tempfile.TemporaryDirectory() as d:
             p = run(["run", CASE, "--out", d, "--quiet"] + SMALL +
-                    ["--set", "physics.gravity=[0.0, 0.0, -1e6]"])
+                    ["--set", "physics.gravity=[0.0, 0.0, -1e6]", "--set", "guards.max_overlap=0"])
             self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
             self.assertIn("left the box", p.stderr)
             with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
                 self.assertEqual(f["summary"].attrs["status"].decode().strip(), "failed")
                 self.assertGreaterEqual(f["snapshots/time"].shape[0], 2)
+
+    def test_overlap_guard_names_the_pair_and_stops(self):
+        # The same violent floor impact with the default 5 % overlap guard: the run stops at
+        # the first contact that overlaps too far, naming the pair or wall, before anything
+        # leaves the box.
+        with tempfile.TemporaryDirectory() as d:
+            p = run(["run", CASE, "--out", d, "--quiet"] + SMALL +
+                    ["--set", "physics.gravity=[0.0, 0.0, -1e6]", "--set", "guards.max_overlap=0.05"])
+            self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+            self.assertRegex(p.stderr, r"step \d+: particle(s \d+ and \d+)? \d* ?overlap")
+            self.assertIn("max_overlap", p.stderr)
+            self.assertNotIn("left the box", p.stderr)
+            with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
+                self.assertEqual(f["summary"].attrs["status"].decode().strip(), "failed")
 
     def test_killed_run_leaves_a_readable_file(self):
         with tempfile.TemporaryDirectory() as d:

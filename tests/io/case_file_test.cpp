@@ -172,6 +172,12 @@ namespace wetbed::io {
 namespace {
 
 // [liquid] (issue 3): bad values refused with file, key and reason.
+TEST(CaseFile, OverlapGuardDefaultsToFivePercent) {
+  EXPECT_DOUBLE_EQ(load_case_text(valid_case, "a.toml").scene.max_overlap, 0.05);
+  EXPECT_DOUBLE_EQ(load_case_text(valid_case, "a.toml", {"guards.max_overlap=0"}).scene.max_overlap, 0.0);
+  expect_refused({"guards.max_overlap=1.5"}, "guards.max_overlap", "must lie in \\[0, 1\\)");
+}
+
 TEST(CaseFile, RefusesNonPhysicalLiquid) {
   expect_refused({"liquid.relative_volume=-1e-4"}, "liquid.relative_volume", "must lie in \\[0, 1\\)");
   expect_refused({"liquid.relative_volume=1.0"}, "liquid.relative_volume", "must lie in \\[0, 1\\).*got 1\\)");
@@ -283,6 +289,10 @@ TEST(CaseFile, RefusesBadGasInput) {
   ASSERT_EQ(p.size(), 1u);
   EXPECT_THAT(p[0], testing::ContainsRegex("bad.toml: run.dt \\(from --set\\): .*whole number"));
   EXPECT_TRUE(problems(gas_case, {"run.dt=2.5e-6"}).empty());
+  // Tiny light spheres relax to the gas within ~1e-5 s: a gas step of 1e-4 s is refused.
+  const auto q = problems(gas_case, {"particles.diameter=2e-5", "particles.count=10"});
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_THAT(q[0], testing::ContainsRegex("bad.toml: gas.dt: .*drag relaxation time"));
 }
 
 }  // namespace
