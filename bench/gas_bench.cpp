@@ -67,7 +67,7 @@ void BM_CoupledStep(benchmark::State& state) {
   state.counters["substeps"] = sub;
 }
 BENCHMARK(BM_CoupledStep)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
-    ->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace wetbed::bench

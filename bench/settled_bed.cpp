@@ -13,11 +13,18 @@ namespace {
 
 // s of settling: the kinetic energy is below 1e-9 J by then (tests/physics/settled_bed_test;
 // the viscous bridges bring the wet bed to rest sooner).
-double settle_time(Bed bed) { return bed == Bed::Dry ? 0.4 : 0.3; }
+// $WETBED_BENCH_SETTLE_TIME (s) replaces it for smoke runs (ctest bench_smoke), which
+// check that the benchmarks run, not how fast: a bed that has barely fallen will do.
+double settle_time(Bed bed) {
+  if (const char* t = std::getenv("WETBED_BENCH_SETTLE_TIME")) return std::atof(t);
+  return bed == Bed::Dry ? 0.4 : 0.3;
+}
 const char* case_stem(Bed bed) { return bed == Bed::Dry ? "settle" : "settle_wet_1e-4"; }
 
 std::string cache_path(Bed bed) {
-  const std::string name = std::string("settled_") + case_stem(bed) + ".bin";
+  std::string name = std::string("settled_") + case_stem(bed);
+  if (std::getenv("WETBED_BENCH_SETTLE_TIME")) name += std::string("_") + std::getenv("WETBED_BENCH_SETTLE_TIME");
+  name += ".bin";
   if (const char* p = std::getenv("WETBED_BENCH_CACHE")) return std::string(p) + "/" + name;
   return name;
 }
