@@ -100,6 +100,9 @@ void place_particles(const Scene& scene, ParticleStore& p) {
   p.resize(static_cast<std::size_t>(scene.particle_count));
   set_constants(scene, p);
   Random rng(scene.packing.seed);
+  if (scene.packing.method == PackingMethod::File)
+    throw PackingError("packing.method", "a snapshot file is loaded by the case runner "
+                                         "(io/initial_state), not by the engine");
   if (scene.packing.method == PackingMethod::Lattice) {
     if (lattice_site_count(scene) < p.size())
       throw PackingError("particles.count", "the lattice in packing.region holds only " +

@@ -17,7 +17,11 @@ struct Material {
   double friction = 0.10;               // mu_s, -
 };
 
-enum class PackingMethod { Random, Lattice };
+enum class PackingMethod {
+  Random,   // random non-overlapping insertion in the region
+  Lattice,  // simple cubic lattice in the region
+  File,     // a snapshot of an earlier run (io/ loads it; e.g. the settled bed)
+};
 
 struct Packing {
   PackingMethod method = PackingMethod::Random;
@@ -26,6 +30,8 @@ struct Packing {
   double lattice_spacing = 0.0;    // simple cubic lattice pitch, m (lattice only)
   double initial_speed = 0.0;      // velocity components uniform in +-initial_speed, m/s
   std::uint64_t seed = 1;
+  std::string file;                // File: the run's .h5 (resolved path)
+  std::int64_t snapshot = -1;      // File: snapshot index, negative counts from the end
 };
 
 // The liquid of a wet scene (MODEL.md 2). Every particle carries V* V_p of liquid, spread

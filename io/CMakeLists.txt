@@ -2,6 +2,7 @@
 add_library(wetbed_io STATIC
   case_file.cpp
   hdf5.cpp
+  initial_state.cpp
   progress.cpp
   run_output.cpp
   runner.cpp

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "engine/packing.hpp"
+#include "io/initial_state.hpp"
 #include "kernels/bridge.hpp"
 #include "kernels/contact.hpp"
 #include "kernels/drag.hpp"
@@ -290,10 +291,47 @@ Material read_material(Reader& r, const std::string& table, const Material* fall
   return m;
 }
 
-void read_packing(Reader& r, Scene& s, bool geometry_ok) {
+void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& source) {
   const double radius = 0.5 * s.diameter;
-  auto method = r.choice("packing.method", std::string("random"), {"random", "lattice"});
-  s.packing.method = method && *method == "lattice" ? PackingMethod::Lattice : PackingMethod::Random;
+  auto method = r.choice("packing.method", std::string("random"), {"random", "lattice", "file"});
+  s.packing.method = !method ? PackingMethod::Random
+                     : *method == "lattice" ? PackingMethod::Lattice
+                     : *method == "file"    ? PackingMethod::File
+                                            : PackingMethod::Random;
+  if (s.packing.method == PackingMethod::File) {
+    // The other packing keys may stay in the file (switching method by --set); unused.
+    for (const char* k : {"packing.region_min", "packing.region_max", "packing.seed",
+                          "packing.initial_speed", "packing.lattice_spacing"})
+      r.has(k);
+    // A snapshot of an earlier run; a relative path is relative to the case file, and the
+    // resolved case holds the absolute path so that it runs from anywhere.
+    auto file = r.raw("packing.file");
+    const auto* text = file ? file->as_string() : nullptr;
+    if (!text) {
+      r.fail("packing.file", "is required with packing.method = \"file\" (a run's .h5 file)");
+      return;
+    }
+    std::filesystem::path path(text->get());
+    if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+    s.packing.file = std::filesystem::absolute(path).lexically_normal().string();
+    r.assign("packing.file", s.packing.file);
+    if (auto v = r.integer("packing.snapshot", -1)) s.packing.snapshot = *v;
+    if (!geometry_ok) return;
+    try {
+      const SnapshotShape shape = snapshot_shape(s.packing.file);
+      if (shape.particles != s.particle_count)
+        r.fail("particles.count", fmt::format("is {}, but packing.file {} holds {} particles",
+                                              s.particle_count, s.packing.file, shape.particles));
+      const std::int64_t k = s.packing.snapshot;
+      if (k >= shape.frames || k < -shape.frames)
+        r.fail("packing.snapshot", fmt::format("{} holds snapshots 0..{} (or -1..-{}); got {}",
+                                               s.packing.file, shape.frames - 1, shape.frames, k));
+    } catch (const std::exception& e) {
+      r.fail("packing.file", e.what());
+    }
+    return;
+  }
+  if (r.has("packing.file")) r.fail("packing.file", "is used only with packing.method = \"file\"");
   // Default region: the whole box, one radius in from each wall.
   auto lo = r.vec3("packing.region_min", Vec3::Constant(radius), "m");
   auto hi = r.vec3("packing.region_max", s.box - Vec3::Constant(radius), "m");
@@ -694,7 +732,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   read_liquid(r, s);
   read_gas(r, s, geometry_ok);
   const bool physics_ok = r.ok();  // particles, materials, liquid, gas and box are valid
-  read_packing(r, s, physics_ok);
+  read_packing(r, s, physics_ok, source);
   read_time_step(r, s, out, physics_ok);
   if (physics_ok) fit_gas_substeps(r, s, out);
   if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {

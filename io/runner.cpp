@@ -9,6 +9,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
+#include "io/initial_state.hpp"
 #include "io/progress.hpp"
 
 namespace wetbed::io {
@@ -73,9 +74,14 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
 
   std::unique_ptr<Simulation> sim;
   try {
-    sim = std::make_unique<Simulation>(scene, options.threads);
+    sim = scene.packing.method == PackingMethod::File
+              ? std::make_unique<Simulation>(scene, load_initial_state(scene), options.threads)
+              : std::make_unique<Simulation>(scene, options.threads);
   } catch (const PackingError& e) {
     fmt::print(stderr, "{}: {}: {}\n", rc.source, e.key(), e.what());
+    return exit_bad_input;
+  } catch (const h5::Error& e) {  // the snapshot file changed since the case was read
+    fmt::print(stderr, "{}: packing.file: {}\n", rc.source, e.what());
     return exit_bad_input;
   }
   RunOutput output(out_dir, rc, *sim, options.command_line);

@@ -108,6 +108,51 @@ class RunOutputs(unittest.TestCase):
                                  b["snapshots/" + name][:].tobytes(), name)
 
 
+class StartFromSnapshot(unittest.TestCase):
+    """packing.method = "file" starts a case from a snapshot of an earlier run."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.first = os.path.join(cls.tmp.name, "first")
+        p = run(["run", CASE, "--out", cls.first, "--quiet"] + SMALL)
+        assert p.returncode == 0, p.stderr
+        cls.h5 = os.path.join(cls.first, "settle.h5")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def start(self, *extra):
+        out = os.path.join(self.tmp.name, "second")
+        return out, run(["run", CASE, "--out", out, "--quiet", "--set", "packing.method=\"file\"",
+                         "--set", 'packing.file="%s"' % self.h5, "--set", "particles.count=300",
+                         "--set", "run.duration=0.001"] + list(extra))
+
+    def test_second_run_starts_from_the_last_snapshot(self):
+        out, p = self.start()
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(self.h5, "r") as a, h5py.File(os.path.join(out, "settle.h5"), "r") as b:
+            for name in ["position", "velocity", "angular_velocity"]:
+                self.assertEqual(a["snapshots/" + name][-1].tobytes(),
+                                 b["snapshots/" + name][0].tobytes(), name)
+            toml = b["case"].attrs["toml"]
+            self.assertIn(self.h5, toml.decode() if isinstance(toml, bytes) else toml)
+
+    def test_mismatched_count_and_missing_file_are_refused(self):
+        _, p = self.start("--set", "particles.count=301")
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("particles.count", p.stderr)
+        self.assertIn("holds 300 particles", p.stderr)
+        _, p = self.start("--set", 'packing.file="/nonexistent/run.h5"')
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("packing.file", p.stderr)
+        self.assertIn("cannot open", p.stderr)
+        _, p = self.start("--set", "packing.snapshot=7")
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("packing.snapshot", p.stderr)
+
+
 class WetRun(unittest.TestCase):
     """A wet run writes the bridge columns and per-particle bridge counts (issue 3)."""
 
