@@ -1,5 +1,6 @@
 # State and the step loop. Uses kernels/ only; never touches files or the terminal.
 add_library(wetbed_engine STATIC
+  analysis.cpp
   cell_grid.cpp
   gas_coupling.cpp
   gas_solver.cpp
