@@ -152,16 +152,12 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   for (int a = 0; a < 3; ++a) {
     std::vector<double>& da = solver_.drag_a[a];
     std::vector<double>& db = solver_.drag_b[a];
-    const auto dims = grid_.face_dims(a);
-    for (int k = 0; k < dims[2]; ++k)
-      for (int j = 0; j < dims[1]; ++j)
-        for (int i = 0; i < dims[0]; ++i) {
-          const int m = a == 0 ? i : a == 1 ? j : k;
-          const std::size_t fs = static_cast<std::size_t>(grid_.face(a, i, j, k));
-          const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
-          da[fs] *= inv_v;
-          db[fs] *= inv_v;
-        }
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      const int m = idx[a];
+      const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
+      da[static_cast<std::size_t>(f)] *= inv_v;
+      db[static_cast<std::size_t>(f)] *= inv_v;
+    });
   }
   // 4. The gas step.
   report_.solve = solver_.step(dt, u_in);
@@ -194,16 +190,12 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   for (const Vec3& d : block_drag_) report_.drag_on_particles += d;
   report_.drag_on_gas = Vec3::Zero();
   for (int a = 0; a < 3; ++a) {
-    const auto dims = grid_.face_dims(a);
     double sum = 0.0;
-    for (int k = 0; k < dims[2]; ++k)
-      for (int j = 0; j < dims[1]; ++j)
-        for (int i = 0; i < dims[0]; ++i) {
-          const int m = a == 0 ? i : a == 1 ? j : k;
-          if (!grid_.free_face(a, m)) continue;
-          const std::size_t fs = static_cast<std::size_t>(grid_.face(a, i, j, k));
-          sum += grid_.face_volume(a, m) * (solver_.drag_a[a][fs] * uf[a][fs] - solver_.drag_b[a][fs]);
-        }
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (!grid_.free_face(a, idx[a])) return;
+      const std::size_t fs = static_cast<std::size_t>(f);
+      sum += grid_.face_volume(a, idx[a]) * (solver_.drag_a[a][fs] * uf[a][fs] - solver_.drag_b[a][fs]);
+    });
     report_.drag_on_gas[a] = sum;
   }
 }

@@ -45,9 +45,24 @@ struct GasGrid {
   int first_free(int) const { return 1; }
   int last_free(int a) const { return a == 2 ? n[2] : n[a] - 1; }
   bool free_face(int a, int m) const { return m >= first_free(a) && m <= last_free(a); }
+  // f(idx, flat) over every cell, or every face of component a, in storage order (x fastest).
+  template <class F>
+  void for_each_cell(F&& f) const { for_each_index(n, f); }
+  template <class F>
+  void for_each_face(int a, F&& f) const { for_each_index(face_dims(a), f); }
+
   // Control volume of a face (the half cell of the outlet face), m^3.
   double face_volume(int a, int m) const {
     return (a == 2 && m == n[2]) ? 0.5 * cell_volume() : cell_volume();
+  }
+
+ private:
+  template <class F>
+  static void for_each_index(const std::array<int, 3>& d, F& f) {
+    int flat = 0;
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) f(std::array<int, 3>{i, j, k}, flat++);
   }
 };
 

@@ -9,15 +9,6 @@ namespace {
 // Above this, Jacobi-preconditioned CG beats refactoring LDL^T every step (BM_GasSolve:
 // 864 cells LDL^T 0.8 ms vs CG 1.2 ms; 6912 cells 36 ms vs 18 ms).
 constexpr int direct_solver_max_cells = 3000;
-
-// Calls f(idx, f) for every index of a box of dims d, x fastest (the storage order).
-template <class F>
-void for_each_index(const std::array<int, 3>& d, F&& f) {
-  int flat = 0;
-  for (int k = 0; k < d[2]; ++k)
-    for (int j = 0; j < d[1]; ++j)
-      for (int i = 0; i < d[0]; ++i) f(std::array<int, 3>{i, j, k}, flat++);
-}
 }  // namespace
 
 GasSolver::GasSolver(const GasGrid& grid, const Gas& gas, const Vec3& gravity)
@@ -41,16 +32,15 @@ GasSolver::GasSolver(const GasGrid& grid, const Gas& gas, const Vec3& gravity)
 
 void GasSolver::build_patterns() {
   for (int a = 0; a < 3; ++a) {
-    const auto dims = grid_.face_dims(a);
     row_of_face_[a].assign(static_cast<std::size_t>(grid_.face_count(a)), -1);
     face_of_row_[a].clear();
-    for_each_index(dims, [&](const std::array<int, 3>& idx, int f) {
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       if (!grid_.free_face(a, idx[a])) return;
       row_of_face_[a][static_cast<std::size_t>(f)] = static_cast<int>(face_of_row_[a].size());
       face_of_row_[a].push_back(f);
     });
     std::vector<std::pair<int, int>> edges;
-    for_each_index(dims, [&](const std::array<int, 3>& idx, int f) {
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       const int r = row_of_face_[a][static_cast<std::size_t>(f)];
       if (r < 0) return;
       for (int b = 0; b < 3; ++b) {
@@ -66,7 +56,7 @@ void GasSolver::build_patterns() {
                              gas_.solver == GasSolverKind::Cholesky);
   }
   std::vector<std::pair<int, int>> edges;
-  for_each_index(grid_.n, [&](const std::array<int, 3>& idx, int c) {
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
     for (int a = 0; a < 3; ++a) {
       std::array<int, 3> nb = idx;
       if (++nb[a] < grid_.n[a]) edges.emplace_back(c, grid_.cell(nb[0], nb[1], nb[2]));
@@ -124,8 +114,7 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   rhs_.resize(static_cast<Eigen::Index>(rows));
   x_.resize(static_cast<Eigen::Index>(rows));
   std::size_t e = 0;
-  const auto dims = grid_.face_dims(a);
-  for_each_index(dims, [&](const std::array<int, 3>& idx, int f) {
+  grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
     const int r = row_of_face_[a][static_cast<std::size_t>(f)];
     if (r < 0) return;
     const std::size_t fs = static_cast<std::size_t>(f);
@@ -189,13 +178,14 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
     x_[r] = uf;
   });
   ok = m.solve(rhs_, x_, gas_.tolerance, gas_.max_iterations, stats) && ok;
+  u_star_[a] = u[a];  // fixed faces keep their values
   for (std::size_t r = 0; r < rows; ++r)
-    u[a][static_cast<std::size_t>(face_of_row_[a][r])] = x_[static_cast<Eigen::Index>(r)];
+    u_star_[a][static_cast<std::size_t>(face_of_row_[a][r])] = x_[static_cast<Eigen::Index>(r)];
 }
 
 std::vector<double> GasSolver::continuity_residual(double dt, double superficial_velocity) const {
   std::vector<double> res(static_cast<std::size_t>(grid_.cell_count()));
-  for_each_index(grid_.n, [&](const std::array<int, 3>& idx, int c) {
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
     const std::size_t cs = static_cast<std::size_t>(c);
     double r = (eps[cs] - eps_old[cs]) / dt;
     for (int a = 0; a < 3; ++a)
@@ -228,7 +218,7 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
     const double ef = face_eps(eps, a, q);
     return ef * ef / momentum_diag_[a][f];
   };
-  for_each_index(n, [&](const std::array<int, 3>& idx, int c) {
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
     double d = 0.0;
     for (int a = 0; a < 3; ++a) {
       std::array<int, 3> up = idx;
@@ -250,7 +240,7 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
   phi_.setZero();
   ok = pressure_.solve(rhs, phi_, gas_.tolerance, gas_.max_iterations, stats) && ok;
   for (int a = 0; a < 3; ++a)
-    for_each_index(grid_.face_dims(a), [&](const std::array<int, 3>& idx, int f) {
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       if (!grid_.free_face(a, idx[a])) return;
       std::array<int, 3> lo = idx;
       --lo[a];
@@ -267,7 +257,7 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
 void GasSolver::update_pressure_gradient() {
   const auto& n = grid_.n;
   for (int a = 0; a < 3; ++a)
-    for_each_index(grid_.face_dims(a), [&](const std::array<int, 3>& idx, int f) {
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       if (!grid_.free_face(a, idx[a])) return;
       std::array<int, 3> lo = idx;
       --lo[a];
@@ -281,18 +271,15 @@ void GasSolver::update_pressure_gradient() {
 GasStepStats GasSolver::step(double dt, double superficial_velocity) {
   GasStepStats st;
   set_inflow(superficial_velocity);
-  // Convection uses the old velocities for every component.
-  const std::array<std::vector<double>, 3> old = u;
-  std::array<std::vector<double>, 3> predicted;
+  // Every component's convection sees u^n: the predictions go to u_star_ and replace u
+  // once all three are solved.
   for (int a = 0; a < 3; ++a) {
     LinearSolveStats ls;
     predict(a, dt, ls, st.converged);
     st.momentum_iterations += ls.iterations;
     st.momentum_residual = std::max(st.momentum_residual, ls.residual);
-    predicted[a] = u[a];
-    u[a] = old[a];  // the next component's convection sees u^n
   }
-  for (int a = 0; a < 3; ++a) u[a] = std::move(predicted[a]);
+  for (int a = 0; a < 3; ++a) u[a].swap(u_star_[a]);
   LinearSolveStats ls;
   project(dt, superficial_velocity, ls, st.converged);
   st.pressure_iterations = ls.iterations;

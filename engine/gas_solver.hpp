@@ -84,6 +84,7 @@ class GasSolver {
   std::array<SparseSpd, 3> momentum_;
   std::array<std::vector<double>, 3> momentum_diag_;  // D = rho eps/dt + A per face (0 on fixed faces)
   SparseSpd pressure_;
+  std::array<std::vector<double>, 3> u_star_;  // predicted velocities (reused buffers)
   SparseSpd::Vector rhs_, x_, phi_;
 };
 

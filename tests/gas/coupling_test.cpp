@@ -99,17 +99,12 @@ void check_continuity_and_momentum(GasSolverKind solver, double mass_tolerance) 
     // Gas side: sum over the free faces of V_f (A u - B).
     Vec3 on_gas = Vec3::Zero();
     const GasGrid& grid = g.grid();
-    for (int a = 0; a < 3; ++a) {
-      const auto d = grid.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            const int m = a == 0 ? i : a == 1 ? j : k;
-            if (!grid.free_face(a, m)) continue;
-            const std::size_t f = static_cast<std::size_t>(grid.face(a, i, j, k));
-            on_gas[a] += grid.face_volume(a, m) * (g.drag_a[a][f] * g.u[a][f] - g.drag_b[a][f]);
-          }
-    }
+    for (int a = 0; a < 3; ++a)
+      grid.for_each_face(a, [&](const std::array<int, 3>& idx, int face) {
+        if (!grid.free_face(a, idx[a])) return;
+        const std::size_t f = static_cast<std::size_t>(face);
+        on_gas[a] += grid.face_volume(a, idx[a]) * (g.drag_a[a][f] * g.u[a][f] - g.drag_b[a][f]);
+      });
     worst_momentum = std::max(worst_momentum, (on_particles - on_gas).norm() / scale);
   }
   std::printf("  continuity: max |d(eps)/dt + div(eps u)| h_z = %.2e m/s (U = 0.5 m/s); "
