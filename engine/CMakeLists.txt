@@ -1,6 +1,7 @@
 # State and the step loop. Uses kernels/ only; never touches files or the terminal.
 add_library(wetbed_engine STATIC
   analysis.cpp
+  bed_analysis.cpp
   cell_grid.cpp
   gas_coupling.cpp
   gas_solver.cpp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <numbers>
 
 #include <unsupported/Eigen/FFT>
 
@@ -70,6 +72,181 @@ Spectrum power_spectrum(std::span<const double> series, double dt) {
   }
   s.dominant = s.frequency[best];
   return s;
+}
+
+}  // namespace wetbed
+
+namespace wetbed {
+
+Spectrum welch_spectrum(std::span<const double> series, double dt, std::size_t segment) {
+  Spectrum s;
+  const std::size_t n = series.size();
+  if (n < 4 || !(dt > 0.0)) return s;
+  const std::size_t m = std::clamp<std::size_t>(segment, 4, n);
+  double mean = 0.0;
+  for (const double v : series) mean += v;
+  mean /= static_cast<double>(n);
+  std::vector<double> window(m), x(m);
+  double w2 = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    window[k] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(k) /
+                                     static_cast<double>(m));
+    w2 += window[k] * window[k];
+  }
+  const std::size_t half = m / 2, hop = std::max<std::size_t>(1, m / 2);
+  s.frequency.resize(half + 1);
+  s.power.assign(half + 1, 0.0);
+  for (std::size_t k = 0; k <= half; ++k)
+    s.frequency[k] = static_cast<double>(k) / (static_cast<double>(m) * dt);
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum;
+  std::size_t segments = 0;
+  for (std::size_t start = 0; start + m <= n; start += hop, ++segments) {
+    for (std::size_t k = 0; k < m; ++k) x[k] = (series[start + k] - mean) * window[k];
+    fft.fwd(spectrum, x);
+    for (std::size_t k = 0; k <= half; ++k) {
+      const double scale = (k == 0 || (m % 2 == 0 && k == half)) ? 1.0 : 2.0;
+      s.power[k] += scale * std::norm(spectrum[k]) * dt / w2;
+    }
+  }
+  std::size_t best = 1;
+  for (std::size_t k = 0; k <= half; ++k) {
+    s.power[k] /= static_cast<double>(segments);
+    if (k >= 1 && s.power[k] > s.power[best]) best = k;
+  }
+  s.dominant = s.frequency[best];
+  return s;
+}
+
+BinStatistics::BinStatistics(std::size_t bins) : frames_(bins, 0), particles_(bins, 0) {
+  for (int a = 0; a < 3; ++a) {
+    s1_[a].assign(bins, 0.0);
+    s2_[a].assign(bins, 0.0);
+  }
+}
+
+void BinStatistics::add_frame(std::span<const double> sum_vx, std::span<const double> sum_vy,
+                              std::span<const double> sum_vz, std::span<const std::int64_t> count) {
+  const std::span<const double> sums[3] = {sum_vx, sum_vy, sum_vz};
+  ++total_frames_;
+  for (std::size_t b = 0; b < frames_.size(); ++b) {
+    if (count[b] == 0) continue;
+    ++frames_[b];
+    particles_[b] += count[b];
+    for (int a = 0; a < 3; ++a) {
+      const double mean = sums[a][b] / static_cast<double>(count[b]);  // eq. 27
+      s1_[a][b] += mean;
+      s2_[a][b] += mean * mean;
+    }
+  }
+}
+
+double BinStatistics::mean(std::size_t b, int axis) const {
+  if (frames_[b] == 0) return std::numeric_limits<double>::quiet_NaN();
+  return s1_[axis][b] / static_cast<double>(frames_[b]);
+}
+
+double BinStatistics::variance(std::size_t b, int axis) const {
+  if (frames_[b] == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double m = mean(b, axis);
+  return std::max(0.0, s2_[axis][b] / static_cast<double>(frames_[b]) - m * m);
+}
+
+double BinStatistics::theta(std::size_t b) const {
+  return (variance(b, 0) + variance(b, 1) + variance(b, 2)) / 3.0;
+}
+
+double BinStatistics::mean_count(std::size_t b) const {
+  return total_frames_ > 0 ? static_cast<double>(particles_[b]) / static_cast<double>(total_frames_)
+                           : 0.0;
+}
+
+MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::span<const double> dp) {
+  MinimumFluidisation best;
+  const std::size_t n = std::min(u.size(), dp.size());
+  if (n < 20) return best;
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] < u[b]; });
+  // Prefix sums over the points sorted by U make every candidate break O(1).
+  std::vector<double> su(n + 1, 0.0), sd(n + 1, 0.0), suu(n + 1, 0.0), sud(n + 1, 0.0), sdd(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = u[order[k]], y = dp[order[k]];
+    su[k + 1] = su[k] + x;
+    sd[k + 1] = sd[k] + y;
+    suu[k + 1] = suu[k] + x * x;
+    sud[k + 1] = sud[k] + x * y;
+    sdd[k + 1] = sdd[k] + y * y;
+  }
+  double best_sse = std::numeric_limits<double>::infinity();
+  const std::size_t lo = std::max<std::size_t>(5, n / 20), hi = n - std::max<std::size_t>(5, n / 20);
+  for (std::size_t split = lo; split <= hi; ++split) {
+    // Fixed bed: the first `split` points; plateau: the rest.
+    const double m = static_cast<double>(split);
+    const double sxx = suu[split] - su[split] * su[split] / m;
+    if (!(sxx > 0.0)) continue;
+    const double sxy = sud[split] - su[split] * sd[split] / m;
+    const double b = sxy / sxx;
+    const double a = (sd[split] - b * su[split]) / m;
+    const double syy = sdd[split] - sd[split] * sd[split] / m;
+    const double sse_line = std::max(0.0, syy - b * sxy);
+    const double r = static_cast<double>(n - split);
+    const double c = (sd[n] - sd[split]) / r;
+    const double sse_plateau = std::max(0.0, (sdd[n] - sdd[split]) - r * c * c);
+    if (sse_line + sse_plateau < best_sse && b > 0.0) {
+      best_sse = sse_line + sse_plateau;
+      best.found = true;
+      best.intercept = a;
+      best.slope = b;
+      best.plateau = c;
+    }
+  }
+  if (!best.found) return best;
+  best.velocity = (best.plateau - best.intercept) / best.slope;
+  // A knee must explain the data far better than one straight line through all of it
+  // (a bed that never fluidised, or never defluidised, has no U_mf).
+  const double N = static_cast<double>(n);
+  const double sxx = suu[n] - su[n] * su[n] / N, sxy = sud[n] - su[n] * sd[n] / N;
+  const double sse_one = sxx > 0.0 ? std::max(0.0, (sdd[n] - sd[n] * sd[n] / N) - sxy * sxy / sxx) : 0.0;
+  if (!(best_sse < 0.5 * sse_one)) best.found = false;
+  best.rms_residual = std::sqrt(best_sse / static_cast<double>(n));
+  // A meeting point outside the ramp is no U_mf (e.g. a bed that never fluidised).
+  if (!(best.velocity >= u[order.front()] && best.velocity <= u[order.back()])) best.found = false;
+  return best;
+}
+
+double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau,
+                     double fraction) {
+  const double target = fraction * plateau;
+  for (std::size_t k = 0; k < std::min(t.size(), v.size()); ++k)
+    if (v[k] >= target) return t[k];
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+WindowStats window_stats(std::span<const double> t, std::span<const double> v, double t0, double t1) {
+  WindowStats w;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < std::min(t.size(), v.size()); ++k)
+    if (t[k] >= t0 && t[k] <= t1) {
+      sum += v[k];
+      ++w.samples;
+    }
+  if (w.samples == 0) return w;
+  w.mean = sum / static_cast<double>(w.samples);
+  double ss = 0.0;
+  for (std::size_t k = 0; k < std::min(t.size(), v.size()); ++k)
+    if (t[k] >= t0 && t[k] <= t1) ss += (v[k] - w.mean) * (v[k] - w.mean);
+  w.std_dev = w.samples > 1 ? std::sqrt(ss / static_cast<double>(w.samples - 1)) : 0.0;
+  return w;
+}
+
+void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag) {
+  if (z.empty()) return;
+  std::vector<double> sorted(z.begin(), z.end());
+  const std::size_t mid = (sorted.size() - 1) / 2;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid), sorted.end());
+  const double median = sorted[mid];
+  for (std::size_t i = 0; i < z.size(); ++i) tag[i] = z[i] > median ? 1 : 0;
 }
 
 }  // namespace wetbed

@@ -1,6 +1,7 @@
 #pragma once
 // Measurements of a bed (MODEL.md 7): the building blocks of the analysis observers.
 // Plain functions of particle data and series; they allocate their own scratch.
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -32,5 +33,61 @@ struct Spectrum {
   double dominant = 0.0;  // frequency of the largest power above zero, Hz
 };
 Spectrum power_spectrum(std::span<const double> series, double dt);
+// Welch's estimate: Hann-windowed segments of `segment` samples overlapping by half, their
+// periodograms averaged (one-sided PSD, units^2/Hz). A series shorter than a segment is
+// one segment of its own length.
+Spectrum welch_spectrum(std::span<const double> series, double dt, std::size_t segment);
+
+// Time-averaged cell statistics of particle velocities (paper eq. 25-28, MODEL.md 7.6):
+// every frame, the mean velocity of the particles in each bin (eq. 27); over the frames
+// in which a bin holds particles, the mean of those means (eq. 26) and their variance
+// per component (eq. 25); theta = the mean of the three variances (eq. 28).
+class BinStatistics {
+ public:
+  explicit BinStatistics(std::size_t bins = 0);
+  // One frame: per bin, the sum of the velocities and the particle count.
+  void add_frame(std::span<const double> sum_vx, std::span<const double> sum_vy,
+                 std::span<const double> sum_vz, std::span<const std::int64_t> count);
+  std::size_t bins() const { return frames_.size(); }
+  std::int64_t frames(std::size_t b) const { return frames_[b]; }
+  double mean(std::size_t b, int axis) const;      // eq. 26; NaN for a bin never occupied
+  double variance(std::size_t b, int axis) const;  // eq. 25 (diagonal), m^2/s^2
+  double theta(std::size_t b) const;               // eq. 28
+  double mean_count(std::size_t b) const;          // particles per frame (all frames)
+
+ private:
+  std::vector<std::int64_t> frames_, particles_;
+  std::vector<double> s1_[3], s2_[3];
+  std::int64_t total_frames_ = 0;
+};
+
+// U_mf from a ramp (MODEL.md 7.5): the records (U, pressure drop) split at a break U_b
+// into a fixed-bed line dp = a + b U below it and a plateau dp = c above it, the break
+// chosen by least squares; U_mf is where the line meets the plateau, (c - a)/b. Found
+// only when the two pieces leave less than half the squared residual of one straight
+// line through all records, and U_mf lies within the ramp.
+struct MinimumFluidisation {
+  bool found = false;
+  double velocity = 0.0;     // U_mf, m/s
+  double intercept = 0.0, slope = 0.0;  // fixed-bed line: a (Pa), b (Pa s/m)
+  double plateau = 0.0;      // c, Pa
+  double rms_residual = 0.0; // of the two-piece fit, Pa
+};
+MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::span<const double> dp);
+
+// The first time at which the series reaches `fraction` of `plateau` (MODEL.md 7.4);
+// NaN when it never does.
+double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau,
+                     double fraction);
+
+// Mean and sample standard deviation of the values whose time lies in [t0, t1].
+struct WindowStats {
+  double mean = 0.0, std_dev = 0.0;
+  std::int64_t samples = 0;
+};
+WindowStats window_stats(std::span<const double> t, std::span<const double> v, double t0, double t1);
+
+// Median-height tags (MODEL.md 5): 1 above the median of z, 0 at or below.
+void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag);
 
 }  // namespace wetbed

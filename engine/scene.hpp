@@ -32,6 +32,9 @@ struct Packing {
   std::uint64_t seed = 1;
   std::string file;                // File: the run's .h5 (resolved path)
   std::int64_t snapshot = -1;      // File: snapshot index, negative counts from the end
+  // Tags for the mixing index (MODEL.md 5): at t = 0, particles whose centre lies above
+  // the median height are tagged 1, the rest 0. Off: every tag stays 0.
+  bool tag_by_median_height = true;
 };
 
 // The liquid of a wet scene (MODEL.md 2). Every particle carries V* V_p of liquid, spread
@@ -100,6 +103,19 @@ struct Gas {
   }
 };
 
+// The measurements of a run (MODEL.md 7), taken at every time-series record.
+struct Analysis {
+  bool enabled = false;
+  double average_start = 5.0, average_end = 15.0;     // s, window of the time averages
+  std::vector<double> profile_heights{0.010, 0.020, 0.030};  // m (7.6)
+  double slab = 2e-3;   // m, thickness of a profile slab
+  double bin = 2e-3;    // m, bins across x (profiles) and in x and z (map, 7.7)
+  int mixing_cells[3] = {0, 0, 0};  // Lacey sample cells (resolved; the gas grid by default)
+  int mixing_min_particles = 5;     // n_min of a sampled cell
+  double mixing_plateau = 0.95;     // mixing time: first reaching this fraction of the plateau
+  double spectrum_segment = 2.0;    // s, Welch segment of the pressure spectrum (7.3)
+};
+
 // Why the particle time step has the value it has (reported by every run).
 enum class TimeStepBound { Explicit, Contact, Viscous };
 
@@ -115,6 +131,7 @@ struct Scene {
   bool rotation = true;   // integrate angular velocity (spheres always carry it)
   Liquid liquid;          // dry unless liquid.relative_volume > 0
   Gas gas;                // no gas unless gas.enabled
+  Analysis analysis;      // off unless analysis.enabled
 
   Packing packing;
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/analysis.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/parallel.hpp"
@@ -37,6 +38,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 }
 
 void Simulation::initialise() {
+  if (scene_.packing.tag_by_median_height) tag_by_median_height(p_.z, p_.tag);
   pp_ = ContactConstants::from(scene_.particle_material);
   pw_ = ContactConstants::from(scene_.wall_material);
   wet_ = scene_.liquid.wet();

@@ -1,11 +1,14 @@
 # The outer ring: case files, output files, the command line, progress and logging.
 add_library(wetbed_io STATIC
+  analysis_output.cpp
   case_file.cpp
   hdf5.cpp
   initial_state.cpp
   progress.cpp
+  report.cpp
   run_output.cpp
   runner.cpp
+  sweep.cpp
   xdmf.cpp)
 target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}")

@@ -293,6 +293,8 @@ Material read_material(Reader& r, const std::string& table, const Material* fall
 
 void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& source) {
   const double radius = 0.5 * s.diameter;
+  if (auto v = r.choice("packing.tags", std::string("median_height"), {"median_height", "none"}))
+    s.packing.tag_by_median_height = *v == "median_height";
   auto method = r.choice("packing.method", std::string("random"), {"random", "lattice", "file"});
   s.packing.method = !method ? PackingMethod::Random
                      : *method == "lattice" ? PackingMethod::Lattice
@@ -520,6 +522,110 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
       }
 }
 
+// A list of numbers (e.g. profile heights); nullopt after a reported problem.
+std::optional<std::vector<double>> read_reals(Reader& r, const std::string& key,
+                                              std::vector<double> fallback, const char* what) {
+  toml::node* n = r.raw(key);
+  if (!n) {
+    toml::array a;
+    for (const double v : fallback) a.push_back(v);
+    r.assign(key, std::move(a));
+    return fallback;
+  }
+  const toml::array* a = n->as_array();
+  std::vector<double> out;
+  bool good = a != nullptr;
+  for (std::size_t k = 0; good && k < a->size(); ++k) {
+    auto v = (*a)[k].value<double>();
+    if (!v || !std::isfinite(*v)) good = false;
+    else out.push_back(*v);
+  }
+  if (!good) {
+    r.fail(key, fmt::format("must be an array of numbers ({})", what));
+    return std::nullopt;
+  }
+  return out;
+}
+
+// [analysis] (MODEL.md 7): on by default for scenes with gas.
+void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
+  Analysis& an = s.analysis;
+  if (auto v = r.boolean("analysis.enabled", s.gas.enabled)) an.enabled = *v;
+  auto window = read_reals(r, "analysis.average", {5.0, 15.0}, "[start, end] in s");
+  if (window && window->size() != 2) {
+    r.fail("analysis.average", "must be [start, end] in s");
+    window.reset();
+  }
+  if (window) {
+    const double t0 = (*window)[0], t1 = (*window)[1];
+    if (!(t0 >= 0.0 && t1 > t0)) {
+      r.fail("analysis.average", fmt::format("must be [start, end] with 0 <= start < end (got [{}, {}])",
+                                             format_number(t0), format_number(t1)));
+    } else if (an.enabled && s.duration > 0.0 && t0 >= s.duration) {
+      // A shortened run (e.g. --set run.duration=1) averages over its second half.
+      an.average_start = 0.5 * s.duration;
+      an.average_end = s.duration;
+      r.assign("analysis.average", toml::array{an.average_start, an.average_end});
+      out.notes.push_back(fmt::format("analysis.average [{}, {}] s starts after the run's end ({} s): "
+                                      "averaging over [{}, {}] s instead", format_number(t0),
+                                      format_number(t1), format_number(s.duration),
+                                      format_number(an.average_start), format_number(an.average_end)));
+    } else {
+      an.average_start = t0;
+      an.average_end = t1;
+    }
+  }
+  if (auto h = read_reals(r, "analysis.profile_heights", {0.010, 0.020, 0.030}, "heights in m")) {
+    an.profile_heights = *h;
+    for (const double z : *h)
+      if (physics_ok && !(z > 0.0 && z < s.box.z())) {
+        r.fail("analysis.profile_heights", fmt::format("{} m lies outside the box (0..{} m)",
+                                                       format_number(z), format_number(s.box.z())));
+        break;
+      }
+  }
+  if (auto v = r.real("analysis.slab", 2e-3, "m")) {
+    an.slab = *v;
+    if (!(*v > 0.0)) r.fail("analysis.slab", "must be > 0 m (the thickness of a profile slab)");
+  }
+  if (auto v = r.real("analysis.bin", 2e-3, "m")) {
+    an.bin = *v;
+    if (!(*v > 0.0)) r.fail("analysis.bin", "must be > 0 m (the width of a profile and map bin)");
+  }
+  // Sample cells of the mixing index: the gas grid (the paper's choice), else cells of
+  // about the paper's 3.67 x 3.33 x 5 mm, three diameters.
+  std::vector<double> cells_default(3, 1.0);
+  for (int a = 0; a < 3; ++a)
+    cells_default[static_cast<std::size_t>(a)] =
+        s.gas.enabled ? s.gas.cells[a]
+                      : std::max(1.0, std::floor(s.box[a] / std::max(3.0 * s.diameter, 1e-12)));
+  // (Without valid particles and gas there is no default to offer; the key is still read.)
+  if (!physics_ok) cells_default.assign(3, 1.0);
+  if (auto c = read_reals(r, "analysis.mixing_cells", cells_default, "three integers")) {
+    bool good = c->size() == 3;
+    for (std::size_t k = 0; good && k < 3; ++k)
+      good = (*c)[k] >= 1.0 && (*c)[k] <= 1e5 && (*c)[k] == std::floor((*c)[k]);
+    if (!good) r.fail("analysis.mixing_cells", "must be three integers >= 1 (sample cells along x, y, z)");
+    else {
+      for (int a = 0; a < 3; ++a) an.mixing_cells[a] = static_cast<int>((*c)[static_cast<std::size_t>(a)]);
+      r.assign("analysis.mixing_cells", toml::array{std::int64_t{an.mixing_cells[0]}, std::int64_t{an.mixing_cells[1]},
+                                                    std::int64_t{an.mixing_cells[2]}});
+    }
+  }
+  if (auto v = r.integer("analysis.mixing_min_particles", 5)) {
+    if (*v < 1) r.fail("analysis.mixing_min_particles", "must be >= 1");
+    else an.mixing_min_particles = static_cast<int>(*v);
+  }
+  if (auto v = r.real("analysis.mixing_plateau", 0.95, "")) {
+    an.mixing_plateau = *v;
+    if (!(*v > 0.0 && *v <= 1.0)) r.fail("analysis.mixing_plateau", "must lie in (0, 1]");
+  }
+  if (auto v = r.real("analysis.spectrum_segment", 2.0, "s")) {
+    an.spectrum_segment = *v;
+    if (!(*v > 0.0)) r.fail("analysis.spectrum_segment", "must be > 0 s (the Welch segment length)");
+  }
+}
+
 // The particle step divides the gas step: auto steps are rounded down to dt_g/n, given
 // steps must divide it.
 void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
@@ -744,6 +850,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
     s.snapshot_interval = *v;
     if (!(*v >= 0.0)) r.fail("output.snapshot_interval", "must be >= 0 s (0: first and last state only)");
   }
+  read_analysis(r, s, out, physics_ok);
   r.check_unknown();
   if (!r.ok()) throw CaseError(r.problems());
   std::ostringstream text;

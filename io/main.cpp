@@ -1,6 +1,8 @@
 // wetbed: the command line.
 //   wetbed run CASE.toml [--set key=value ...] [--threads N] [--out DIR] [--quiet]
 //   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
+//   wetbed sweep SWEEP.toml [--jobs J] [--threads N] [--set key=value ...] [--quiet]
+//   wetbed report RUN.h5 [RUN.h5 ...] [--json]
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -13,7 +15,9 @@
 
 #include "io/case_file.hpp"
 #include "io/hdf5.hpp"
+#include "io/report.hpp"
 #include "io/runner.hpp"
+#include "io/sweep.hpp"
 
 int main(int argc, char** argv) {
   using namespace wetbed::io;
@@ -38,6 +42,23 @@ int main(int argc, char** argv) {
   check->add_option("case", case_path, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key")->take_all()->expected(1);
 
+  std::string sweep_path;
+  int jobs = 0;
+  CLI::App* sweep = app.add_subcommand("sweep", "run the cases of a sweep file, several at a time");
+  sweep->add_option("sweep", sweep_path, "sweep file (TOML, a [sweep] table)")->required();
+  sweep->add_option("--jobs", jobs, "runs at a time (default: one per core, at most the runs)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--threads", threads, "threads in all, shared by the runs (default: all cores)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--set", overrides, "override a key of every case")->take_all()->expected(1);
+  sweep->add_flag("--quiet", quiet, "no progress line and no summary");
+
+  std::vector<std::string> report_files;
+  bool json = false;
+  CLI::App* report = app.add_subcommand("report", "the headline figures of runs, side by side");
+  report->add_option("runs", report_files, "run files (.h5)")->required();
+  report->add_flag("--json", json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +66,22 @@ int main(int argc, char** argv) {
   }
   spdlog::set_default_logger(spdlog::stderr_color_mt("wetbed"));
   spdlog::set_pattern("[wetbed] %^%l%$: %v");
+
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (report->parsed()) return run_report(report_files, json);
+  if (sweep->parsed()) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads > 0 ? threads : hw));
+    SweepOptions so{jobs, threads, overrides, quiet, command_line};
+    try {
+      return run_sweep(sweep_path, so);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "wetbed sweep: {}\n", e.what());
+      return exit_run_failed;
+    }
+  }
 
   ResolvedCase rc;
   try {
@@ -61,12 +98,9 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   // Let TBB use more threads than cores only when asked to (determinism tests use 8).
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(threads > 0 ? threads : hw));
-  std::string command_line;
-  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
-  RunOptions options{out_dir, threads, quiet, command_line};
+  RunOptions options{out_dir, threads, quiet, command_line, {}};
   try {
     return run_case(rc, options);
   } catch (const wetbed::io::h5::Error& e) {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "io/analysis_output.hpp"
 #include "io/xdmf.hpp"
 
 namespace wetbed::io {
@@ -117,7 +118,7 @@ std::string json_escape(const std::string& s) {
 
 struct RunOutput::Series {
   std::vector<h5::RowSeries> reals, counts, wet_reals, wet_counts, wet_events, gas_reals, gas_counts;
-  h5::RowSeries gas_eps, gas_pressure, gas_velocity;
+  h5::RowSeries gas_eps, gas_pressure, gas_velocity, mixing_index;
   std::vector<std::int64_t> last_events;  // totals at the previous record
   h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity, bridge_count;
 };
@@ -125,6 +126,7 @@ struct RunOutput::Series {
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
                      const std::string& command_line)
     : particles_(sim.particles().size()), wet_(sim.wet()), gas_(sim.gas() != nullptr),
+      analysis_(sim.scene().analysis.enabled),
       series_(std::make_unique<Series>()) {
   std::filesystem::create_directories(directory);
   const std::filesystem::path dir(directory);
@@ -177,6 +179,7 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
       series_->wet_events.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
     series_->last_events.assign(std::size(wet_event_columns), 0);
   }
+  if (analysis_) series_->mixing_index = h5::RowSeries(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024);
   if (gas_) {
     for (const RealColumn& col : gas_real_columns)
       series_->gas_reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
@@ -224,7 +227,8 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
 
 RunOutput::~RunOutput() = default;
 
-void RunOutput::record(const Diagnostics& d) {
+void RunOutput::record(const Diagnostics& d, double mixing_index) {
+  if (analysis_) series_->mixing_index.append_value(mixing_index);
   for (std::size_t k = 0; k < std::size(real_columns); ++k)
     series_->reals[k].append_value(d.*real_columns[k].field);
   for (std::size_t k = 0; k < std::size(count_columns); ++k)
@@ -303,7 +307,7 @@ void RunOutput::snapshot(const Simulation& sim) {
   if (gas_) write_gas_xdmf(gas_xdmf_path_, h5_name_, grid_.n, grid_.h, frame_times_);
 }
 
-void RunOutput::finish(const RunSummary& s) {
+void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   file_.close();
   // Reopen without SWMR to add the summary (attributes cannot be created under SWMR).
   h5::File f = h5::File::open_rw(h5_path_);
@@ -327,6 +331,7 @@ void RunOutput::finish(const RunSummary& s) {
     for (const RealColumn& col : gas_real_columns) h5::write_attribute(g, col.name, d.*col.field);
     for (const CountColumn& col : gas_count_columns) h5::write_attribute(g, col.name, d.*col.field);
   }
+  if (analysis) write_analysis(f.id(), *analysis);
   f.close();
 
   std::string json = "{\n";

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/bed_analysis.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/simulation.hpp"
 #include "io/case_file.hpp"
@@ -38,9 +39,11 @@ class RunOutput {
             const std::string& command_line);
   ~RunOutput();
 
-  void record(const Diagnostics& d);
+  // One time-series record; mixing_index is written when the run has analyses.
+  void record(const Diagnostics& d, double mixing_index = 0.0);
   void snapshot(const Simulation& sim);
-  void finish(const RunSummary& summary);
+  // Closes the file with the summary and, when given, the analysis results.
+  void finish(const RunSummary& summary, const BedResults* analysis = nullptr);
 
   const std::string& h5_path() const { return h5_path_; }
   const std::string& json_path() const { return json_path_; }
@@ -51,6 +54,7 @@ class RunOutput {
   std::size_t particles_ = 0;
   bool wet_ = false;
   bool gas_ = false;
+  bool analysis_ = false;
   GasGrid grid_;
   h5::File file_;
   std::unique_ptr<Series> series_;

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "engine/bed_analysis.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "io/initial_state.hpp"
@@ -64,12 +66,41 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
   std::fflush(stdout);
 }
 
+void print_analysis(const BedResults& r, double weight_per_area) {
+  fmt::print("  analysis          averages over {:.3g}-{:.3g} s ({} frames):\n", r.window_start,
+             r.window_end, r.window_frames);
+  fmt::print("    pressure drop   {:.4g} Pa +- {:.3g} (std) = {:.4f} x the bed weight per area\n",
+             r.pressure_drop.mean, r.pressure_drop.std_dev,
+             weight_per_area > 0 ? r.pressure_drop.mean / weight_per_area : 0.0);
+  fmt::print("    bed height      {:.2f} mm +- {:.2f}\n", 1e3 * r.bed_height.mean, 1e3 * r.bed_height.std_dev);
+  fmt::print("    pressure peak   {:.3g} Hz (Welch spectrum of the pressure drop)\n", r.spectrum.dominant);
+  fmt::print("    mixing          Lacey index {:.3f} at the start, {:.3f} over the window; {}\n",
+             r.mixing_start, r.mixing_final,
+             r.mixing_final < 0.5 ? std::string("not mixed yet (mixing time needs the plateau)")
+             : std::isfinite(r.mixing_time) ? fmt::format("95 % of it reached at {:.3f} s", r.mixing_time)
+                                            : std::string("95 % of it never reached"));
+  if (r.ramp) {
+    const MinimumFluidisation& m = r.minimum_fluidisation;
+    std::string text;
+    if (r.ramp_frames == 0) text = fmt::format("the ramp ({:.3g}-{:.3g} s) lies beyond the run", r.ramp_start, r.ramp_end);
+    else if (m.found)
+      text = fmt::format("U_mf = {:.4f} m/s, reached at t = {:.3f} s (ramp {:.3g}-{:.3g} s{})", m.velocity,
+                         r.defluidisation_time, r.ramp_start, r.ramp_end, r.ramp_complete ? "" : ", run ended on it");
+    else
+      text = fmt::format("no U_mf on the ramp{}: no fixed-bed line meets a plateau",
+                         r.ramp_complete ? "" : " so far (the run ended on it)");
+    fmt::print("    defluidisation  {}\n", text);
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int run_case(const ResolvedCase& rc, const RunOptions& options) {
   const Scene& scene = rc.scene;
   const std::string out_dir = options.out_dir.empty() ? "runs/" + rc.name : options.out_dir;
-  for (const auto& n : rc.notes) spdlog::info("{}", n);
+  if (!options.quiet)
+    for (const auto& n : rc.notes) spdlog::info("{}", n);
   for (const auto& w : rc.warnings) spdlog::warn("{}", w);
 
   std::unique_ptr<Simulation> sim;
@@ -85,6 +116,11 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     return exit_bad_input;
   }
   RunOutput output(out_dir, rc, *sim, options.command_line);
+  std::unique_ptr<BedAnalysis> analysis;
+  if (scene.analysis.enabled) analysis = std::make_unique<BedAnalysis>(scene);
+  auto record = [&](const Diagnostics& d) {
+    output.record(d, analysis ? analysis->observe(sim->particles(), d) : 0.0);
+  };
   const std::int64_t total = std::max<std::int64_t>(1, std::llround(scene.duration / scene.dt));
   const std::int64_t ts_every = steps_for(scene.timeseries_interval, scene.dt);
   const std::int64_t snap_every =
@@ -97,7 +133,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   summary.threads = sim->threads();
   summary.weight = weight;
   Diagnostics last = sim->diagnostics();
-  output.record(last);
+  record(last);
   output.snapshot(*sim);
   std::int64_t last_snapshot = 0;
   try {
@@ -108,7 +144,8 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
       sim->advance(next - s);
       if (sim->step() % ts_every == 0 || sim->step() == total) {
         last = sim->diagnostics();
-        output.record(last);
+        record(last);
+        if (options.on_progress) options.on_progress(sim->time(), sim->step());
         progress.update(sim->time(), sim->step(),
                         fmt::format("contacts {}{}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
                                     last.wet ? fmt::format("  bridges {}", last.bridges + last.wall_bridges) : "",
@@ -142,8 +179,13 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
                 summary.wall_seconds
           : 0.0;
   summary.final_state = last;
-  output.finish(summary);
-  if (!options.quiet) print_summary(rc, summary, output.h5_path());
+  std::optional<BedResults> results;
+  if (analysis) results = analysis->results();
+  output.finish(summary, results ? &*results : nullptr);
+  if (!options.quiet) {
+    print_summary(rc, summary, output.h5_path());
+    if (results) print_analysis(*results, weight / (scene.box.x() * scene.box.y()));
+  }
   return summary.status == "completed" ? exit_ok : exit_run_failed;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 // Running one case: the simulation with its outputs, progress and summary.
+#include <cstdint>
+#include <functional>
 #include <string>
 
 #include "io/case_file.hpp"
@@ -12,6 +14,8 @@ struct RunOptions {
   int threads = 0;           // 0: what TBB finds
   bool quiet = false;        // no progress line, no summary print
   std::string command_line;  // recorded in the output
+  // Called at every time-series record with the simulated time and the steps done.
+  std::function<void(double, std::int64_t)> on_progress;
 };
 
 // Exit codes of the command line.

@@ -7,6 +7,7 @@ Needs h5py and numpy (scripts/deps.sh installs Debian's python3-h5py).
 import argparse
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -344,6 +345,134 @@ class Failures(unittest.TestCase):
                 self.assertTrue(np.all(np.isfinite(pos)))
                 self.assertGreater(len(f["timeseries/time"]), 3)
                 self.assertNotIn("summary", f)
+
+
+SMALL_WET_BED = """
+[box]
+size = [0.020, 0.005, 0.060]
+[particles]
+count = 1000
+diameter = 1.2e-3
+density = 1000.0
+[material]
+normal_stiffness = 800.0
+tangential_stiffness = 229.0
+restitution = 0.97
+friction = 0.1
+[liquid]
+relative_volume = 1e-4
+[packing]
+method = "random"
+region_min = [0.0006, 0.0006, 0.0006]
+region_max = [0.0194, 0.0044, 0.0550]
+seed = 7
+[gas]
+cells = [6, 2, 12]
+superficial_velocity = 0.9
+[analysis]
+average = [0.1, 0.2]
+[guards]
+max_overlap = 0.10
+[run]
+duration = 0.2
+[output]
+snapshot_interval = 0.1
+"""
+
+
+class Sweep(unittest.TestCase):
+    """`wetbed sweep` over two liquid contents, every analysis in each run file, resumed
+    without rerunning, and `wetbed report` over the results (issue 5)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        case = os.path.join(cls.tmp.name, "bed.toml")
+        with open(case, "w") as f:
+            f.write(SMALL_WET_BED)
+        cls.sweep = os.path.join(cls.tmp.name, "liquid.sweep.toml")
+        with open(cls.sweep, "w") as f:
+            f.write('[sweep]\ncase = "bed.toml"\nkey = "liquid.relative_volume"\n'
+                    'values = [1e-5, 1e-3]\nout = "out"\n')
+        cls.out = os.path.join(cls.tmp.name, "out")
+        cls.start = time.time()
+        cls.proc = run(["sweep", cls.sweep, "--jobs", "2"])
+        cls.seconds = time.time() - cls.start
+        cls.names = ["bed-relative_volume-1e-05", "bed-relative_volume-0.001"]
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def h5(self, name):
+        return os.path.join(self.out, name, name + ".h5")
+
+    def test_every_run_holds_every_analysis(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr + self.proc.stdout)
+        with open(os.path.join(self.out, "sweep.json")) as f:
+            listing = json.load(f)
+        self.assertEqual([r["status"] for r in listing["runs"]], ["completed", "completed"])
+        for name, vstar in zip(self.names, [1e-5, 1e-3]):
+            with h5py.File(self.h5(name), "r") as f:
+                toml = f["case"].attrs["toml"]
+                toml = toml.decode() if isinstance(toml, bytes) else toml
+                value = re.search(r"^relative_volume = (\S+)$", toml, re.M).group(1)
+                self.assertEqual(float(value), vstar)
+                a = f["analysis"]
+                for key in ["pressure_drop_mean", "pressure_drop_std", "bed_height_mean",
+                            "dominant_frequency", "mixing_final", "mixing_time", "u_mf"]:
+                    self.assertIn(key, a.attrs, key)
+                self.assertGreater(a.attrs["pressure_drop_mean"], 0.0)
+                self.assertEqual(a.attrs["window_frames"], 101)  # 0.1..0.2 s every 1 ms
+                self.assertEqual(a["profiles/vz"].shape, (3, 10))  # 3 heights, 2 mm bins
+                self.assertEqual(a["profiles/theta"].shape, (3, 10))
+                self.assertEqual(a["map/vz"].shape, (30, 10))
+                # Every particle is in the map once per frame.
+                self.assertAlmostEqual(float(a["map/count"][:].sum()), 1000.0, places=6)
+                self.assertGreater(a["spectrum/frequency"].shape[0], 2)
+                m = f["timeseries/mixing_index"][:]
+                self.assertEqual(m.shape, f["timeseries/time"].shape)
+                # Tagged by the median height at t = 0: segregated, M near 0.
+                self.assertLess(m[0], 0.2)
+                self.assertEqual(int(f["particles/tag"][:].sum()), 500)
+
+    def test_resumed_sweep_runs_nothing_again(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        before = [os.path.getmtime(self.h5(n)) for n in self.names]
+        again = run(["sweep", self.sweep])
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn("2 done earlier", again.stdout)
+        self.assertEqual(before, [os.path.getmtime(self.h5(n)) for n in self.names])
+
+    def test_report_side_by_side_and_json(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        files = [self.h5(n) for n in self.names]
+        table = run(["report"] + files)
+        self.assertEqual(table.returncode, 0, table.stderr)
+        for label in ["pressure drop (Pa)", "dominant frequency (Hz)", "final mixing index",
+                      "mixing time (s)", "bed height (mm)"]:
+            self.assertIn(label, table.stdout)
+        out = run(["report", "--json"] + files)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        rows = json.loads(out.stdout)
+        self.assertEqual([r["name"] for r in rows], self.names)
+        self.assertEqual([r["relative_volume"] for r in rows], [1e-5, 1e-3])
+        for r in rows:
+            self.assertTrue(r["analysis"])
+            self.assertGreater(r["pressure_drop_mean"], 0.0)
+        bad = run(["report", os.path.join(self.tmp.name, "bed.toml")])
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("bed.toml", bad.stderr)
+
+    def test_bad_sweep_refused_naming_file_and_key(self):
+        bad = os.path.join(self.tmp.name, "bad.sweep.toml")
+        with open(bad, "w") as f:
+            f.write('[sweep]\ncase = "bed.toml"\nkey = "liquid.relative_volume"\n'
+                    'values = [1e-4, 2.0]\nout = "bad"\n')
+        proc = run(["sweep", bad])
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("liquid.relative_volume", proc.stderr)
+        self.assertIn("bed-relative_volume-2.0", proc.stderr)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-// The bed measurements on synthetic input with known answers (MODEL.md 7.3, 7.4).
+// The bed measurements on synthetic input with known answers (MODEL.md 7.1-7.7).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,6 +88,114 @@ TEST(Spectrum, SineGivesItsFrequency) {
   EXPECT_NEAR(integral, 25.0 * 25.0 / 2.0, 1e-6);
   // Mean removed: nothing at zero frequency.
   EXPECT_LT(p.power[0], 1e-12);
+}
+
+TEST(Spectrum, WelchFindsTheFrequencyUnderNoise) {
+  // 3 Hz of amplitude 20 Pa buried in white noise of std 30 Pa, 10 s at 1 ms; segments of
+  // 2 s put a bin at 3 Hz (0.5 Hz apart). The periodogram of one noisy run may peak
+  // anywhere; averaging 9 half-overlapping segments brings the sine out.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 30.0);
+  std::vector<double> s;
+  for (int k = 0; k < 10000; ++k) s.push_back(150.0 + 20.0 * std::sin(2.0 * std::numbers::pi * 3.0 * k * 1e-3) + noise(rng));
+  const Spectrum w = welch_spectrum(s, 1e-3, 2000);
+  EXPECT_DOUBLE_EQ(w.frequency[1], 0.5);
+  EXPECT_DOUBLE_EQ(w.dominant, 3.0);
+  // The PSD integrates to the variance of the signal, 20^2/2 + 30^2 = 1100 Pa^2, within
+  // the scatter of a variance estimate from 10 000 noisy samples (a few %).
+  double integral = 0.0;
+  for (double v : w.power) integral += v * 0.5;
+  EXPECT_NEAR(integral, 1100.0, 0.05 * 1100.0);
+}
+
+TEST(BinStatistics, GranularTemperatureOfAPrescribedField) {
+  // Two bins over 100 frames. Bin 0: 10 particles whose vz = a s_m + offsets that sum to
+  // zero, s_m = +1, -1 alternating, vx = 0.3 always: the cell mean is (0.3, 0, a s_m), its
+  // time mean (0.3, 0, 0), its variance (0, 0, a^2) (eq. 25-27), theta = a^2/3 (eq. 28).
+  // The particles' own spread around the cell mean is no granular temperature of Jung's.
+  // Bin 1 holds one particle in every fourth frame only, vz = 1.
+  const double a = 0.07;
+  BinStatistics st(2);
+  for (int m = 0; m < 100; ++m) {
+    const double sm = m % 2 == 0 ? 1.0 : -1.0;
+    std::vector<double> sx{0.0, 0.0}, sy{0.0, 0.0}, sz{0.0, 0.0};
+    std::vector<std::int64_t> n{10, m % 4 == 0 ? 1 : 0};
+    for (int k = 0; k < 10; ++k) {
+      sx[0] += 0.3;
+      sz[0] += a * sm + (k - 4.5) * 0.01;
+    }
+    if (n[1]) sz[1] = 1.0;
+    st.add_frame(sx, sy, sz, n);
+  }
+  EXPECT_EQ(st.frames(0), 100);
+  EXPECT_NEAR(st.mean(0, 0), 0.3, 1e-14);
+  EXPECT_NEAR(st.mean(0, 2), 0.0, 1e-14);
+  EXPECT_NEAR(st.variance(0, 2), a * a, 1e-14);
+  EXPECT_NEAR(st.variance(0, 0), 0.0, 1e-14);
+  EXPECT_NEAR(st.theta(0), a * a / 3.0, 1e-14);
+  EXPECT_EQ(st.frames(1), 25);
+  EXPECT_DOUBLE_EQ(st.mean(1, 2), 1.0);
+  EXPECT_DOUBLE_EQ(st.variance(1, 2), 0.0);
+  EXPECT_DOUBLE_EQ(st.mean_count(1), 0.25);
+  EXPECT_TRUE(std::isnan(BinStatistics(1).mean(0, 2)));  // never occupied
+}
+
+TEST(MinimumFluidisation, FixedBedLineMeetsThePlateau) {
+  // A ramp of U from 0.9 to 0 m/s in 10 000 records: dp = min(k U, W) with W = 186 Pa (the
+  // Müller bed's weight per area) and U_mf = 0.35 m/s, plus noise of std 10 Pa. The fit
+  // recovers U_mf to within the noise's effect on the two fitted lines (~1 %).
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 10.0);
+  const double w = 186.0, umf = 0.35;
+  std::vector<double> u, dp;
+  for (int k = 0; k < 10000; ++k) {
+    u.push_back(0.9 * (1.0 - k / 9999.0));
+    dp.push_back(std::min(w / umf * u.back(), w) + noise(rng));
+  }
+  const MinimumFluidisation m = fit_minimum_fluidisation(u, dp);
+  ASSERT_TRUE(m.found);
+  EXPECT_NEAR(m.velocity, umf, 0.01 * umf);
+  EXPECT_NEAR(m.plateau, w, 1.0);
+  EXPECT_NEAR(m.slope, w / umf, 0.02 * w / umf);
+  EXPECT_NEAR(m.rms_residual, 10.0, 0.5);
+  // A bed that never fluidises (dp proportional to U throughout) has no U_mf.
+  std::vector<double> line;
+  for (double v : u) line.push_back(400.0 * v + noise(rng));
+  EXPECT_FALSE(fit_minimum_fluidisation(u, line).found);
+}
+
+TEST(MixingTime, FirstReachingTheFractionOfThePlateau) {
+  // M(t) = 0.9 (1 - exp(-t/tau)) sampled every 1 ms: 95 % of 0.9 at t = tau ln 20.
+  const double tau = 0.8;
+  std::vector<double> t, m;
+  for (int k = 0; k <= 15000; ++k) {
+    t.push_back(k * 1e-3);
+    m.push_back(0.9 * (1.0 - std::exp(-t.back() / tau)));
+  }
+  EXPECT_NEAR(time_to_reach(t, m, 0.9, 0.95), tau * std::log(20.0), 1e-3);
+  EXPECT_TRUE(std::isnan(time_to_reach(t, m, 1.0, 0.95)));  // 0.95 is never reached
+  const WindowStats w = window_stats(t, m, 10.0, 15.0);
+  EXPECT_EQ(w.samples, 5001);
+  EXPECT_NEAR(w.mean, 0.9, 1e-5);
+}
+
+TEST(Tags, MedianHeightSplitsTheBedInHalves) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 0.03);
+  std::vector<double> z(9240);
+  for (double& v : z) v = u(rng);
+  std::vector<std::int32_t> tag(z.size(), 7);
+  tag_by_median_height(z, tag);
+  std::int64_t ones = 0;
+  double lowest_one = 1.0, highest_zero = 0.0;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    ASSERT_TRUE(tag[i] == 0 || tag[i] == 1);
+    ones += tag[i];
+    if (tag[i]) lowest_one = std::min(lowest_one, z[i]);
+    else highest_zero = std::max(highest_zero, z[i]);
+  }
+  EXPECT_EQ(ones, 4620);  // above the median, element 4619 (0-based) of the 9240 sorted
+  EXPECT_GT(lowest_one, highest_zero);
 }
 
 }  // namespace

@@ -1,0 +1,165 @@
+#include "io/analysis_output.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <toml++/toml.h>
+
+#include "io/hdf5.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+hsize_t size(const std::vector<double>& v) { return static_cast<hsize_t>(v.size()); }
+
+hid_t make_group(hid_t parent, const char* name) {
+  return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+}
+
+}  // namespace
+
+void write_analysis(hid_t file, const BedResults& r) {
+  h5::Handle g(make_group(file, "/analysis"), H5Gclose, "creating /analysis");
+  const hid_t a = g.get();
+  h5::write_attribute(a, "window_start", r.window_start);
+  h5::write_attribute(a, "window_end", r.window_end);
+  h5::write_attribute(a, "window_frames", r.window_frames);
+  h5::write_attribute(a, "pressure_drop_mean", r.pressure_drop.mean);
+  h5::write_attribute(a, "pressure_drop_std", r.pressure_drop.std_dev);
+  h5::write_attribute(a, "bed_height_mean", r.bed_height.mean);
+  h5::write_attribute(a, "bed_height_std", r.bed_height.std_dev);
+  h5::write_attribute(a, "dominant_frequency", r.spectrum.dominant);
+  h5::write_attribute(a, "mixing_start", r.mixing_start);
+  h5::write_attribute(a, "mixing_final", r.mixing_final);
+  h5::write_attribute(a, "mixing_time", r.mixing_time);
+  h5::write_attribute(a, "ramp", static_cast<std::int64_t>(r.ramp));
+  h5::write_attribute(a, "ramp_start", r.ramp_start);
+  h5::write_attribute(a, "ramp_end", r.ramp_end);
+  h5::write_attribute(a, "ramp_complete", static_cast<std::int64_t>(r.ramp_complete));
+  h5::write_attribute(a, "ramp_frames", r.ramp_frames);
+  const MinimumFluidisation& m = r.minimum_fluidisation;
+  const double nan = std::nan("");
+  h5::write_attribute(a, "u_mf", m.found ? m.velocity : nan);
+  h5::write_attribute(a, "fixed_bed_intercept", m.intercept);
+  h5::write_attribute(a, "fixed_bed_slope", m.slope);
+  h5::write_attribute(a, "fluidised_plateau", m.plateau);
+  h5::write_attribute(a, "u_mf_fit_rms", m.rms_residual);
+  h5::write_attribute(a, "defluidisation_time", r.defluidisation_time);
+
+  {
+    h5::Handle s(make_group(a, "spectrum"), H5Gclose, "creating /analysis/spectrum");
+    h5::write_array(s.get(), "frequency", r.spectrum.frequency, {size(r.spectrum.frequency)});
+    h5::write_array(s.get(), "power", r.spectrum.power, {size(r.spectrum.power)});
+  }
+  {
+    h5::Handle p(make_group(a, "profiles"), H5Gclose, "creating /analysis/profiles");
+    const hsize_t nh = size(r.heights), nx = size(r.profile_x);
+    h5::write_array(p.get(), "heights", r.heights, {nh});
+    h5::write_array(p.get(), "x", r.profile_x, {nx});
+    h5::write_array(p.get(), "vz", r.profile_vz, {nh, nx});
+    h5::write_array(p.get(), "theta", r.profile_theta, {nh, nx});
+    h5::write_array(p.get(), "theta_zz", r.profile_theta_zz, {nh, nx});
+    h5::write_array(p.get(), "frames", r.profile_frames, {nh, nx});
+  }
+  {
+    h5::Handle p(make_group(a, "map"), H5Gclose, "creating /analysis/map");
+    const hsize_t nx = size(r.map_x), nz = size(r.map_z);
+    h5::write_array(p.get(), "x", r.map_x, {nx});
+    h5::write_array(p.get(), "z", r.map_z, {nz});
+    h5::write_array(p.get(), "vz", r.map_vz, {nz, nx});
+    h5::write_array(p.get(), "count", r.map_count, {nz, nx});
+  }
+}
+
+namespace {
+
+double read_double_attribute(hid_t obj, const char* name) {
+  h5::Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
+  double v = 0.0;
+  if (H5Aread(at.get(), H5T_NATIVE_DOUBLE, &v) < 0) throw h5::Error(std::string("reading attribute ") + name);
+  return v;
+}
+
+std::string read_string_attribute(hid_t obj, const char* name) {
+  h5::Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
+  h5::Handle type(H5Aget_type(at.get()), H5Tclose, "reading a type");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    if (H5Aread(at.get(), mem.get(), &text) < 0) throw h5::Error(std::string("reading attribute ") + name);
+    std::string out = text ? text : "";
+    h5::Handle space(H5Aget_space(at.get()), H5Sclose, "space");
+    H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, &text);
+    return out;
+  }
+  const std::size_t n = H5Tget_size(type.get());
+  std::string out(n, '\0');
+  if (H5Aread(at.get(), type.get(), out.data()) < 0) throw h5::Error(std::string("reading attribute ") + name);
+  while (!out.empty() && out.back() == '\0') out.pop_back();
+  return out;
+}
+
+// Every numeric attribute of an object, by name.
+herr_t collect_attribute(hid_t obj, const char* name, const H5A_info_t*, void* data) {
+  auto* out = static_cast<std::map<std::string, double>*>(data);
+  h5::Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, "attribute");
+  h5::Handle type(H5Aget_type(at.get()), H5Tclose, "type");
+  const H5T_class_t c = H5Tget_class(type.get());
+  if (c != H5T_FLOAT && c != H5T_INTEGER) return 0;
+  double v = 0.0;
+  if (H5Aread(at.get(), H5T_NATIVE_DOUBLE, &v) >= 0) (*out)[name] = v;
+  return 0;
+}
+
+}  // namespace
+
+RunReport read_run_report(const std::string& path) {
+  RunReport r;
+  r.path = path;
+  r.name = std::filesystem::path(path).stem().string();
+  if (!std::filesystem::exists(path)) throw h5::Error(path + ": no such file");
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose,
+                  path + ": not an HDF5 file");
+  if (H5Lexists(file.get(), "/case", H5P_DEFAULT) <= 0)
+    throw h5::Error(path + ": not a wetbed run file (no /case group)");
+  double area = 0.0;
+  {
+    h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
+    const std::string text = read_string_attribute(c.get(), "toml");
+    try {
+      const toml::table t = toml::parse(text);
+      r.duration = t["run"]["duration"].value_or(0.0);
+      r.relative_volume = t["liquid"]["relative_volume"].value_or(0.0);
+      if (const toml::array* in = t["gas"]["inflow"].as_array(); in && !in->empty())
+        if (const toml::array* first = in->get(0)->as_array(); first && first->size() == 2)
+          r.superficial_velocity = first->get(1)->value_or(0.0);
+      if (auto u = t["gas"]["superficial_velocity"].value<double>()) r.superficial_velocity = *u;
+      area = t["box"]["size"][0].value_or(0.0) * t["box"]["size"][1].value_or(0.0);
+    } catch (const toml::parse_error&) {
+      throw h5::Error(path + ": /case toml attribute does not parse");
+    }
+  }
+  if (H5Lexists(file.get(), "/summary", H5P_DEFAULT) > 0) {
+    h5::Handle s(H5Gopen2(file.get(), "/summary", H5P_DEFAULT), H5Gclose, path + ": /summary");
+    if (H5Aexists(s.get(), "status") > 0) r.status = read_string_attribute(s.get(), "status");
+    if (H5Aexists(s.get(), "wall_seconds") > 0) r.wall_seconds = read_double_attribute(s.get(), "wall_seconds");
+    if (H5Aexists(s.get(), "particle_steps_per_second") > 0)
+      r.particle_steps_per_second = read_double_attribute(s.get(), "particle_steps_per_second");
+    if (H5Aexists(s.get(), "weight") > 0 && area > 0.0)
+      r.weight_per_area = read_double_attribute(s.get(), "weight") / area;
+  } else {
+    r.status = "unfinished";
+  }
+  if (H5Lexists(file.get(), "/analysis", H5P_DEFAULT) > 0) {
+    h5::Handle a(H5Gopen2(file.get(), "/analysis", H5P_DEFAULT), H5Gclose, path + ": /analysis");
+    hsize_t idx = 0;
+    H5Aiterate2(a.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute, &r.figures);
+    r.has_analysis = true;
+  }
+  return r;
+}
+
+}  // namespace wetbed::io

@@ -1,0 +1,104 @@
+#include "io/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include <fmt/format.h>
+
+#include "io/analysis_output.hpp"
+#include "io/hdf5.hpp"
+#include "io/runner.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+struct Row {
+  const char* label;  // the table
+  const char* key;    // the JSON
+  std::function<double(const RunReport&)> value;
+  const char* format;  // for a finite value
+};
+
+double figure(const RunReport& r, const char* name) {
+  const auto it = r.figures.find(name);
+  return it == r.figures.end() ? std::nan("") : it->second;
+}
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> list = {
+      {"liquid V*", "relative_volume", [](const RunReport& r) { return r.relative_volume; }, "{:.3g}"},
+      {"U at start (m/s)", "superficial_velocity", [](const RunReport& r) { return r.superficial_velocity; }, "{:.3g}"},
+      {"simulated (s)", "duration", [](const RunReport& r) { return r.duration; }, "{:.4g}"},
+      {"window from (s)", "window_start", [](const RunReport& r) { return figure(r, "window_start"); }, "{:.4g}"},
+      {"window to (s)", "window_end", [](const RunReport& r) { return figure(r, "window_end"); }, "{:.4g}"},
+      {"pressure drop (Pa)", "pressure_drop_mean", [](const RunReport& r) { return figure(r, "pressure_drop_mean"); }, "{:.1f}"},
+      {"  std (Pa)", "pressure_drop_std", [](const RunReport& r) { return figure(r, "pressure_drop_std"); }, "{:.1f}"},
+      {"  / bed weight per area", "pressure_drop_over_weight",
+       [](const RunReport& r) {
+         return r.weight_per_area > 0 ? figure(r, "pressure_drop_mean") / r.weight_per_area : std::nan("");
+       }, "{:.3f}"},
+      {"bed height (mm)", "bed_height_mean", [](const RunReport& r) { return 1e3 * figure(r, "bed_height_mean"); }, "{:.2f}"},
+      {"  std (mm)", "bed_height_std", [](const RunReport& r) { return 1e3 * figure(r, "bed_height_std"); }, "{:.2f}"},
+      {"dominant frequency (Hz)", "dominant_frequency", [](const RunReport& r) { return figure(r, "dominant_frequency"); }, "{:.3g}"},
+      {"final mixing index", "mixing_final", [](const RunReport& r) { return figure(r, "mixing_final"); }, "{:.3f}"},
+      {"mixing time (s)", "mixing_time", [](const RunReport& r) { return figure(r, "mixing_time"); }, "{:.3f}"},
+      {"U_mf (m/s)", "u_mf", [](const RunReport& r) { return figure(r, "u_mf"); }, "{:.4f}"},
+      {"defluidised at (s)", "defluidisation_time", [](const RunReport& r) { return figure(r, "defluidisation_time"); }, "{:.3f}"},
+      {"wall time (s)", "wall_seconds", [](const RunReport& r) { return r.wall_seconds; }, "{:.1f}"},
+      {"particle-steps/s", "particle_steps_per_second", [](const RunReport& r) { return r.particle_steps_per_second; }, "{:.3g}"},
+  };
+  return list;
+}
+
+std::string cell(const Row& row, const RunReport& r) {
+  const double v = row.value(r);
+  return std::isfinite(v) ? fmt::format(fmt::runtime(row.format), v) : std::string("-");
+}
+
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null"; }
+
+}  // namespace
+
+int run_report(const std::vector<std::string>& files, bool json) {
+  std::vector<RunReport> runs;
+  for (const auto& f : files) {
+    try {
+      runs.push_back(read_run_report(f));
+    } catch (const h5::Error& e) {
+      fmt::print(stderr, "wetbed report: {}\n", e.what());
+      return exit_bad_input;
+    }
+  }
+  if (json) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const RunReport& r = runs[k];
+      out += fmt::format("{}\n  {{\"file\": \"{}\", \"name\": \"{}\", \"status\": \"{}\", \"analysis\": {}", k ? "," : "",
+                         r.path, r.name, r.status, r.has_analysis ? "true" : "false");
+      for (const Row& row : rows()) out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
+      out += "}";
+    }
+    out += "\n]\n";
+    fmt::print("{}", out);
+    return exit_ok;
+  }
+  std::size_t width = 8;
+  for (const RunReport& r : runs) width = std::max(width, r.name.size() + 2);
+  fmt::print("{:<26}", "run");
+  for (const RunReport& r : runs) fmt::print("{:>{}}", r.name, width);
+  fmt::print("\n{:<26}", "status");
+  for (const RunReport& r : runs) fmt::print("{:>{}}", r.status, width);
+  fmt::print("\n");
+  for (const Row& row : rows()) {
+    fmt::print("{:<26}", row.label);
+    for (const RunReport& r : runs) fmt::print("{:>{}}", cell(row, r), width);
+    fmt::print("\n");
+  }
+  for (const RunReport& r : runs)
+    if (!r.has_analysis) fmt::print("note: {} has no /analysis (a run without analyses, or unfinished)\n", r.path);
+  return exit_ok;
+}
+
+}  // namespace wetbed::io

@@ -1,0 +1,305 @@
+#include "io/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "engine/errors.hpp"
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/progress.hpp"
+#include "io/runner.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Entry {
+  std::string name, case_path;
+  std::vector<std::string> overrides;
+  ResolvedCase rc;
+  std::string out_dir;
+  bool done = false;       // completed earlier with the same resolved case
+  std::string status;      // completed, failed, done earlier
+  double wall = 0.0, rate = 0.0;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The value of a sweep key as TOML text and as a file-name-safe word.
+std::string toml_text(const toml::node& v) {
+  if (const auto* d = v.as_floating_point()) {
+    std::string text = fmt::format("{}", d->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // stays a float
+    return text;
+  }
+  if (const auto* i = v.as_integer()) return fmt::format("{}", i->get());
+  if (const auto* b = v.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* s = v.as_string()) return "\"" + s->get() + "\"";
+  return {};
+}
+
+std::string safe_word(std::string s) {
+  std::string out;
+  for (const char c : s)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_') ? c : '_';
+  return out;
+}
+
+bool completed_before(const Entry& e) {
+  const fs::path dir(e.out_dir);
+  const fs::path json = dir / (e.name + ".summary.json"), toml_file = dir / (e.name + ".resolved.toml");
+  if (!fs::exists(json) || !fs::exists(toml_file)) return false;
+  if (read_text(json).find("\"status\": \"completed\"") == std::string::npos) return false;
+  return read_text(toml_file) == e.rc.resolved_toml;
+}
+
+// Reads the sweep file into entries; problems name the file and key.
+std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& options,
+                              std::vector<std::string>& problems, std::string& out_dir) {
+  std::vector<Entry> entries;
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    problems.push_back(fmt::format("{}:{}:{}: {}", path, e.source().begin.line, e.source().begin.column,
+                                   e.description()));
+    return entries;
+  }
+  const fs::path base = fs::path(path).parent_path();
+  const toml::table* s = t["sweep"].as_table();
+  if (!s) {
+    problems.push_back(path + ": sweep: is required (a [sweep] table)");
+    return entries;
+  }
+  for (auto&& [k, v] : t)
+    if (k.str() != "sweep") problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
+  for (auto&& [k, v] : *s) {
+    const std::string key(k.str());
+    if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "set" && key != "out")
+      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, set, out)", path, key));
+  }
+  std::vector<std::string> common;
+  if (const toml::node* n = s->get("set")) {
+    const toml::array* a = n->as_array();
+    for (std::size_t k = 0; a && k < a->size(); ++k)
+      if (auto text = a->get(k)->value<std::string>()) common.push_back(*text);
+      else a = nullptr;
+    if (!a) problems.push_back(path + ": sweep.set: must be an array of \"key=value\" strings");
+  }
+  common.insert(common.end(), options.overrides.begin(), options.overrides.end());
+  const std::string stem = fs::path(path).stem().string();
+  const std::string default_name = stem.substr(0, stem.find('.'));
+  if (auto o = (*s)["out"].value<std::string>()) {
+    fs::path p(*o);
+    out_dir = (p.is_relative() ? base / p : p).lexically_normal().string();
+  } else if (s->contains("out")) {
+    problems.push_back(path + ": sweep.out: must be a string (a directory)");
+  } else {
+    out_dir = "runs/" + default_name;
+  }
+  const bool list = s->contains("cases"), one = s->contains("case");
+  if (list == one) {
+    problems.push_back(path + ": sweep: give either cases = [...] or case = \"...\" with key and values");
+    return entries;
+  }
+  if (list) {
+    const toml::array* a = (*s)["cases"].as_array();
+    for (std::size_t k = 0; a && k < a->size(); ++k) {
+      auto c = a->get(k)->value<std::string>();
+      if (!c) {
+        a = nullptr;
+        break;
+      }
+      Entry e;
+      e.case_path = (base / *c).lexically_normal().string();
+      e.name = fs::path(*c).stem().string();
+      e.overrides = common;
+      entries.push_back(std::move(e));
+    }
+    if (!a || a->empty()) problems.push_back(path + ": sweep.cases: must be a non-empty array of case files");
+  } else {
+    auto c = (*s)["case"].value<std::string>();
+    auto key = (*s)["key"].value<std::string>();
+    const toml::array* values = (*s)["values"].as_array();
+    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
+    if (!key) problems.push_back(path + ": sweep.key: is required with sweep.case (the dotted key to vary)");
+    if (!values || values->empty())
+      problems.push_back(path + ": sweep.values: is required with sweep.case (a non-empty array)");
+    if (!c || !key || !values || values->empty()) return entries;
+    const std::string leaf = key->substr(key->rfind('.') + 1);
+    for (std::size_t k = 0; k < values->size(); ++k) {
+      const std::string text = toml_text(*values->get(k));
+      if (text.empty()) {
+        problems.push_back(fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
+        continue;
+      }
+      Entry e;
+      e.case_path = (base / *c).lexically_normal().string();
+      e.name = fs::path(*c).stem().string() + "-" + leaf + "-" + safe_word(text);
+      e.overrides = common;
+      e.overrides.push_back(*key + "=" + text);
+      entries.push_back(std::move(e));
+    }
+  }
+  std::vector<std::string> names;
+  for (const Entry& e : entries) names.push_back(e.name);
+  std::sort(names.begin(), names.end());
+  if (std::adjacent_find(names.begin(), names.end()) != names.end())
+    problems.push_back(path + ": sweep: two runs would have the same name (and output directory)");
+  return entries;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+int run_sweep(const std::string& path, const SweepOptions& options) {
+  std::vector<std::string> problems;
+  std::string out_dir;
+  std::vector<Entry> entries = read_sweep(path, options, problems, out_dir);
+  for (Entry& e : entries) {
+    try {
+      e.rc = load_case(e.case_path, e.overrides);
+      e.rc.name = e.name;
+      e.out_dir = (fs::path(out_dir) / e.name).string();
+      e.done = completed_before(e);
+    } catch (const CaseError& err) {
+      for (const auto& p : err.problems()) problems.push_back(fmt::format("{} (run {})", p, e.name));
+    }
+  }
+  if (!problems.empty()) {
+    fmt::print(stderr, "wetbed: the sweep was refused:\n");
+    for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
+    return exit_bad_input;
+  }
+
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    if (entries[k].done) entries[k].status = "done earlier";
+    else todo.push_back(k);
+  const int cores = options.threads > 0 ? options.threads
+                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores,
+                                             static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  const int per_run = std::max(1, cores / jobs);
+  if (!options.quiet)
+    fmt::print("wetbed sweep {}: {} runs ({} done earlier), {} at a time on {} thread{} each; output in {}\n",
+               path, entries.size(), entries.size() - todo.size(), jobs, per_run, per_run > 1 ? "s" : "",
+               out_dir);
+  std::fflush(stdout);
+
+  // Simulated time of each run so far, for the one progress line.
+  std::vector<std::atomic<double>> done_time(entries.size());
+  std::vector<std::atomic<std::int64_t>> done_steps(entries.size());
+  double total_time = 0.0;
+  for (std::size_t k : todo) {
+    done_time[k] = 0.0;
+    done_steps[k] = 0;
+    total_time += entries[k].rc.scene.duration;
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0}, failed{0};
+  std::mutex print_mutex;
+  auto worker = [&] {
+    for (std::size_t q = next++; q < todo.size(); q = next++) {
+      Entry& e = entries[todo[q]];
+      const std::size_t slot = todo[q];
+      const auto particles = static_cast<std::int64_t>(e.rc.scene.particle_count);
+      RunOptions ro;
+      ro.out_dir = e.out_dir;
+      ro.threads = per_run;
+      ro.quiet = true;
+      ro.command_line = options.command_line + " [run " + e.name + "]";
+      ro.on_progress = [&, slot, particles](double t, std::int64_t steps) {
+        done_time[slot] = t;
+        done_steps[slot] = steps * particles;
+      };
+      int code = exit_run_failed;
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        code = run_case(e.rc, ro);
+      } catch (const std::exception& err) {
+        std::lock_guard lock(print_mutex);
+        fmt::print(stderr, "\nwetbed: run {} failed: {}\n", e.name, err.what());
+      }
+      e.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      e.rate = e.wall > 0 ? static_cast<double>(done_steps[slot]) / e.wall : 0.0;
+      e.status = code == exit_ok ? "completed" : "failed";
+      if (code != exit_ok) ++failed;
+      ++finished;
+    }
+  };
+  Progress progress("sweep " + fs::path(path).stem().string(), total_time, 1, options.quiet);
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs && !todo.empty(); ++j) pool.emplace_back(worker);
+  while (finished.load() < static_cast<int>(todo.size())) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    double t = 0.0;
+    std::int64_t steps = 0;
+    for (std::size_t k : todo) {
+      t += done_time[k];
+      steps += done_steps[k];
+    }
+    std::lock_guard lock(print_mutex);
+    progress.update(t, steps,
+                    fmt::format("runs {}/{} finished{}", finished.load(), todo.size(),
+                                failed.load() ? fmt::format(", {} failed", failed.load()) : ""));
+  }
+  for (auto& th : pool) th.join();
+  progress.finish();
+
+  // The sweep's own record: every run, its status and where its output is.
+  fs::create_directories(out_dir);
+  std::string json = "{\n  \"sweep\": " + json_string(path) + ",\n  \"runs\": [";
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const Entry& e = entries[k];
+    json += fmt::format("{}\n    {{\"name\": {}, \"case\": {}, \"status\": {}, \"h5\": {}, \"wall_seconds\": {:.6g}}}",
+                        k ? "," : "", json_string(e.name), json_string(e.case_path), json_string(e.status),
+                        json_string((fs::path(e.out_dir) / (e.name + ".h5")).string()), e.wall);
+  }
+  json += "\n  ]\n}\n";
+  {
+    std::ofstream out(fs::path(out_dir) / "sweep.json");
+    out << json;
+  }
+  if (!options.quiet) {
+    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier\n", path,
+               static_cast<int>(todo.size()) - failed.load(), failed.load(), entries.size() - todo.size());
+    for (const Entry& e : entries)
+      fmt::print("  {:<36} {:<13} {}\n", e.name, e.status,
+                 e.status == "done earlier" ? std::string()
+                                            : fmt::format("{:.1f} s wall, {:.3g} particle-steps/s", e.wall, e.rate));
+    fmt::print("  list              {}\n", (fs::path(out_dir) / "sweep.json").string());
+  }
+  return failed.load() ? exit_run_failed : exit_ok;
+}
+
+}  // namespace wetbed::io
