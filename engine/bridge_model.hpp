@@ -14,6 +14,7 @@ namespace wetbed {
 struct BridgeConstants {
   double liquid_per_volume = 0.0;  // V*
   double gamma = 0.0, theta = 0.0, mu = 0.0, h_min = 0.0;
+  kernels::ContactAngle angle;  // cos and sin of theta
   bool contact_formation = false;  // BridgeFormation::Contact
   bool reduced_lubrication = false;
   bool wall_bridges = false;
@@ -21,12 +22,20 @@ struct BridgeConstants {
   // so the pair pass need not take a cube root per pair.
   double uniform_radius = -1.0, uniform_volume = 0.0, uniform_h_cr = 0.0;
   double uniform_wall_volume = 0.0, uniform_wall_h_cr = 0.0;
+  // Equal spheres at gaps below H_min (every pair in contact) see the force laws at
+  // H_min: the same capillary force and viscous coefficients for all of them, computed
+  // once (the same calls with the same arguments, so the same bits).
+  struct AtHmin {
+    double r_b = -1.0, r_lub = -1.0, volume = -1.0;
+    double f_cap = 0.0, c_n = 0.0, c_t = 0.0;
+  } pair_at_h_min, wall_at_h_min;
 
   static BridgeConstants from(const Liquid& q, double uniform_radius = -1.0) {
     BridgeConstants c;
     c.liquid_per_volume = q.relative_volume;
     c.gamma = q.surface_tension;
     c.theta = q.contact_angle;
+    c.angle = kernels::ContactAngle(q.contact_angle);
     c.mu = q.viscosity;
     c.h_min = q.h_min;
     c.contact_formation = q.formation == BridgeFormation::Contact;
@@ -38,6 +47,10 @@ struct BridgeConstants {
       c.uniform_h_cr = kernels::rupture_distance(c.theta, c.uniform_volume);
       c.uniform_wall_volume = c.wall_volume(uniform_radius);
       c.uniform_wall_h_cr = kernels::rupture_distance(c.theta, c.uniform_wall_volume);
+      const double r = uniform_radius;
+      c.pair_at_h_min = c.at_h_min<false>(kernels::bridge_radius(r, r), c.reduced_lubrication ? r * r / (r + r) : kernels::bridge_radius(r, r),
+                                          c.uniform_volume);
+      c.wall_at_h_min = c.at_h_min<true>(r, r, c.uniform_wall_volume);
     }
     return c;
   }
@@ -74,6 +87,19 @@ struct BridgeConstants {
     }
   }
 
+  template <bool Wall>
+  AtHmin at_h_min(double r_b, double r_lub, double volume) const {
+    AtHmin a;
+    a.r_b = r_b;
+    a.r_lub = r_lub;
+    a.volume = volume;
+    a.f_cap = Wall ? kernels::capillary_force_pw(h_min, r_b, volume, gamma, angle)
+                   : kernels::capillary_force_pp(h_min, r_b, volume, gamma, angle);
+    a.c_n = kernels::viscous_normal_coefficient(h_min, r_lub, mu);
+    a.c_t = kernels::viscous_tangential_coefficient(h_min, r_lub, mu);
+    return a;
+  }
+
   // Whether a bridge joins a pair at gap h, given whether one did before (MODEL.md 2).
   bool exists(double h, double h_cr, bool before) const {
     if (contact_formation) return h <= 0.0 || (before && h <= h_cr);
@@ -98,10 +124,18 @@ inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, 
                                 double volume, double v_rn, const Vec3& v_rt) {
   const double h_eff = std::max(h, c.h_min);
   BridgeForce b;
-  const double f_cap = Wall ? kernels::capillary_force_pw(h_eff, r_b, volume, c.gamma, c.theta)
-                            : kernels::capillary_force_pp(h_eff, r_b, volume, c.gamma, c.theta);
-  const double c_n = kernels::viscous_normal_coefficient(h_eff, r_lub, c.mu);
-  const double c_t = kernels::viscous_tangential_coefficient(h_eff, r_lub, c.mu);
+  const BridgeConstants::AtHmin& at = Wall ? c.wall_at_h_min : c.pair_at_h_min;
+  double f_cap, c_n, c_t;
+  if (h <= c.h_min && r_b == at.r_b && r_lub == at.r_lub && volume == at.volume) {
+    f_cap = at.f_cap;  // a pair in contact: the laws at H_min, precomputed
+    c_n = at.c_n;
+    c_t = at.c_t;
+  } else {
+    f_cap = Wall ? kernels::capillary_force_pw(h_eff, r_b, volume, c.gamma, c.angle)
+                 : kernels::capillary_force_pp(h_eff, r_b, volume, c.gamma, c.angle);
+    c_n = kernels::viscous_normal_coefficient(h_eff, r_lub, c.mu);
+    c_t = kernels::viscous_tangential_coefficient(h_eff, r_lub, c.mu);
+  }
   b.f_n = f_cap + c_n * v_rn;
   b.f_t = -c_t * v_rt;
   b.capillary_power = f_cap * v_rn;

@@ -42,31 +42,62 @@ inline double half_filling_angle(double h, double r, double volume) {
   return std::sqrt(2.0 * immersion_height(h, r, volume) / r);
 }
 
+// sin and cos of x by their Taylor series, for |x| <= 0.5 (the half-filling angle of a
+// pendular bridge stays below 0.3 rad even at V* = 1e-2): the first omitted terms are
+// below 3e-17 relative, so the result matches the library's to about one ulp at a
+// fraction of its cost. Larger |x| go to the library.
+inline void sin_cos(double x, double& s, double& c) {
+  if (std::abs(x) > 0.5) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  const double x2 = x * x;
+  s = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+      x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
+  c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 + x2 * (-1.0 / 3628800.0 +
+      x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+}
+
+// The contact angle's cosine and sine, computed once per scene.
+struct ContactAngle {
+  double cos = 1.0, sin = 0.0;
+  ContactAngle() = default;
+  explicit ContactAngle(double theta) : cos(std::cos(theta)), sin(std::sin(theta)) {}
+};
+
 // sin(phi) sin(phi + theta), the second term of eq. 13 and 16, from one sin/cos pair:
 // sin(phi + theta) = sin(phi) cos(theta) + cos(phi) sin(theta).
-inline double meniscus_factor(double phi, double theta) {
-  const double s = std::sin(phi), c = std::cos(phi);
-  return s * (s * std::cos(theta) + c * std::sin(theta));
+inline double meniscus_factor(double phi, const ContactAngle& theta) {
+  double s, c;
+  sin_cos(phi, s, c);
+  return s * (s * theta.cos + c * theta.sin);
 }
 
 // Capillary force between two spheres (eq. 13), negative (attractive):
 //   F = -2 pi gamma R cos(theta) / (1 + H/(2d)) - 2 pi gamma R sin(phi) sin(phi + theta).
 inline double capillary_force_pp(double h, double r, double volume, double gamma,
-                                 double theta) {
+                                 const ContactAngle& theta) {
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;
-  return -c * std::cos(theta) / (1.0 + h / (2.0 * d)) - c * meniscus_factor(phi, theta);
+  return -c * theta.cos / (1.0 + h / (2.0 * d)) - c * meniscus_factor(phi, theta);
+}
+inline double capillary_force_pp(double h, double r, double volume, double gamma, double theta) {
+  return capillary_force_pp(h, r, volume, gamma, ContactAngle(theta));
 }
 
 // Capillary force between a sphere and a plane (eq. 16), negative (attractive):
 //   F = -4 pi gamma R cos(theta) / (1 + H/d) - 2 pi gamma R sin(phi) sin(phi + theta).
 inline double capillary_force_pw(double h, double r, double volume, double gamma,
-                                 double theta) {
+                                 const ContactAngle& theta) {
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;
-  return -2.0 * c * std::cos(theta) / (1.0 + h / d) - c * meniscus_factor(phi, theta);
+  return -2.0 * c * theta.cos / (1.0 + h / d) - c * meniscus_factor(phi, theta);
+}
+inline double capillary_force_pw(double h, double r, double volume, double gamma, double theta) {
+  return capillary_force_pw(h, r, volume, gamma, ContactAngle(theta));
 }
 
 // Normal viscous (lubrication) coefficient (eq. 17): F_v,n = -c v_rn with

@@ -182,5 +182,17 @@ TEST(BridgeKernels, ViscousCoefficientsMatchEquations17And18) {
   EXPECT_EQ(b.capillary_power, 0.0);
 }
 
+TEST(Bridge, SmallAngleSinCosMatchesTheLibrary) {
+  // The Taylor form of sin_cos against libm over the half-filling angles a bridge can
+  // have (and past the 0.5 rad switch): equal to within 2e-16 relative, i.e. about 1 ulp.
+  for (int k = -1200; k <= 1200; ++k) {
+    const double x = k * 5e-4;
+    double s, c;
+    kernels::sin_cos(x, s, c);
+    EXPECT_NEAR(s, std::sin(x), 2.3e-16 * std::max(std::abs(std::sin(x)), 1e-300)) << x;
+    EXPECT_NEAR(c, std::cos(x), 2.3e-16) << x;
+  }
+}
+
 }  // namespace
 }  // namespace wetbed
