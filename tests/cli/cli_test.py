@@ -351,7 +351,7 @@ SMALL_WET_BED = """
 [box]
 size = [0.020, 0.005, 0.060]
 [particles]
-count = 1000
+count = 500
 diameter = 1.2e-3
 density = 1000.0
 [material]
@@ -370,18 +370,19 @@ seed = 7
 cells = [6, 2, 12]
 superficial_velocity = 0.9
 [analysis]
-average = [0.1, 0.2]
+average = [0.05, 0.1]
 [guards]
 max_overlap = 0.10
 [run]
-duration = 0.2
+duration = 0.1
 [output]
-snapshot_interval = 0.1
+snapshot_interval = 0.05
 """
 
 
 class Sweep(unittest.TestCase):
-    """`wetbed sweep` over two liquid contents, every analysis in each run file, resumed
+    """`wetbed sweep` over two liquid contents (a 500-particle bed, 0.1 s, so that the
+    sanitizer build runs it too), every analysis in each run file, resumed
     without rerunning, and `wetbed report` over the results (issue 5)."""
 
     @classmethod
@@ -423,18 +424,18 @@ class Sweep(unittest.TestCase):
                             "dominant_frequency", "mixing_final", "mixing_time", "u_mf"]:
                     self.assertIn(key, a.attrs, key)
                 self.assertGreater(a.attrs["pressure_drop_mean"], 0.0)
-                self.assertEqual(a.attrs["window_frames"], 101)  # 0.1..0.2 s every 1 ms
+                self.assertEqual(a.attrs["window_frames"], 51)  # 0.05..0.1 s every 1 ms
                 self.assertEqual(a["profiles/vz"].shape, (3, 10))  # 3 heights, 2 mm bins
                 self.assertEqual(a["profiles/theta"].shape, (3, 10))
                 self.assertEqual(a["map/vz"].shape, (30, 10))
                 # Every particle is in the map once per frame.
-                self.assertAlmostEqual(float(a["map/count"][:].sum()), 1000.0, places=6)
+                self.assertAlmostEqual(float(a["map/count"][:].sum()), 500.0, places=6)
                 self.assertGreater(a["spectrum/frequency"].shape[0], 2)
                 m = f["timeseries/mixing_index"][:]
                 self.assertEqual(m.shape, f["timeseries/time"].shape)
                 # Tagged by the median height at t = 0: segregated, M near 0.
                 self.assertLess(m[0], 0.2)
-                self.assertEqual(int(f["particles/tag"][:].sum()), 500)
+                self.assertEqual(int(f["particles/tag"][:].sum()), 250)
 
     def test_resumed_sweep_runs_nothing_again(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
