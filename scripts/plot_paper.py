@@ -119,6 +119,8 @@ def main():
     for r in runs:
         ax.semilogy(r.freq[1:], r.power[1:], label=f"{r.label}: peak {r.attrs['dominant_frequency']:.2g} Hz")
     ax.set_xlim(0, 20)
+    top = max(r.power[1:].max() for r in runs if len(r.power) > 1)
+    ax.set_ylim(top * 1e-4, top * 3)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("PSD of the pressure drop (Pa^2/Hz)")
     ax.legend(fontsize=7)
