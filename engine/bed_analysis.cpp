@@ -94,8 +94,11 @@ BedResults BedAnalysis::results() const {
   r.spectrum = welch_spectrum(dp, frame_dt_, segment);
   r.mixing_start = mixing_.empty() ? 0.0 : mixing_.front();
   r.mixing_final = window_stats(time_, mixing_, t0, t1).mean;
-  r.mixing_time = r.window_frames > 0 ? time_to_reach(time_, mixing_, r.mixing_final, settings_.mixing_plateau)
-                                      : std::numeric_limits<double>::quiet_NaN();
+  // A bed that has not mixed (its window mean less than 0.5 above the start) has no
+  // mixing time: 95 % of a low plateau is reached by the first fluctuation.
+  r.mixing_time = r.window_frames > 0 && r.mixing_final - r.mixing_start >= 0.5
+                      ? time_to_reach(time_, mixing_, r.mixing_final, settings_.mixing_plateau)
+                      : std::numeric_limits<double>::quiet_NaN();
 
   // The ramp: the last segment of the inflow schedule along which U falls.
   const auto& in = gas_.inflow;

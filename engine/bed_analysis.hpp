@@ -22,7 +22,8 @@ struct BedResults {
   Spectrum spectrum;                            // of the pressure drop in the window (7.3)
   double mixing_start = 0.0;                    // M of the first frame
   double mixing_final = 0.0;                    // mean M over the window (the plateau, 7.4)
-  double mixing_time = 0.0;                     // first reaching mixing_plateau x it; NaN: never
+  double mixing_time = 0.0;                     // first reaching mixing_plateau x it; NaN: never,
+                                                // or not mixed (final - start < 0.5)
   // 7.5, scenes whose inflow ends in a falling ramp.
   bool ramp = false;                            // the schedule has one
   bool ramp_complete = false;                   // and the run went to its end

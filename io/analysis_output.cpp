@@ -1,10 +1,12 @@
 #include "io/analysis_output.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 
 #include <toml++/toml.h>
 
+#include "engine/analysis.hpp"
 #include "io/hdf5.hpp"
 
 namespace wetbed::io {
@@ -102,6 +104,58 @@ std::string read_string_attribute(hid_t obj, const char* name) {
   return out;
 }
 
+// A whole 1-D dataset of doubles (a time series), empty when absent.
+std::vector<double> read_series(hid_t file, const char* path) {
+  std::vector<double> out;
+  if (H5Lexists(file, "/timeseries", H5P_DEFAULT) <= 0 || H5Lexists(file, path, H5P_DEFAULT) <= 0) return out;
+  h5::Handle ds(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose, std::string("opening ") + path);
+  h5::Handle space(H5Dget_space(ds.get()), H5Sclose, "space");
+  hsize_t n = 0;
+  if (H5Sget_simple_extent_ndims(space.get()) != 1) return out;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  out.resize(n);
+  if (n > 0 && H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw h5::Error(std::string("reading ") + path);
+  return out;
+}
+
+// The headline figures of a run that stopped before writing /analysis (killed, or still
+// running), from its time series so far: the window clipped to the last record.
+void figures_from_series(hid_t file, double t0, double t1, double segment, double plateau_fraction,
+                         std::map<std::string, double>& fig) {
+  const std::vector<double> t = read_series(file, "/timeseries/time");
+  const std::vector<double> m = read_series(file, "/timeseries/mixing_index");
+  if (t.size() < 2 || m.size() != t.size()) return;
+  const std::vector<double> dp = read_series(file, "/timeseries/pressure_drop");
+  const std::vector<double> h = read_series(file, "/timeseries/bed_height");
+  const double dt = t[1] - t[0];
+  if (t0 >= t.back()) t0 = 0.5 * t.back();
+  t1 = std::min(t1, t.back());
+  const double lo = t0 - 0.5 * dt, hi = t1 + 0.5 * dt;
+  fig["window_start"] = t0;
+  fig["window_end"] = t1;
+  if (dp.size() == t.size()) {
+    const WindowStats w = window_stats(t, dp, lo, hi);
+    fig["window_frames"] = static_cast<double>(w.samples);
+    fig["pressure_drop_mean"] = w.mean;
+    fig["pressure_drop_std"] = w.std_dev;
+    std::vector<double> in;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= lo && t[k] <= hi) in.push_back(dp[k]);
+    fig["dominant_frequency"] =
+        welch_spectrum(in, dt, static_cast<std::size_t>(std::max(4.0, std::round(segment / dt)))).dominant;
+  }
+  if (h.size() == t.size()) {
+    const WindowStats w = window_stats(t, h, lo, hi);
+    fig["bed_height_mean"] = w.mean;
+    fig["bed_height_std"] = w.std_dev;
+  }
+  const double final_m = window_stats(t, m, lo, hi).mean;
+  fig["mixing_start"] = m.front();
+  fig["mixing_final"] = final_m;
+  fig["mixing_time"] = final_m - m.front() >= 0.5 ? time_to_reach(t, m, final_m, plateau_fraction) : std::nan("");
+}
+
 // Every numeric attribute of an object, by name.
 herr_t collect_attribute(hid_t obj, const char* name, const H5A_info_t*, void* data) {
   auto* out = static_cast<std::map<std::string, double>*>(data);
@@ -126,6 +180,7 @@ RunReport read_run_report(const std::string& path) {
   if (H5Lexists(file.get(), "/case", H5P_DEFAULT) <= 0)
     throw h5::Error(path + ": not a wetbed run file (no /case group)");
   double area = 0.0;
+  double t0 = 5.0, t1 = 15.0, segment = 2.0, plateau = 0.95;
   {
     h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
     const std::string text = read_string_attribute(c.get(), "toml");
@@ -138,6 +193,10 @@ RunReport read_run_report(const std::string& path) {
           r.superficial_velocity = first->get(1)->value_or(0.0);
       if (auto u = t["gas"]["superficial_velocity"].value<double>()) r.superficial_velocity = *u;
       area = t["box"]["size"][0].value_or(0.0) * t["box"]["size"][1].value_or(0.0);
+      t0 = t["analysis"]["average"][0].value_or(t0);
+      t1 = t["analysis"]["average"][1].value_or(t1);
+      segment = t["analysis"]["spectrum_segment"].value_or(segment);
+      plateau = t["analysis"]["mixing_plateau"].value_or(plateau);
     } catch (const toml::parse_error&) {
       throw h5::Error(path + ": /case toml attribute does not parse");
     }
@@ -158,6 +217,9 @@ RunReport read_run_report(const std::string& path) {
     hsize_t idx = 0;
     H5Aiterate2(a.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute, &r.figures);
     r.has_analysis = true;
+  } else {
+    figures_from_series(file.get(), t0, t1, segment, plateau, r.figures);
+    r.from_series = !r.figures.empty();
   }
   return r;
 }

@@ -25,6 +25,7 @@ void write_analysis(hid_t file, const BedResults& r);
 struct RunReport {
   std::string path, name, status;
   bool has_analysis = false;
+  bool from_series = false;  // no /analysis: figures computed from the time series so far
   double duration = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
   double relative_volume = 0.0, superficial_velocity = 0.0;  // of the case
   double weight_per_area = 0.0;                              // Pa

@@ -75,8 +75,9 @@ int run_report(const std::vector<std::string>& files, bool json) {
     std::string out = "[";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const RunReport& r = runs[k];
-      out += fmt::format("{}\n  {{\"file\": \"{}\", \"name\": \"{}\", \"status\": \"{}\", \"analysis\": {}", k ? "," : "",
-                         r.path, r.name, r.status, r.has_analysis ? "true" : "false");
+      out += fmt::format("{}\n  {{\"file\": \"{}\", \"name\": \"{}\", \"status\": \"{}\", \"analysis\": {}, "
+                         "\"from_series\": {}", k ? "," : "", r.path, r.name, r.status,
+                         r.has_analysis ? "true" : "false", r.from_series ? "true" : "false");
       for (const Row& row : rows()) out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
       out += "}";
     }
@@ -97,7 +98,11 @@ int run_report(const std::vector<std::string>& files, bool json) {
     fmt::print("\n");
   }
   for (const RunReport& r : runs)
-    if (!r.has_analysis) fmt::print("note: {} has no /analysis (a run without analyses, or unfinished)\n", r.path);
+    if (r.from_series)
+      fmt::print("note: {} has no /analysis yet ({}): its figures come from the time series so far "
+                 "(no U_mf, profiles or maps)\n", r.path, r.status);
+    else if (!r.has_analysis)
+      fmt::print("note: {} has no /analysis (a run without analyses)\n", r.path);
   return exit_ok;
 }
 

@@ -76,7 +76,7 @@ void print_analysis(const BedResults& r, double weight_per_area) {
   fmt::print("    pressure peak   {:.3g} Hz (Welch spectrum of the pressure drop)\n", r.spectrum.dominant);
   fmt::print("    mixing          Lacey index {:.3f} at the start, {:.3f} over the window; {}\n",
              r.mixing_start, r.mixing_final,
-             r.mixing_final < 0.5 ? std::string("not mixed yet (mixing time needs the plateau)")
+             r.mixing_final - r.mixing_start < 0.5 ? std::string("not mixed yet (no mixing time)")
              : std::isfinite(r.mixing_time) ? fmt::format("95 % of it reached at {:.3f} s", r.mixing_time)
                                             : std::string("95 % of it never reached"));
   if (r.ramp) {

@@ -465,6 +465,31 @@ class Sweep(unittest.TestCase):
         self.assertEqual(bad.returncode, 2)
         self.assertIn("bed.toml", bad.stderr)
 
+    def test_report_of_an_unfinished_run_from_its_time_series(self):
+        # A run killed before its end has no /analysis; the report computes the same
+        # window figures from the time series, so they must equal the observer's.
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        import shutil
+        cut = os.path.join(self.tmp.name, "unfinished.h5")
+        shutil.copy(self.h5(self.names[0]), cut)
+        with h5py.File(cut, "a") as f:
+            expected = {k: float(f["analysis"].attrs[k]) for k in
+                        ["pressure_drop_mean", "pressure_drop_std", "bed_height_mean",
+                         "dominant_frequency", "mixing_final"]}
+            expected["bed_height_mean"] *= 1e3  # the report's unit is mm
+            del f["analysis"]
+            del f["summary"]
+        out = run(["report", "--json", cut])
+        self.assertEqual(out.returncode, 0, out.stderr)
+        row = json.loads(out.stdout)[0]
+        self.assertEqual(row["status"], "unfinished")
+        self.assertTrue(row["from_series"])
+        for k, v in expected.items():
+            # Equal up to the JSON's 9 significant digits.
+            self.assertAlmostEqual(row[k], v, delta=1e-8 * max(1e-3, abs(v)), msg=k)
+        table = run(["report", cut])
+        self.assertIn("from the time series so far", table.stdout)
+
     def test_bad_sweep_refused_naming_file_and_key(self):
         bad = os.path.join(self.tmp.name, "bad.sweep.toml")
         with open(bad, "w") as f:
