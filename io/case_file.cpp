@@ -575,7 +575,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
       an.average_end = t1;
     }
   }
-  if (auto h = read_reals(r, "analysis.profile_heights", {0.010, 0.020, 0.030}, "heights in m")) {
+  // Default: the paper's heights that lie inside the box (a small box keeps fewer).
+  std::vector<double> heights_default;
+  for (const double z : {0.010, 0.020, 0.030})
+    if (!physics_ok || z < s.box.z()) heights_default.push_back(z);
+  if (auto h = read_reals(r, "analysis.profile_heights", heights_default, "heights in m")) {
     an.profile_heights = *h;
     for (const double z : *h)
       if (physics_ok && !(z > 0.0 && z < s.box.z())) {

@@ -34,6 +34,10 @@ endif()
 add_test(NAME cli COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(cli PROPERTIES TIMEOUT 600)
+# The stiff-and-extreme suite (cases/extreme/, issue 6): stable or refused with a reason.
+add_test(NAME extreme COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/extreme_test.py
+         --wetbed $<TARGET_FILE:wetbed>)
+set_tests_properties(extreme PROPERTIES TIMEOUT 900)
 
 # The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
 add_test(NAME layers COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
