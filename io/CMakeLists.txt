@@ -2,6 +2,7 @@
 add_library(wetbed_io STATIC
   analysis_output.cpp
   case_file.cpp
+  convergence.cpp
   hdf5.cpp
   initial_state.cpp
   progress.cpp
@@ -11,7 +12,8 @@ add_library(wetbed_io STATIC
   sweep.cpp
   xdmf.cpp)
 target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}"
+  WETBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(wetbed_io PUBLIC wetbed_engine tomlplusplus::tomlplusplus fmt::fmt
   spdlog::spdlog HDF5::HDF5 CLI11::CLI11 wetbed_flags)
 

@@ -224,4 +224,30 @@ RunReport read_run_report(const std::string& path) {
   return r;
 }
 
+Array read_array(const std::string& path, const std::string& dataset) {
+  Array a;
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose,
+                  path + ": not an HDF5 file");
+  // Every link on the way must exist (H5Lexists fails on a missing parent).
+  for (std::size_t k = dataset.find('/', 1); ; k = dataset.find('/', k + 1)) {
+    const std::string prefix = dataset.substr(0, k);
+    if (H5Lexists(file.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return a;
+    if (k == std::string::npos) break;
+  }
+  h5::Handle ds(H5Dopen2(file.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose, path + ": " + dataset);
+  h5::Handle space(H5Dget_space(ds.get()), H5Sclose, "space");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> d(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+  std::size_t n = 1;
+  for (const hsize_t v : d) {
+    a.shape.push_back(static_cast<std::size_t>(v));
+    n *= static_cast<std::size_t>(v);
+  }
+  a.data.resize(n);
+  if (n > 0 && H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.data.data()) < 0)
+    throw h5::Error(path + ": cannot read " + dataset);
+  return a;
+}
+
 }  // namespace wetbed::io

@@ -34,4 +34,11 @@ struct RunReport {
 // Throws h5::Error naming the file when it is no run file.
 RunReport read_run_report(const std::string& path);
 
+// A whole dataset of a file as doubles, row-major, with its shape; empty when absent.
+struct Array {
+  std::vector<double> data;
+  std::vector<std::size_t> shape;
+};
+Array read_array(const std::string& file, const std::string& dataset);
+
 }  // namespace wetbed::io

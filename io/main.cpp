@@ -3,6 +3,7 @@
 //   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
 //   wetbed sweep SWEEP.toml [--jobs J] [--threads N] [--set key=value ...] [--quiet]
 //   wetbed report RUN.h5 [RUN.h5 ...] [--json]
+//   wetbed convergence CASE.toml --vary KEY=V1,V2,... [--set ...] [--out DIR] [--threads N]
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -14,6 +15,7 @@
 #include <tbb/global_control.h>
 
 #include "io/case_file.hpp"
+#include "io/convergence.hpp"
 #include "io/hdf5.hpp"
 #include "io/report.hpp"
 #include "io/runner.hpp"
@@ -59,6 +61,15 @@ int main(int argc, char** argv) {
   report->add_option("runs", report_files, "run files (.h5)")->required();
   report->add_flag("--json", json, "machine-readable output");
 
+  std::vector<std::string> vary;
+  CLI::App* conv = app.add_subcommand("convergence", "one case over numerical settings: error against wall time");
+  conv->add_option("case", case_path, "case file (TOML)")->required();
+  conv->add_option("--vary", vary, "KEY=V1,V2,... (dt, gas.dt, grid=AxBxC,..., or any case key)")->required();
+  conv->add_option("--set", overrides, "override a case key in every run")->take_all()->expected(1);
+  conv->add_option("--out", out_dir, "output directory (default runs/<case>-convergence)");
+  conv->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  conv->add_flag("--quiet", quiet, "no per-run line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,6 +82,17 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (report->parsed()) return run_report(report_files, json);
+  if (conv->parsed()) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads > 0 ? threads : hw));
+    ConvergenceOptions co{vary, overrides, out_dir, threads, quiet, command_line};
+    try {
+      return run_convergence(case_path, co);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "wetbed convergence: {}\n", e.what());
+      return exit_run_failed;
+    }
+  }
   if (sweep->parsed()) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(threads > 0 ? threads : hw));

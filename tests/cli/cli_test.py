@@ -501,6 +501,35 @@ class Sweep(unittest.TestCase):
         self.assertIn("bed-relative_volume-2.0", proc.stderr)
 
 
+class Convergence(unittest.TestCase):
+    """`wetbed convergence` over the time step of the wet sphere-wall impact (issue 6)."""
+
+    CASE = os.path.join(ROOT, "cases", "convergence", "wet_drop.toml")
+
+    def test_table_json_and_errors(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            proc = run(["convergence", self.CASE, "--vary", "dt=2.5e-7,1e-6,4e-6", "--out", tmp,
+                        "--threads", "1"])
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            self.assertIn("reference run.dt = 2.5e-7", proc.stdout)
+            with open(os.path.join(tmp, "convergence.json")) as f:
+                t = json.load(f)
+            self.assertEqual([r["setting"] for r in t["runs"]], ["2.5e-7", "1e-6", "4e-6"])
+            ref, mid, coarse = t["runs"]
+            # The sphere rebounds (it breaks free of the floor bridge): upward at the end.
+            self.assertGreater(ref["final_vz_particle_0"], 0.1)
+            # The rebound velocity converges: the coarsest step (t_c/19) is within 1e-3 m/s
+            # (0.7 %) of the reference and the finer step closer than the coarsest.
+            self.assertLess(coarse["final_vz_particle_0_error"], 1e-3)
+            self.assertLess(mid["final_vz_particle_0_error"], coarse["final_vz_particle_0_error"])
+            self.assertTrue(os.path.exists(os.path.join(tmp, "convergence.csv")))
+
+    def test_needs_three_values(self):
+        proc = run(["convergence", self.CASE, "--vary", "dt=1e-6,2e-6"])
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("at least three values", proc.stderr)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--wetbed", required=True)

@@ -1,0 +1,238 @@
+#include "io/convergence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "io/analysis_output.hpp"
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/runner.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Setting {
+  std::string text;        // as given, e.g. 1e-6 or 12x3x24
+  std::string toml_value;  // for --set
+  double fineness = 0.0;   // larger is finer
+  std::string out_dir, h5;
+  double wall = 0.0;
+  bool ok = false;
+  std::vector<std::pair<std::string, double>> observables;  // name, value or NaN
+  std::vector<double> profile;                              // v_z at ~20 mm
+};
+
+std::vector<std::string> split(const std::string& s, char c) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, c);)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+void observe(Setting& s, int particles) {
+  const RunReport r = read_run_report(s.h5);
+  if (particles <= 2) {
+    const Array v = read_array(s.h5, "/snapshots/velocity");
+    double vz = std::nan("");
+    if (v.shape.size() == 3 && v.shape[0] > 0) vz = v.data[(v.shape[0] - 1) * v.shape[1] * 3 + 2];
+    s.observables.emplace_back("final_vz_particle_0", vz);
+  }
+  if (r.has_analysis) {
+    auto fig = [&](const char* k) {
+      const auto it = r.figures.find(k);
+      return it == r.figures.end() ? std::nan("") : it->second;
+    };
+    s.observables.emplace_back("pressure_drop_mean", fig("pressure_drop_mean"));
+    s.observables.emplace_back("mixing_time", fig("mixing_time"));
+    const Array h = read_array(s.h5, "/analysis/profiles/heights");
+    const Array vz = read_array(s.h5, "/analysis/profiles/vz");
+    if (!h.data.empty() && vz.shape.size() == 2) {
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < h.data.size(); ++k)
+        if (std::abs(h.data[k] - 0.02) < std::abs(h.data[best] - 0.02)) best = k;
+      s.profile.assign(vz.data.begin() + static_cast<std::ptrdiff_t>(best * vz.shape[1]),
+                       vz.data.begin() + static_cast<std::ptrdiff_t>((best + 1) * vz.shape[1]));
+    }
+  }
+}
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "-"; }
+
+}  // namespace
+
+int run_convergence(const std::string& case_path, const ConvergenceOptions& options) {
+  if (options.vary.size() != 1) {
+    fmt::print(stderr, "wetbed convergence: give exactly one --vary KEY=V1,V2,... (got {})\n", options.vary.size());
+    return exit_bad_input;
+  }
+  const std::string& spec = options.vary[0];
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    fmt::print(stderr, "wetbed convergence: --vary {}: expected KEY=V1,V2,...\n", spec);
+    return exit_bad_input;
+  }
+  std::string key = spec.substr(0, eq);
+  const bool grid = key == "grid";
+  if (key == "dt") key = "run.dt";
+  if (grid) key = "gas.cells";
+  std::vector<Setting> settings;
+  for (const std::string& v : split(spec.substr(eq + 1), ',')) {
+    Setting s;
+    s.text = v;
+    if (grid) {
+      const auto n = split(v, 'x');
+      if (n.size() != 3) {
+        fmt::print(stderr, "wetbed convergence: --vary grid: {} is not AxBxC\n", v);
+        return exit_bad_input;
+      }
+      s.toml_value = fmt::format("[{}, {}, {}]", n[0], n[1], n[2]);
+      s.fineness = std::atof(n[0].c_str()) * std::atof(n[1].c_str()) * std::atof(n[2].c_str());
+    } else {
+      s.toml_value = v;
+      const double x = std::atof(v.c_str());
+      s.fineness = x > 0 ? 1.0 / x : 0.0;
+    }
+    settings.push_back(s);
+  }
+  if (settings.size() < 3) {
+    fmt::print(stderr, "wetbed convergence: --vary needs at least three values (a reference and two to compare)\n");
+    return exit_bad_input;
+  }
+  std::sort(settings.begin(), settings.end(), [](const Setting& a, const Setting& b) { return a.fineness > b.fineness; });
+  // Every setting is checked before any runs.
+  std::vector<ResolvedCase> cases;
+  const std::string stem = fs::path(case_path).stem().string();
+  const std::string out = options.out_dir.empty() ? "runs/" + stem + "-convergence" : options.out_dir;
+  std::vector<std::string> problems;
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    std::vector<std::string> o = options.overrides;
+    o.push_back(key + "=" + settings[k].toml_value);
+    try {
+      cases.push_back(load_case(case_path, o));
+      cases.back().name = fmt::format("{}-{}", stem, k);
+      settings[k].out_dir = (fs::path(out) / cases.back().name).string();
+      settings[k].h5 = (fs::path(settings[k].out_dir) / (cases.back().name + ".h5")).string();
+    } catch (const CaseError& e) {
+      for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, key, settings[k].text));
+    }
+  }
+  if (!problems.empty()) {
+    fmt::print(stderr, "wetbed: the convergence study was refused:\n");
+    for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
+    return exit_bad_input;
+  }
+  const int particles = cases.front().scene.particle_count;
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    Setting& s = settings[k];
+    if (!options.quiet) fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", key, s.text, k + 1, settings.size());
+    RunOptions ro;
+    ro.out_dir = s.out_dir;
+    ro.threads = options.threads;
+    ro.quiet = true;
+    ro.command_line = options.command_line;
+    const auto start = std::chrono::steady_clock::now();
+    s.ok = run_case(cases[k], ro) == exit_ok;
+    s.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (s.ok) observe(s, particles);
+  }
+  const Setting& ref = settings.front();
+  if (!ref.ok) {
+    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", key, ref.text);
+    return exit_run_failed;
+  }
+  // Errors against the reference: |x - x_ref| for scalars, relative L2 for the profile.
+  std::vector<std::string> names;
+  for (const auto& [n, v] : ref.observables) names.push_back(n);
+  const bool profile = !ref.profile.empty();
+  if (profile) names.push_back("profile_vz_20mm_rel_l2");
+  std::vector<std::vector<double>> err(settings.size(), std::vector<double>(names.size(), std::nan("")));
+  for (std::size_t k = 1; k < settings.size(); ++k) {
+    const Setting& s = settings[k];
+    if (!s.ok) continue;
+    for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q)
+      err[k][q] = std::abs(s.observables[q].second - ref.observables[q].second);
+    if (profile && s.profile.size() == ref.profile.size()) {
+      double num = 0.0, den = 0.0;
+      for (std::size_t b = 0; b < ref.profile.size(); ++b)
+        if (std::isfinite(ref.profile[b]) && std::isfinite(s.profile[b])) {
+          num += (s.profile[b] - ref.profile[b]) * (s.profile[b] - ref.profile[b]);
+          den += ref.profile[b] * ref.profile[b];
+        }
+      err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
+    }
+  }
+  // Observed order between successive settings: log(e_coarse/e_fine)/log(h_coarse/h_fine).
+  auto order = [&](std::size_t k, std::size_t q) {
+    if (k + 1 >= settings.size() || k < 1) return std::nan("");
+    const double a = err[k][q], b = err[k + 1][q];
+    if (!(a > 0) || !(b > 0)) return std::nan("");
+    const double ratio = settings[k].fineness / settings[k + 1].fineness;  // > 1
+    const double spacing = grid ? std::cbrt(ratio) : ratio;                // h ratio
+    return std::log(b / a) / std::log(spacing);
+  };
+
+  fs::create_directories(out);
+  std::string csv = "setting,wall_seconds";
+  for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
+  csv += "\n";
+  std::string json = fmt::format("{{\n  \"case\": \"{}\",\n  \"key\": \"{}\",\n  \"reference\": \"{}\",\n  \"runs\": [", case_path, key, ref.text);
+  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
+             settings.size(), key, ref.text);
+  fmt::print("  {:>14} {:>10}", key, "wall (s)");
+  for (const auto& n : names) fmt::print(" {:>26}", n + " err (order)");
+  fmt::print("\n");
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    const Setting& s = settings[k];
+    fmt::print("  {:>14} {:>10.2f}", s.text, s.wall);
+    csv += fmt::format("{},{:.6g}", s.text, s.wall);
+    json += fmt::format("{}\n    {{\"setting\": \"{}\", \"fineness\": {:.9g}, \"status\": \"{}\", \"wall_seconds\": {:.6g}",
+                        k ? "," : "", s.text, s.fineness, s.ok ? "completed" : "failed", s.wall);
+    for (std::size_t q = 0; q < names.size(); ++q) {
+      const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
+      const double o = order(k, q);
+      fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
+                                   : fmt::format("{} ({})", number(err[k][q]), number(o)));
+      csv += fmt::format(",{},{},{}", number(value), number(err[k][q]), number(o));
+      auto js = [](double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); };
+      json += fmt::format(", \"{}\": {}, \"{}_error\": {}, \"{}_order\": {}", names[q], js(value), names[q],
+                          js(err[k][q]), names[q], js(o));
+    }
+    fmt::print("\n");
+    csv += "\n";
+    json += "}";
+  }
+  json += "\n  ]\n}\n";
+  const std::string json_path = (fs::path(out) / "convergence.json").string();
+  {
+    std::ofstream(fs::path(out) / "convergence.csv") << csv;
+    std::ofstream(json_path) << json;
+  }
+  fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
+  fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
+  // The work-precision diagram, when python3 with matplotlib is there.
+  const std::string script = std::string(WETBED_SOURCE_DIR) + "/scripts/plot_convergence.py";
+  const std::string png = (fs::path(out) / "convergence.png").string();
+  if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
+    if (std::system(cmd.c_str()) == 0) fmt::print("  diagram {}\n", png);
+    else fmt::print("  diagram not drawn ({} failed; needs python3-matplotlib)\n", script);
+  }
+  bool all = true;
+  for (const Setting& s : settings) all = all && s.ok;
+  return all ? exit_ok : exit_run_failed;
+}
+
+}  // namespace wetbed::io

@@ -1,0 +1,42 @@
+#!/usr/bin/env python3
+"""The work-precision diagram of a `wetbed convergence` study: error of each observable
+against the reference, over wall time, one panel per observable.
+
+    /usr/bin/python3 scripts/plot_convergence.py runs/x-convergence/convergence.json -o x.png
+"""
+import argparse
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("table", help="convergence.json")
+    ap.add_argument("-o", "--out", required=True)
+    a = ap.parse_args()
+    with open(a.table) as f:
+        t = json.load(f)
+    runs = t["runs"][1:]
+    names = [k[:-6] for k in t["runs"][0] if k.endswith("_error")]
+    fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.8), squeeze=False)
+    for ax, n in zip(axes[0], names):
+        pts = [(r["wall_seconds"], r[n + "_error"], r["setting"]) for r in runs
+               if r.get(n + "_error") not in (None, 0.0)]
+        if pts:
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-")
+            for w, e, s in pts:
+                ax.annotate(s, (w, e), fontsize=7, textcoords="offset points", xytext=(4, 4))
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel(f"error of {n}")
+        ax.set_title(n, fontsize=9)
+    fig.suptitle(f"{t['case']}: {t['key']} varied, reference {t['reference']}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
