@@ -115,11 +115,14 @@ struct BridgeForce {
   Vec3 f_t = Vec3::Zero(); // tangential viscous, N
   double capillary_power = 0.0;  // -(work rate of the capillary force), W
   double viscous_power = 0.0;    // -(work rate of the viscous forces), W (>= 0)
+  double c_n = 0.0, c_t = 0.0;   // the viscous coefficients at this gap, N s/m
 };
 
 // r_b the bridge radius (harmonic mean, or R_i at a wall), r_lub the lubrication radius,
 // v_rn and v_rt the normal and tangential relative velocity (kernels/contact.hpp).
-template <bool Wall>
+// Viscous = false (implicit lubrication, Simulation::relax_lubrication): the capillary
+// force only, with the viscous coefficients returned for the implicit update.
+template <bool Wall, bool Viscous = true>
 inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, double r_lub,
                                 double volume, double v_rn, const Vec3& v_rt) {
   const double h_eff = std::max(h, c.h_min);
@@ -136,10 +139,16 @@ inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, 
     c_n = kernels::viscous_normal_coefficient(h_eff, r_lub, c.mu);
     c_t = kernels::viscous_tangential_coefficient(h_eff, r_lub, c.mu);
   }
-  b.f_n = f_cap + c_n * v_rn;
-  b.f_t = -c_t * v_rt;
+  b.c_n = c_n;
+  b.c_t = c_t;
   b.capillary_power = f_cap * v_rn;
-  b.viscous_power = c_n * v_rn * v_rn + c_t * v_rt.squaredNorm();
+  if constexpr (Viscous) {
+    b.f_n = f_cap + c_n * v_rn;
+    b.f_t = -c_t * v_rt;
+    b.viscous_power = c_n * v_rn * v_rn + c_t * v_rt.squaredNorm();
+  } else {
+    b.f_n = f_cap;
+  }
   return b;
 }
 

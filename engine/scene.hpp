@@ -57,6 +57,11 @@ struct Liquid {
   BridgeFormation formation = BridgeFormation::Paper;
   LubricationRadius lubrication_radius = LubricationRadius::Paper;
   bool wall_bridges = true;       // particle-wall bridges (half volume, dry wall)
+  // Lubrication (eq. 17, 18) integrated implicitly: after each half kick, every bridged
+  // pair's relative velocity (normal and tangential) relaxes by backward Euler,
+  // pair by pair in a fixed order (Simulation::relax_lubrication); stable at any step.
+  // Off: the viscous forces are explicit and bound the time step (MODEL.md 6).
+  bool implicit_lubrication = false;
 
   bool wet() const { return relative_volume > 0.0; }
 };

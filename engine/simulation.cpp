@@ -39,6 +39,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 
 void Simulation::initialise() {
   if (scene_.packing.tag_by_median_height) tag_by_median_height(p_.z, p_.tag);
+  implicit_lubrication_ = scene_.liquid.wet() && scene_.liquid.implicit_lubrication;
   pp_ = ContactConstants::from(scene_.particle_material);
   pw_ = ContactConstants::from(scene_.wall_material);
   wet_ = scene_.liquid.wet();
@@ -123,17 +124,26 @@ void Simulation::advance(std::int64_t steps) {
         gas_step();
         next_gas_step_ += scene_.gas.substeps;
       }
-      kick_drift();
+      if (implicit_lubrication_) {
+        kick_drift_impl(true, false);
+        relax_lubrication(0.5 * scene_.dt);
+        kick_drift_impl(false, true);
+      } else {
+        kick_drift();
+      }
       check_box_and_rebuild_rule();
       pair_pass(scene_.dt);
       gather(true);
+      if (implicit_lubrication_) relax_lubrication(0.5 * scene_.dt);
       check_overlaps();
       ++step_;
     }
   });
 }
 
-void Simulation::kick_drift() {
+void Simulation::kick_drift() { kick_drift_impl(true, true); }
+
+void Simulation::kick_drift_impl(bool kick, bool drift) {
   const double dt = scene_.dt;
   const double h = 0.5 * dt;
   const bool rotation = scene_.rotation;
@@ -144,16 +154,19 @@ void Simulation::kick_drift() {
     double max_d2 = 0.0;
     bool outside = false;
     for (std::size_t i = begin; i < end; ++i) {
-      const double a = h * p.inv_mass[i];
-      p.vx[i] += a * p.fx[i];
-      p.vy[i] += a * p.fy[i];
-      p.vz[i] += a * p.fz[i];
-      if (rotation) {
-        const double c = h * p.inv_inertia[i];
-        p.wx[i] += c * p.tx[i];
-        p.wy[i] += c * p.ty[i];
-        p.wz[i] += c * p.tz[i];
+      if (kick) {
+        const double a = h * p.inv_mass[i];
+        p.vx[i] += a * p.fx[i];
+        p.vy[i] += a * p.fy[i];
+        p.vz[i] += a * p.fz[i];
+        if (rotation) {
+          const double c = h * p.inv_inertia[i];
+          p.wx[i] += c * p.tx[i];
+          p.wy[i] += c * p.ty[i];
+          p.wz[i] += c * p.tz[i];
+        }
       }
+      if (!drift) continue;
       p.x[i] += dt * p.vx[i];
       p.y[i] += dt * p.vy[i];
       p.z[i] += dt * p.vz[i];
@@ -164,9 +177,78 @@ void Simulation::kick_drift() {
       outside |= !(p.x[i] >= 0.0 && p.x[i] <= lx && p.y[i] >= 0.0 && p.y[i] <= ly &&
                    p.z[i] >= 0.0 && p.z[i] <= lz);
     }
+    if (!drift) return;
     block_max_disp2_[b] = max_d2;
     block_outside_[b] = outside;
   });
+}
+
+void Simulation::relax_lubrication(double h) {
+  // Serial, in list order and then particle order: each bridge sees the velocities its
+  // predecessors left, so the result is the same for any thread count, and a particle
+  // held by many bridges is relaxed by each in turn (every update only takes energy out:
+  // stable at any step). The cost is a few flops per bridge.
+  ParticleStore& p = p_;
+  const bool rotation = scene_.rotation;
+  double work = 0.0;
+  auto relax = [&](std::size_t i, std::size_t j, bool wall, const Vec3& n, double c_n, double c_t) {
+    const double r_i = p.radius[i];
+    const double im_i = p.inv_mass[i], im_j = wall ? 0.0 : p.inv_mass[j];
+    const double ii_i = rotation ? p.inv_inertia[i] : 0.0;
+    const double r_j = wall ? 0.0 : p.radius[j];
+    const double ii_j = wall || !rotation ? 0.0 : p.inv_inertia[j];
+    auto relative = [&] {
+      Vec3 v = p.velocity(i) + r_i * p.angular_velocity(i).cross(n);
+      if (!wall) v += -p.velocity(j) + r_j * p.angular_velocity(j).cross(n);
+      return v;
+    };
+    // Normal: v_rn' = v_rn / (1 + c_n h / m_eff), an impulse along n on both.
+    const double m_eff = 1.0 / (im_i + im_j);
+    const double v_rn = relative().dot(n);
+    const double v_rn_new = v_rn / (1.0 + c_n * h / m_eff);
+    const Vec3 jn = m_eff * (v_rn_new - v_rn) * n;  // on i
+    p.set_velocity(i, p.velocity(i) + im_i * jn);
+    if (!wall) p.set_velocity(j, p.velocity(j) - im_j * jn);
+    work += 0.5 * m_eff * (v_rn * v_rn - v_rn_new * v_rn_new);
+    // Tangential, at the contact point: the effective mass includes both spins.
+    const Vec3 v_r = relative();
+    const Vec3 v_rt = v_r - v_r.dot(n) * n;
+    const double m_t = 1.0 / (im_i + im_j + r_i * r_i * ii_i + r_j * r_j * ii_j);
+    const Vec3 v_rt_new = v_rt / (1.0 + c_t * h / m_t);
+    const Vec3 jt = m_t * (v_rt_new - v_rt);  // on i, tangential
+    p.set_velocity(i, p.velocity(i) + im_i * jt);
+    p.set_angular_velocity(i, p.angular_velocity(i) + r_i * ii_i * n.cross(jt));
+    if (!wall) {
+      p.set_velocity(j, p.velocity(j) - im_j * jt);
+      p.set_angular_velocity(j, p.angular_velocity(j) + r_j * ii_j * n.cross(jt));
+    }
+    work += 0.5 * m_t * (v_rt.squaredNorm() - v_rt_new.squaredNorm());
+  };
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    if (!(lub_cn_[k] > 0.0 || lub_ct_[k] > 0.0)) continue;
+    const auto i = static_cast<std::size_t>(pairs_.first[k]), j = static_cast<std::size_t>(pairs_.second[k]);
+    const Vec3 d = p.position(j) - p.position(i);
+    relax(i, j, false, d / d.norm(), lub_cn_[k], lub_ct_[k]);
+  }
+  if (!p.wall_bridge.empty()) {
+    const BridgeConstants& bc = bridge_;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.wall_bridge[i]) continue;
+      const double r = p.radius[i];
+      for (int a = 0; a < 3; ++a) {
+        if (!(p.wall_bridge[i] & (1 << a))) continue;
+        const double pos = a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i];
+        const bool low = pos < 0.5 * scene_.box[a];
+        const double gap = (low ? pos : scene_.box[a] - pos) - r;
+        const double h_eff = std::max(gap, bc.h_min);
+        Vec3 n = Vec3::Zero();
+        n[a] = low ? -1.0 : 1.0;
+        relax(i, i, true, n, kernels::viscous_normal_coefficient(h_eff, r, bc.mu),
+              kernels::viscous_tangential_coefficient(h_eff, r, bc.mu));
+      }
+    }
+  }
+  implicit_viscous_work_ += work;
 }
 
 void Simulation::check_box_and_rebuild_rule() {
@@ -320,6 +402,11 @@ void Simulation::pair_pass_impl(double spring_dt) {
   const ContactConstants c = pp_;
   const BridgeConstants bc = bridge_;
   const double h_cr_max = h_cr_max_;
+  const bool implicit = Wet && implicit_lubrication_;
+  if (implicit) {
+    lub_cn_.assign(pairs_.size(), 0.0);
+    lub_ct_.assign(pairs_.size(), 0.0);
+  }
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0;
@@ -392,7 +479,13 @@ void Simulation::pair_pass_impl(double spring_dt) {
         if (bridged) {
           const double r_b = kernels::bridge_radius(r_i, r_j);
           const double r_lub = bc.reduced_lubrication ? r_i * r_j / r_sum : r_b;
-          const BridgeForce bf = bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
+          const BridgeForce bf =
+              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt)
+                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
+          if (implicit) {
+            lub_cn_[k] = bf.c_n;
+            lub_ct_[k] = bf.c_t;
+          }
           f_n += bf.f_n;
           f_t += bf.f_t;
           tally.add(bf, spring_dt);
@@ -420,6 +513,7 @@ void Simulation::gather_impl(bool kick) {
   const ContactConstants c = pw_;
   const BridgeConstants bc = bridge_;
   const double spring_dt = kick ? scene_.dt : 0.0;
+  [[maybe_unused]] const bool implicit = implicit_lubrication_;
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -498,7 +592,9 @@ void Simulation::gather_impl(bool kick) {
         }
         if constexpr (WallBridges) {
           if (bridged) {
-            const BridgeForce bf = bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
+            const BridgeForce bf = implicit
+                                       ? bridge_force<true, false>(bc, gap, r, r, wall_volume, v_rn, v_rt)
+                                       : bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
             f_n += bf.f_n;
             f_t += bf.f_t;
             tally.add(bf, spring_dt);
@@ -595,7 +691,7 @@ Diagnostics Simulation::diagnostics() {
     d.bridge_evaluations = pairs.evaluations + walls.evaluations;
     d.h_min_clamps = pairs.h_min_clamps + walls.h_min_clamps;
     d.capillary_work = pairs.capillary_work + walls.capillary_work;
-    d.viscous_work = pairs.viscous_work + walls.viscous_work;
+    d.viscous_work = pairs.viscous_work + walls.viscous_work + implicit_viscous_work_;
   }
   if (gas_) {
     const GasReport& r = gas_->report();

@@ -103,6 +103,8 @@ class Simulation {
   }
   // The passes, public for benchmarks; a normal caller uses advance().
   void kick_drift();
+  // Implicit lubrication: every bridge's viscous impulse over h, pair by pair.
+  void relax_lubrication(double h);
   void rebuild();
   void pair_pass(double spring_dt);
   void gather(bool kick);
@@ -121,6 +123,7 @@ class Simulation {
 
  private:
   void initialise();
+  void kick_drift_impl(bool kick, bool drift);
   template <bool Wet>
   void pair_pass_impl(double spring_dt);
   template <bool WallBridges, bool WithGas>
@@ -166,6 +169,11 @@ class Simulation {
   // blocks change) and per particle block.
   std::vector<BridgeTally> pair_tally_, wall_tally_;
   BridgeTally pair_tally_total_;
+  // Implicit lubrication only: the viscous coefficients of each listed pair (0: no
+  // bridge) from the last pair pass, and the energy the relaxation took out.
+  bool implicit_lubrication_ = false;
+  AlignedVector<double> lub_cn_, lub_ct_;
+  double implicit_viscous_work_ = 0.0;
   // Scenes with gas only.
   std::unique_ptr<GasCoupling> gas_;
   std::int64_t next_gas_step_ = 0;  // particle step at which the next gas step runs

@@ -428,6 +428,13 @@ void read_liquid(Reader& r, Scene& s) {
   if (auto v = r.boolean("liquid.wall_bridges", true)) q.wall_bridges = *v;
 }
 
+// liquid.lubrication: "explicit", "implicit", or "auto" (implicit exactly when the
+// explicit lubrication force would bound the step below the contact's).
+std::string read_lubrication(Reader& r) {
+  return r.choice("liquid.lubrication", std::string("auto"), {"auto", "explicit", "implicit"})
+      .value_or("auto");
+}
+
 void read_gas(Reader& r, Scene& s, bool geometry_ok) {
   Gas& g = s.gas;
   toml::node* table = r.raw("gas");
@@ -684,9 +691,12 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   double t_c = std::min(t_pp, t_pw);
   const char* which = t_pp <= t_pw ? "particle-particle" : "particle-wall";
   bool viscous_bound = false;
-  // A wet scene's lubrication force is explicit too: v' = -(c/m) v is stable for
-  // dt < 2 m/c, with c largest at H_min. Its time scale t_v = 10 m/c puts that limit at
-  // t_v/5, like the contact's, so the same dt_factor rule covers both.
+  const std::string lubrication = read_lubrication(r);
+  const double t_contact = t_c;
+  const char* contact_which = which;
+  // A wet scene's explicit lubrication force: v' = -(c/m) v is stable for dt < 2 m/c,
+  // with c largest at H_min. Its time scale t_v = 10 m/c puts that limit at t_v/5, like
+  // the contact's, so the same dt_factor rule covers both.
   if (s.liquid.wet() && s.liquid.viscosity > 0.0 && s.liquid.h_min > 0.0) {
     const double radius = 0.5 * s.diameter;
     const double r_lub =
@@ -706,6 +716,21 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
         viscous_bound = true;
       }
     }
+  }
+  // Implicit lubrication removes the viscous bound: "auto" takes it exactly when that
+  // bound would be the tighter one.
+  s.liquid.implicit_lubrication =
+      s.liquid.wet() && (lubrication == "implicit" || (lubrication == "auto" && viscous_bound));
+  if (s.liquid.implicit_lubrication) {
+    if (viscous_bound)
+      out.notes.push_back(fmt::format("lubrication implicit (liquid.lubrication = \"{}\"): the explicit "
+                                      "viscous force would need dt < {} s ({}); the step follows "
+                                      "the contact instead", lubrication, format_number(t_c / 5.0), which));
+    else
+      out.notes.push_back("lubrication implicit (liquid.lubrication = \"implicit\")");
+    t_c = t_contact;
+    which = contact_which;
+    viscous_bound = false;
   }
   if (auto f = r.real("run.dt_factor", 20.0, "")) {
     s.dt_factor = *f;

@@ -76,12 +76,28 @@ class Extreme(unittest.TestCase):
         self.assert_stable(h5, self.fall_energy(h5))
 
     def test_viscous_liquid(self):
+        # liquid.lubrication = "auto": the explicit force would bound the step at 1.3e-6 s,
+        # so the lubrication is implicit and the step is the contact's t_c/20.
         proc, h5, js = self.run_case("viscous")
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertIn("lubrication, 10 m_eff/c_n at H_min", proc.stderr)
+        self.assertIn("lubrication implicit", proc.stderr)
+        self.assertIn("dt = 3.73552e-06 s = t_c/20", proc.stderr)
         self.assert_stable(h5, self.fall_energy(h5))
-        # The contact's own step would be unstable for the explicit lubrication: refused.
-        bad, _, _ = self.run_case("viscous", "--set", "run.dt=3.7e-6")
+        with open(js) as f:
+            implicit = json.load(f)
+        self.assertGreater(implicit["viscous_energy_dissipated"], 0.0)
+        # Explicit lubrication: the automatic step follows it (10 x shorter) ...
+        ex, h5x, jsx = self.run_case("viscous", "--set", "liquid.lubrication=explicit")
+        self.assertEqual(ex.returncode, 0, ex.stderr)
+        self.assertIn("lubrication, 10 m_eff/c_n at H_min", ex.stderr)
+        self.assert_stable(h5x, self.fall_energy(h5x))
+        with open(jsx) as f:
+            explicit = json.load(f)
+        # ... and the two agree on the state of the bed after 20 ms of falling: kinetic
+        # energy within 5 % (the splitting's first-order error, and a chaotic bed).
+        self.assertAlmostEqual(implicit["kinetic_energy"] / explicit["kinetic_energy"], 1.0, delta=0.05)
+        # The contact's step with explicit lubrication would be unstable: refused.
+        bad, _, _ = self.run_case("viscous", "--set", "liquid.lubrication=explicit", "--set", "run.dt=3.7e-6")
         self.assertEqual(bad.returncode, 2)
         self.assertIn("run.dt", bad.stderr)
         self.assertIn("stability bound", bad.stderr)

@@ -18,6 +18,7 @@
 #include <functional>
 #include <vector>
 
+#include "engine/errors.hpp"
 #include "kernels/bridge.hpp"
 #include "test_support.hpp"
 
@@ -253,6 +254,69 @@ TEST(WetHeadOn, CaptureThresholdAgreesWithTheReference) {
   // well; the engine's first-order error at t_c/20 (see the trajectory test) moves it by
   // about as much: 2 %.
   EXPECT_NEAR(v_engine, v_ref, 0.02 * v_ref);
+}
+
+
+// A viscous liquid (mu_lb = 1 Pa s, 1000 x water): the lubrication time m_eff/c_n falls to
+// ~1e-6 s near contact, below the contact's step t_c/20 = 3.7e-6 s. The pair approaches at
+// 5 cm/s, the bridge forms at H_cr, the viscous force stops the approach within
+// microseconds and the capillary force then draws the spheres together over tens of
+// milliseconds (creep at F_cap/c_n). Explicit lubrication at t_c/20 is unstable once
+// c_n dt/m_eff > 2 (H below ~28 um); the implicit relaxation (backward Euler per pair,
+// after each half kick) is stable and follows the reference.
+TEST(ViscousBridge, ImplicitIsStableWhereExplicitBlowsUpAndFollowsTheReference) {
+  Scene base = wet_scene(1e-6);
+  base.liquid.viscosity = 1.0;
+  const Pair p = make_pair(base);
+  const double w0 = 0.05, h0 = 1.2 * p.h_cr;
+  const double every_v = 1e-4;
+  const int samples = 5000;  // 500 ms
+  const Trajectory ref = reference(p, {h0, w0}, every_v, samples);
+  // Drawn in well below 0.53 H_cr, where c_n dt/m_eff > 2 at t_c/20.
+  ASSERT_LT(ref.h.back(), 0.3 * p.h_cr);
+  const double dt0 = every_v / std::round(every_v / (t_c(base) / 20.0));
+  auto run = [&](double dt, bool implicit) {
+    Scene s = base;
+    s.dt = dt;
+    s.liquid.implicit_lubrication = implicit;
+    return engine(s, h0, w0, every_v, samples);
+  };
+  // Explicit at t_c/20: past H ~ 0.53 H_cr (c_n dt/m_eff > 2) the creep's fixed point of
+  // the explicit update is unstable; the pair stalls there in a step-to-step oscillation
+  // (observed: H stays near 0.51 H_cr while the reference goes on into contact), or, in
+  // a harder case, blows up or trips a guard. Either way it does not follow the physics.
+  double explicit_error = 0.0;
+  try {
+    const Trajectory ex = run(dt0, false);
+    for (std::size_t k = 0; k < ref.h.size(); ++k)
+      explicit_error = std::max(explicit_error, std::isfinite(ex.h[k]) ? std::abs(ex.h[k] - ref.h[k]) / p.h_cr
+                                                                       : 1e300);
+    std::printf("explicit lubrication, dt = t_c/20: max |H - H_ref| = %.3g H_cr, final H %.3g H_cr "
+                "(reference %.3g)\n", explicit_error, ex.h.back() / p.h_cr, ref.h.back() / p.h_cr);
+  } catch (const SimulationError& e) {
+    explicit_error = 1e300;
+    std::printf("explicit lubrication, dt = t_c/20: stopped: %s\n", e.what());
+  }
+  EXPECT_GT(explicit_error, 0.3);
+  std::vector<double> errors;
+  for (const double dt : {dt0, dt0 / 4}) {
+    const Trajectory im = run(dt, true);
+    double max_h_err = 0.0, max_w = 0.0;
+    for (std::size_t k = 0; k < ref.h.size(); ++k) {
+      max_h_err = std::max(max_h_err, std::abs(im.h[k] - ref.h[k]));
+      max_w = std::max(max_w, std::abs(im.w[k]));
+    }
+    std::printf("implicit lubrication, dt = t_c/%.0f: max |H - H_ref| = %.3g H_cr (H_ref from %.3g to "
+                "%.3g H_cr), max speed %.3g m/s\n", t_c(base) / dt, max_h_err / p.h_cr,
+                ref.h.front() / p.h_cr, ref.h.back() / p.h_cr, max_w);
+    EXPECT_LE(max_w, w0 * (1.0 + 1e-9));  // stable: never faster than the approach
+    errors.push_back(max_h_err / p.h_cr);
+  }
+  // The splitting (kick, relax, drift, kick, relax) is first order in dt: 0.0029 H_cr at
+  // t_c/20 and 0.0004 H_cr at t_c/81 when written. Bounds: 1 % of H_cr at the contact's
+  // step, and at least a factor 2 smaller for a step 4 x shorter.
+  EXPECT_LT(errors[0], 0.01);
+  EXPECT_LT(errors[1], 0.5 * errors[0]);
 }
 
 }  // namespace
