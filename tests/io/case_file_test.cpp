@@ -210,18 +210,41 @@ TEST(CaseFile, LiquidDefaultsFollowModelMd) {
   EXPECT_EQ(wet.scene.dt_bound, TimeStepBound::Contact);
 }
 
-// A viscous liquid makes the explicit lubrication force the fastest time scale: the
+// A viscous liquid with explicit lubrication makes the viscous force the fastest time scale: the
 // automatic dt follows it (10 m_eff/c_n at H_min, MODEL.md 6 in spirit), and an explicit
 // dt above its stability limit 2 m_eff/c_n is refused.
 TEST(CaseFile, ViscousLiquidBoundsTheTimeStep) {
+  // With explicit lubrication the viscous force bounds the step (10 m_eff/c_n(H_min)/20).
   const double r = 0.6e-3, m = 1000.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double c_n = 6.0 * std::numbers::pi * 1.0 * r * r / 1e-5;  // mu = 1 Pa s
   const ResolvedCase rc = load_case_text(valid_case, "honey.toml",
-                                         {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0"});
+                                         {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0",
+                                          "liquid.lubrication=explicit"});
   EXPECT_EQ(rc.scene.dt_bound, TimeStepBound::Viscous);
+  EXPECT_FALSE(rc.scene.liquid.implicit_lubrication);
   EXPECT_NEAR(rc.scene.dt, 10.0 * 0.5 * m / c_n / 20.0, 1e-12 * rc.scene.dt);
-  expect_refused({"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "run.dt=2e-6"}, "run.dt",
-                 "above the stability bound .*lubrication");
+  expect_refused({"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "liquid.lubrication=explicit",
+                  "run.dt=2e-6"}, "run.dt", "above the stability bound .*lubrication");
+}
+
+TEST(CaseFile, AutoLubricationGoesImplicitOnlyWhenTheViscousBoundWouldBind) {
+  // mu = 1 Pa s: implicit, and the step is the contact's t_c/20 (with a note saying why).
+  const ResolvedCase honey = load_case_text(valid_case, "honey.toml",
+                                            {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0"});
+  EXPECT_TRUE(honey.scene.liquid.implicit_lubrication);
+  EXPECT_EQ(honey.scene.dt_bound, TimeStepBound::Contact);
+  const ResolvedCase dry = load_case_text(valid_case, "dry.toml");
+  EXPECT_DOUBLE_EQ(honey.scene.dt, dry.scene.dt);
+  bool noted = false;
+  for (const auto& n : honey.notes) noted |= n.find("lubrication implicit") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // Water (the paper's): explicit, as before.
+  const ResolvedCase water = load_case_text(valid_case, "water.toml", {"liquid.relative_volume=1e-4"});
+  EXPECT_FALSE(water.scene.liquid.implicit_lubrication);
+  // Asked for: implicit even for water.
+  const ResolvedCase asked = load_case_text(valid_case, "water.toml",
+                                            {"liquid.relative_volume=1e-4", "liquid.lubrication=implicit"});
+  EXPECT_TRUE(asked.scene.liquid.implicit_lubrication);
 }
 
 }  // namespace
