@@ -141,6 +141,31 @@ void BinStatistics::add_frame(std::span<const double> sum_vx, std::span<const do
   }
 }
 
+void BinStatistics::save_state(StateArchive& a, const std::string& prefix) const {
+  a.put_ints(prefix + ".frames", frames_);
+  a.put_ints(prefix + ".particles", particles_);
+  for (int d = 0; d < 3; ++d) {
+    a.put_reals(prefix + ".s1_" + std::to_string(d), s1_[d]);
+    a.put_reals(prefix + ".s2_" + std::to_string(d), s2_[d]);
+  }
+  a.put_int(prefix + ".total_frames", total_frames_);
+}
+
+void BinStatistics::restore_state(const StateArchive& a, const std::string& prefix) {
+  const std::size_t bins = frames_.size();
+  a.get_ints(prefix + ".frames", frames_);
+  a.get_ints(prefix + ".particles", particles_);
+  for (int d = 0; d < 3; ++d) {
+    a.get_reals(prefix + ".s1_" + std::to_string(d), s1_[d]);
+    a.get_reals(prefix + ".s2_" + std::to_string(d), s2_[d]);
+    if (s1_[d].size() != bins || s2_[d].size() != bins)
+      throw StateError("the checkpoint's '" + prefix + "' has other bins than the case");
+  }
+  if (frames_.size() != bins || particles_.size() != bins)
+    throw StateError("the checkpoint's '" + prefix + "' has other bins than the case");
+  total_frames_ = a.integer(prefix + ".total_frames");
+}
+
 double BinStatistics::mean(std::size_t b, int axis) const {
   if (frames_[b] == 0) return std::numeric_limits<double>::quiet_NaN();
   return s1_[axis][b] / static_cast<double>(frames_[b]);

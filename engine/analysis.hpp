@@ -4,7 +4,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "engine/state_archive.hpp"
 
 #include "engine/gas_grid.hpp"
 
@@ -54,6 +57,9 @@ class BinStatistics {
   double variance(std::size_t b, int axis) const;  // eq. 25 (diagonal), m^2/s^2
   double theta(std::size_t b) const;               // eq. 28
   double mean_count(std::size_t b) const;          // particles per frame (all frames)
+  // Checkpoints: the sums under names that begin with `prefix`.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
  private:
   std::vector<std::int64_t> frames_, particles_;

@@ -30,6 +30,31 @@ BedAnalysis::BedAnalysis(const Scene& scene)
   map_ = BinStatistics(static_cast<std::size_t>(bins_x_) * static_cast<std::size_t>(bins_z_));
 }
 
+void BedAnalysis::save_state(StateArchive& a) const {
+  a.put_reals("analysis.time", time_);
+  a.put_reals("analysis.velocity", velocity_);
+  a.put_reals("analysis.pressure_drop", pressure_drop_);
+  a.put_reals("analysis.bed_height", bed_height_);
+  a.put_reals("analysis.mixing", mixing_);
+  for (std::size_t h = 0; h < profiles_.size(); ++h)
+    profiles_[h].save_state(a, "analysis.profile" + std::to_string(h));
+  map_.save_state(a, "analysis.map");
+}
+
+void BedAnalysis::restore_state(const StateArchive& a) {
+  a.get_reals("analysis.time", time_);
+  a.get_reals("analysis.velocity", velocity_);
+  a.get_reals("analysis.pressure_drop", pressure_drop_);
+  a.get_reals("analysis.bed_height", bed_height_);
+  a.get_reals("analysis.mixing", mixing_);
+  const std::size_t n = time_.size();
+  if (velocity_.size() != n || pressure_drop_.size() != n || bed_height_.size() != n || mixing_.size() != n)
+    throw StateError("the checkpoint's analysis series differ in length");
+  for (std::size_t h = 0; h < profiles_.size(); ++h)
+    profiles_[h].restore_state(a, "analysis.profile" + std::to_string(h));
+  map_.restore_state(a, "analysis.map");
+}
+
 double BedAnalysis::observe(const ParticleStore& p, const Diagnostics& d) {
   const LaceyIndex m = lacey_index(cells_, p.x, p.y, p.z, p.tag, settings_.mixing_min_particles);
   time_.push_back(d.time);

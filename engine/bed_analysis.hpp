@@ -46,6 +46,9 @@ class BedAnalysis {
   // One frame; returns the Lacey mixing index of it.
   double observe(const ParticleStore& p, const Diagnostics& d);
   BedResults results() const;
+  // Checkpoints: the per-frame series and the window's accumulators.
+  void save_state(StateArchive& a) const;
+  void restore_state(const StateArchive& a);
 
   // The per-frame series.
   const std::vector<double>& times() const { return time_; }

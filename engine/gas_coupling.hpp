@@ -23,6 +23,7 @@
 #include "engine/gas_solver.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/state_archive.hpp"
 #include "kernels/cic.hpp"
 
 namespace wetbed {
@@ -55,6 +56,9 @@ class GasCoupling {
   Vec3 gas_velocity_at(const Vec3& x) const;
   Vec3 pressure_gradient_at(const Vec3& x) const;
   double void_fraction_at(const Vec3& x) const;
+  // Checkpoints: the fields, the per-particle coefficients and the report.
+  void save_state(StateArchive& a) const;
+  void restore_state(const StateArchive& a);
   // Void fraction at each particle at the last step (for output), -.
   const std::vector<double>& particle_eps() const { return eps_p_; }
 

@@ -52,20 +52,35 @@ class ParticleStore {
   std::int32_t index_of(std::int32_t pid) const { return index_of_id_[pid]; }
   void rebuild_id_index();
 
-  // Every per-particle array, so that reordering can never forget one. Optional arrays
-  // (wall_bridge) take part only when allocated, so a dry scene carries none.
+  // Every per-particle array, so that reordering (and checkpointing) can never forget
+  // one, with its name. Optional arrays (wall_bridge, gas forces) take part only when
+  // allocated, so a dry scene carries none.
   template <class F>
-  void for_each_array(F&& f) {
+  void for_each_named_array(F&& f) {
+    static const char* const names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy",
+                                        "fz", "tx", "ty", "tz", "radius", "mass", "inv_mass",
+                                        "inv_inertia", "x_ref", "y_ref", "z_ref"};
+    int k = 0;
     for (Reals* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
                      &radius, &mass, &inv_mass, &inv_inertia, &x_ref, &y_ref, &z_ref})
-      f(*a);
-    for (auto& axis : wall_spring)
-      for (Reals& a : axis) f(a);
-    f(id);
-    f(tag);
-    if (!wall_bridge.empty()) f(wall_bridge);
-    if (!gas_fx.empty())
-      for (Reals* a : {&gas_fx, &gas_fy, &gas_fz}) f(*a);
+      f(names[k++], *a);
+    static const char* const springs[3][3] = {{"wall_spring_xx", "wall_spring_xy", "wall_spring_xz"},
+                                              {"wall_spring_yx", "wall_spring_yy", "wall_spring_yz"},
+                                              {"wall_spring_zx", "wall_spring_zy", "wall_spring_zz"}};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) f(springs[a][b], wall_spring[a][b]);
+    f("id", id);
+    f("tag", tag);
+    if (!wall_bridge.empty()) f("wall_bridge", wall_bridge);
+    if (!gas_fx.empty()) {
+      f("gas_fx", gas_fx);
+      f("gas_fy", gas_fy);
+      f("gas_fz", gas_fz);
+    }
+  }
+  template <class F>
+  void for_each_array(F&& f) {
+    for_each_named_array([&](const char*, auto& a) { f(a); });
   }
 
  private:

@@ -154,6 +154,7 @@ struct Scene {
 
   double timeseries_interval = 1e-3;  // s
   double snapshot_interval = 0.0;     // s, 0 = first and last only
+  double checkpoint_interval = 0.0;   // s, checkpoints for --resume; 0 = only when interrupted
 };
 
 }  // namespace wetbed

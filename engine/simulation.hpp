@@ -27,6 +27,7 @@
 #include "engine/pair_table.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/state_archive.hpp"
 
 namespace wetbed {
 
@@ -78,6 +79,15 @@ class Simulation {
   explicit Simulation(const Scene& scene, int threads = 0);
   // Starts from given particles instead of the scene's packing (tests, restarts).
   Simulation(const Scene& scene, ParticleStore initial, int threads = 0);
+  // Continues a checkpointed run of the same scene (engine/simulation_state.cpp).
+  Simulation(const Scene& scene, const StateArchive& state, int threads = 0);
+
+  // Everything that decides the steps to come, bit for bit: particles in their memory
+  // order, the pair list and pair table, counters and tallies, lubrication coefficients,
+  // the gas. A run restored from it gives the same bytes as one never stopped.
+  void save_state(StateArchive& a) const;
+  // Replaces the state with a saved one; throws StateError when it does not fit the scene.
+  void restore_state(const StateArchive& a);
 
   void advance(std::int64_t steps);
 

@@ -2,9 +2,11 @@
 add_library(wetbed_io STATIC
   analysis_output.cpp
   case_file.cpp
+  checkpoint.cpp
   convergence.cpp
   hdf5.cpp
   initial_state.cpp
+  interrupt.cpp
   progress.cpp
   report.cpp
   run_output.cpp

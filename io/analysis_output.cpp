@@ -76,34 +76,6 @@ void write_analysis(hid_t file, const BedResults& r) {
 
 namespace {
 
-double read_double_attribute(hid_t obj, const char* name) {
-  h5::Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
-  double v = 0.0;
-  if (H5Aread(at.get(), H5T_NATIVE_DOUBLE, &v) < 0) throw h5::Error(std::string("reading attribute ") + name);
-  return v;
-}
-
-std::string read_string_attribute(hid_t obj, const char* name) {
-  h5::Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
-  h5::Handle type(H5Aget_type(at.get()), H5Tclose, "reading a type");
-  if (H5Tis_variable_str(type.get()) > 0) {
-    char* text = nullptr;
-    h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    if (H5Aread(at.get(), mem.get(), &text) < 0) throw h5::Error(std::string("reading attribute ") + name);
-    std::string out = text ? text : "";
-    h5::Handle space(H5Aget_space(at.get()), H5Sclose, "space");
-    H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, &text);
-    return out;
-  }
-  const std::size_t n = H5Tget_size(type.get());
-  std::string out(n, '\0');
-  if (H5Aread(at.get(), type.get(), out.data()) < 0) throw h5::Error(std::string("reading attribute ") + name);
-  while (!out.empty() && out.back() == '\0') out.pop_back();
-  return out;
-}
-
 // A whole 1-D dataset of doubles (a time series), empty when absent.
 std::vector<double> read_series(hid_t file, const char* path) {
   std::vector<double> out;
@@ -183,7 +155,7 @@ RunReport read_run_report(const std::string& path) {
   double t0 = 5.0, t1 = 15.0, segment = 2.0, plateau = 0.95;
   {
     h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
-    const std::string text = read_string_attribute(c.get(), "toml");
+    const std::string text = h5::read_string_attribute(c.get(), "toml");
     try {
       const toml::table t = toml::parse(text);
       r.duration = t["run"]["duration"].value_or(0.0);
@@ -203,12 +175,12 @@ RunReport read_run_report(const std::string& path) {
   }
   if (H5Lexists(file.get(), "/summary", H5P_DEFAULT) > 0) {
     h5::Handle s(H5Gopen2(file.get(), "/summary", H5P_DEFAULT), H5Gclose, path + ": /summary");
-    if (H5Aexists(s.get(), "status") > 0) r.status = read_string_attribute(s.get(), "status");
-    if (H5Aexists(s.get(), "wall_seconds") > 0) r.wall_seconds = read_double_attribute(s.get(), "wall_seconds");
+    if (H5Aexists(s.get(), "status") > 0) r.status = h5::read_string_attribute(s.get(), "status");
+    if (H5Aexists(s.get(), "wall_seconds") > 0) r.wall_seconds = h5::read_double_attribute(s.get(), "wall_seconds");
     if (H5Aexists(s.get(), "particle_steps_per_second") > 0)
-      r.particle_steps_per_second = read_double_attribute(s.get(), "particle_steps_per_second");
+      r.particle_steps_per_second = h5::read_double_attribute(s.get(), "particle_steps_per_second");
     if (H5Aexists(s.get(), "weight") > 0 && area > 0.0)
-      r.weight_per_area = read_double_attribute(s.get(), "weight") / area;
+      r.weight_per_area = h5::read_double_attribute(s.get(), "weight") / area;
   } else {
     r.status = "unfinished";
   }

@@ -879,6 +879,12 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
     s.snapshot_interval = *v;
     if (!(*v >= 0.0)) r.fail("output.snapshot_interval", "must be >= 0 s (0: first and last state only)");
   }
+  // Checkpoints every 2 % of the run by default: a crash loses at most that much.
+  if (auto v = r.real("output.checkpoint_interval",
+                      s.duration > 0 ? std::max(s.duration / 50.0, s.timeseries_interval) : 0.0, "s")) {
+    s.checkpoint_interval = *v;
+    if (!(*v >= 0.0)) r.fail("output.checkpoint_interval", "must be >= 0 s (0: only when interrupted)");
+  }
   read_analysis(r, s, out, physics_ok);
   r.check_unknown();
   if (!r.ok()) throw CaseError(r.problems());

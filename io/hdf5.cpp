@@ -47,6 +47,25 @@ RowSeries::RowSeries(hid_t parent, const std::string& name, hid_t type,
                     H5Dclose, "creating dataset " + name);
 }
 
+RowSeries RowSeries::open(hid_t parent, const std::string& name, hid_t type, hsize_t keep_rows) {
+  RowSeries s;
+  s.type_ = type;
+  s.dataset_ = Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+  Handle space(H5Dget_space(s.dataset_.get()), H5Sclose, "dataspace of " + name);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 1) throw Error("HDF5: " + name + " is not a series");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  if (dims[0] < keep_rows)
+    throw Error("HDF5: " + name + " has " + std::to_string(dims[0]) + " rows, fewer than the " +
+                std::to_string(keep_rows) + " to keep");
+  s.row_shape_.assign(dims.begin() + 1, dims.end());
+  dims[0] = keep_rows;
+  check(H5Dset_extent(s.dataset_.get(), dims.data()), "truncating " + name);
+  s.rows_ = keep_rows;
+  return s;
+}
+
 void RowSeries::append(const void* row) {
   std::vector<hsize_t> dims{rows_ + 1}, start{rows_}, count{1};
   for (const hsize_t d : row_shape_) {
@@ -77,8 +96,11 @@ File File::create(const std::string& path) {
 }
 
 File File::open_rw(const std::string& path) {
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
+  check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST),
+        "choosing the file format");  // what SWMR needs when writing resumes
   File f;
-  f.file_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "opening " + path);
+  f.file_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), H5Fclose, "opening " + path);
   return f;
 }
 
@@ -126,6 +148,65 @@ void write_attribute(hid_t obj, const std::string& name, double value) {
 }
 void write_attribute(hid_t obj, const std::string& name, std::int64_t value) {
   write_scalar_attribute(obj, name, value);
+}
+
+double read_double_attribute(hid_t obj, const char* name) {
+  Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
+  double v = 0.0;
+  if (H5Aread(at.get(), H5T_NATIVE_DOUBLE, &v) < 0) throw Error(std::string("reading attribute ") + name);
+  return v;
+}
+
+std::string read_string_attribute(hid_t obj, const char* name) {
+  Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
+  Handle type(H5Aget_type(at.get()), H5Tclose, "reading a type");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    if (H5Aread(at.get(), mem.get(), &text) < 0) throw Error(std::string("reading attribute ") + name);
+    std::string out = text ? text : "";
+    Handle space(H5Aget_space(at.get()), H5Sclose, "space");
+    H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, &text);
+    return out;
+  }
+  const std::size_t n = H5Tget_size(type.get());
+  std::string out(n, '\0');
+  if (H5Aread(at.get(), type.get(), out.data()) < 0) throw Error(std::string("reading attribute ") + name);
+  while (!out.empty() && out.back() == '\0') out.pop_back();
+  return out;
+}
+
+std::int64_t read_int_attribute(hid_t obj, const char* name) {
+  Handle at(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("reading attribute ") + name);
+  std::int64_t v = 0;
+  if (H5Aread(at.get(), H5T_NATIVE_INT64, &v) < 0) throw Error(std::string("reading attribute ") + name);
+  return v;
+}
+
+template <class T>
+std::vector<T> read_vector(hid_t parent, const std::string& name) {
+  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+  Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace of " + name);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0) throw Error("HDF5: the size of " + name + " is unknown");
+  std::vector<T> out(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
+  return out;
+}
+template std::vector<double> read_vector(hid_t, const std::string&);
+template std::vector<std::int64_t> read_vector(hid_t, const std::string&);
+
+std::vector<std::string> child_names(hid_t group) {
+  std::vector<std::string> names;
+  auto visit = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+    static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+    return 0;
+  };
+  hsize_t idx = 0;
+  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &idx, visit, &names), "listing a group");
+  return names;
 }
 
 template <class T>

@@ -51,6 +51,8 @@ class RowSeries {
   RowSeries() = default;
   RowSeries(hid_t parent, const std::string& name, hid_t type, std::vector<hsize_t> row_shape,
             hsize_t chunk_rows);
+  // An existing series of the file, cut to its first keep_rows rows (a resumed run).
+  static RowSeries open(hid_t parent, const std::string& name, hid_t type, hsize_t keep_rows);
   void append(const void* row);
   template <class T>
   void append_value(T v) { append(&v); }
@@ -83,6 +85,16 @@ class File {
 void write_attribute(hid_t obj, const std::string& name, const std::string& value);
 void write_attribute(hid_t obj, const std::string& name, double value);
 void write_attribute(hid_t obj, const std::string& name, std::int64_t value);
+
+double read_double_attribute(hid_t obj, const char* name);
+std::int64_t read_int_attribute(hid_t obj, const char* name);
+std::string read_string_attribute(hid_t obj, const char* name);  // fixed or variable length
+
+// A whole dataset, flattened (double or int64).
+template <class T>
+std::vector<T> read_vector(hid_t parent, const std::string& name);
+// The names of a group's members.
+std::vector<std::string> child_names(hid_t group);
 
 // A fixed-size dataset written at once.
 template <class T>

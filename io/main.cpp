@@ -1,11 +1,13 @@
 // wetbed: the command line.
 //   wetbed run CASE.toml [--set key=value ...] [--threads N] [--out DIR] [--quiet]
+//   wetbed run --resume RUN.checkpoint.h5 [--threads N] [--quiet]
 //   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
 //   wetbed sweep SWEEP.toml [--jobs J] [--threads N] [--set key=value ...] [--quiet]
 //   wetbed report RUN.h5 [RUN.h5 ...] [--json]
 //   wetbed convergence CASE.toml --vary KEY=V1,V2,... [--set ...] [--out DIR] [--threads N]
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +17,7 @@
 #include <tbb/global_control.h>
 
 #include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/convergence.hpp"
 #include "io/hdf5.hpp"
 #include "io/report.hpp"
@@ -31,8 +34,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int threads = 0;
   bool quiet = false;
-  CLI::App* run = app.add_subcommand("run", "run a case");
-  run->add_option("case", case_path, "case file (TOML)")->required();
+  std::string resume_path;
+  CLI::App* run = app.add_subcommand("run", "run a case, or continue one from its checkpoint");
+  CLI::Option* case_opt = run->add_option("case", case_path, "case file (TOML)");
+  run->add_option("--resume", resume_path,
+                  "continue the run of a checkpoint (<out>/<case>.checkpoint.h5) where it stopped")
+      ->excludes(case_opt);
   run->add_option("--set", overrides, "override a case key, e.g. --set run.duration=0.1")
       ->take_all()->expected(1)->allow_extra_args(false);
   run->add_option("--threads", threads, "worker threads (default: all cores)")
@@ -105,9 +112,31 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (run->parsed() && case_path.empty() && resume_path.empty()) {
+    fmt::print(stderr, "wetbed run: give a case file, or --resume CHECKPOINT\n");
+    return exit_bad_input;
+  }
+  std::optional<Checkpoint> checkpoint;
+  if (!resume_path.empty()) {
+    if (!overrides.empty()) {
+      fmt::print(stderr, "wetbed run --resume: --set cannot change a checkpointed case (it continues as it was)\n");
+      return exit_bad_input;
+    }
+    try {
+      checkpoint = read_checkpoint(resume_path);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "wetbed run --resume: {}\n", e.what());
+      return exit_bad_input;
+    }
+    if (out_dir.empty()) out_dir = checkpoint->out_dir;
+  }
   ResolvedCase rc;
   try {
-    rc = load_case(case_path, overrides);
+    rc = checkpoint ? load_case_text(checkpoint->case_toml, checkpoint->case_source) : load_case(case_path, overrides);
+    if (checkpoint) {  // the run continues under its own name and its own resolved text
+      rc.name = checkpoint->case_name;
+      rc.resolved_toml = checkpoint->case_toml;
+    }
   } catch (const CaseError& e) {
     fmt::print(stderr, "wetbed: the case was refused:\n");
     for (const auto& p : e.problems()) fmt::print(stderr, "  {}\n", p);
@@ -122,7 +151,7 @@ int main(int argc, char** argv) {
   // Let TBB use more threads than cores only when asked to (determinism tests use 8).
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(threads > 0 ? threads : hw));
-  RunOptions options{out_dir, threads, quiet, command_line, {}};
+  RunOptions options{out_dir, threads, quiet, command_line, {}, checkpoint ? &*checkpoint : nullptr, resume_path};
   try {
     return run_case(rc, options);
   } catch (const wetbed::io::h5::Error& e) {

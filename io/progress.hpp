@@ -9,7 +9,8 @@ namespace wetbed::io {
 
 class Progress {
  public:
-  Progress(std::string label, double end_time, std::size_t particles, bool quiet);
+  // A resumed run starts at start_time; steps_done then counts from there.
+  Progress(std::string label, double end_time, std::size_t particles, bool quiet, double start_time = 0.0);
   // Call often; prints at most once a second (terminal) or every 10 s (log).
   void update(double time, std::int64_t steps_done, const std::string& extra);
   void finish();
@@ -18,7 +19,7 @@ class Progress {
  private:
   using Clock = std::chrono::steady_clock;
   std::string label_;
-  double end_time_;
+  double end_time_, start_time_;
   std::size_t particles_;
   bool quiet_, tty_;
   Clock::time_point start_, last_print_;

@@ -114,6 +114,32 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
+// The run file of a checkpointed run, rewritten whole without what its end added
+// (/summary, /analysis): a run killed while writing leaves its file marked open under
+// SWMR, which HDF5 reopens for reading only, so the objects are copied into a clean file
+// that then replaces it. Series are cut to the checkpoint's rows afterwards.
+void copy_for_resume(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw h5::Error(path + ": the run file of the checkpoint is missing");
+  const std::string tmp = path + ".resume.tmp";
+  {
+    h5::Handle src(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose,
+                   "opening " + path + " to resume it");
+    h5::File dst = h5::File::create(tmp);
+    h5::Handle src_root(H5Gopen2(src.get(), "/", H5P_DEFAULT), H5Gclose, "opening /");
+    const hid_t dst_root = dst.group("/");
+    for (const char* a : {"wetbed_version", "command_line"})
+      if (H5Aexists(src_root.get(), a) > 0)
+        h5::write_attribute(dst_root, a, h5::read_string_attribute(src_root.get(), a));
+    for (const std::string& name : h5::child_names(src_root.get())) {
+      if (name == "summary" || name == "analysis") continue;
+      if (H5Ocopy(src.get(), name.c_str(), dst.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+        throw h5::Error(path + ": copying /" + name + " to resume the run failed");
+    }
+    dst.close();
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 }  // namespace
 
 struct RunOutput::Series {
@@ -124,7 +150,7 @@ struct RunOutput::Series {
 };
 
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
-                     const std::string& command_line)
+                     const std::string& command_line, const Checkpoint* resume)
     : particles_(sim.particles().size()), wet_(sim.wet()), gas_(sim.gas() != nullptr),
       analysis_(sim.scene().analysis.enabled),
       series_(std::make_unique<Series>()) {
@@ -137,92 +163,123 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   gas_xdmf_path_ = (dir / (rc.name + ".gas.xdmf")).string();
   write_text_file((dir / (rc.name + ".resolved.toml")).string(), rc.resolved_toml);
 
-  file_ = h5::File::create(h5_path_);
-  const hid_t root = file_.group("/");
-  h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
-  h5::write_attribute(root, "command_line", command_line);
-  const hid_t c = file_.group("/case");
-  h5::write_attribute(c, "toml", rc.resolved_toml);
-  h5::write_attribute(c, "source", rc.source);
-  h5::write_attribute(c, "dt", sim.scene().dt);
-  std::string notes;
-  for (const auto& n : rc.notes) notes += n + "\n";
-  h5::write_attribute(c, "notes", notes);
+  // A resumed run reopens its file, cuts every series back to the checkpoint's rows and
+  // drops what the interrupted run wrote at its end; a new run writes the static data.
+  const hsize_t keep_records = resume ? static_cast<hsize_t>(resume->records) : 0;
+  const hsize_t keep_snapshots = resume ? static_cast<hsize_t>(resume->snapshots) : 0;
+  auto series = [&](hid_t parent, const char* name, hid_t type, std::vector<hsize_t> row, hsize_t chunk,
+                    hsize_t keep) {
+    return resume ? h5::RowSeries::open(parent, name, type, keep)
+                  : h5::RowSeries(parent, name, type, std::move(row), chunk);
+  };
+  if (resume) {
+    copy_for_resume(h5_path_);
+    file_ = h5::File::open_rw(h5_path_);
+  } else {
+    file_ = h5::File::create(h5_path_);
+    const hid_t root = file_.group("/");
+    h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
+    h5::write_attribute(root, "command_line", command_line);
+    const hid_t c = file_.group("/case");
+    h5::write_attribute(c, "toml", rc.resolved_toml);
+    h5::write_attribute(c, "source", rc.source);
+    h5::write_attribute(c, "dt", sim.scene().dt);
+    std::string notes;
+    for (const auto& n : rc.notes) notes += n + "\n";
+    h5::write_attribute(c, "notes", notes);
 
-  // Static particle data, in id order (as every snapshot array is).
-  const ParticleStore& p = sim.particles();
-  const hid_t parts = file_.group("/particles");
-  std::vector<std::int32_t> ids(particles_), tags(particles_);
-  std::vector<double> radius(particles_);
-  for (std::size_t k = 0; k < particles_; ++k) {
-    const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
-    ids[k] = p.id[i];
-    tags[k] = p.tag[i];
-    radius[k] = p.radius[i];
+    // Static particle data, in id order (as every snapshot array is).
+    const ParticleStore& p = sim.particles();
+    const hid_t parts = file_.group("/particles");
+    std::vector<std::int32_t> ids(particles_), tags(particles_);
+    std::vector<double> radius(particles_);
+    for (std::size_t k = 0; k < particles_; ++k) {
+      const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
+      ids[k] = p.id[i];
+      tags[k] = p.tag[i];
+      radius[k] = p.radius[i];
+    }
+    h5::write_array(parts, "id", ids, {particles_});
+    h5::write_array(parts, "tag", tags, {particles_});
+    h5::write_array(parts, "radius", radius, {particles_});
   }
-  h5::write_array(parts, "id", ids, {particles_});
-  h5::write_array(parts, "tag", tags, {particles_});
-  h5::write_array(parts, "radius", radius, {particles_});
 
   const hid_t ts = file_.group("/timeseries");
-  for (const RealColumn& col : real_columns) {
-    series_->reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
-  }
+  const hsize_t kr = keep_records;
+  for (const RealColumn& col : real_columns)
+    series_->reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
   for (const CountColumn& col : count_columns)
-    series_->counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+    series_->counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
   if (wet_) {
     for (const RealColumn& col : wet_real_columns)
-      series_->wet_reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
+      series_->wet_reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
     for (const CountColumn& col : wet_count_columns)
-      series_->wet_counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+      series_->wet_counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
     for (const CountColumn& col : wet_event_columns)
-      series_->wet_events.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+      series_->wet_events.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
     series_->last_events.assign(std::size(wet_event_columns), 0);
   }
-  if (analysis_) series_->mixing_index = h5::RowSeries(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024);
+  if (analysis_) series_->mixing_index = series(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024, kr);
   if (gas_) {
     for (const RealColumn& col : gas_real_columns)
-      series_->gas_reals.emplace_back(ts, col.name, H5T_NATIVE_DOUBLE, std::vector<hsize_t>{}, 1024);
+      series_->gas_reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
     for (const CountColumn& col : gas_count_columns)
-      series_->gas_counts.emplace_back(ts, col.name, H5T_NATIVE_INT64, std::vector<hsize_t>{}, 1024);
+      series_->gas_counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
     const GasGrid& grid = sim.gas()->grid();
     grid_ = grid;
     const hid_t gg = file_.group("/gas");
-    h5::write_array(gg, "cells", std::vector<std::int64_t>{grid.n[0], grid.n[1], grid.n[2]}, {3});
-    h5::write_array(gg, "spacing", std::vector<double>{grid.h[0], grid.h[1], grid.h[2]}, {3});
-    h5::write_attribute(gg, "layout", std::string("cell-centred arrays indexed [frame][z][y][x]"));
+    if (!resume) {
+      h5::write_array(gg, "cells", std::vector<std::int64_t>{grid.n[0], grid.n[1], grid.n[2]}, {3});
+      h5::write_array(gg, "spacing", std::vector<double>{grid.h[0], grid.h[1], grid.h[2]}, {3});
+      h5::write_attribute(gg, "layout", std::string("cell-centred arrays indexed [frame][z][y][x]"));
+    }
     file_.group("/snapshots");
     const hid_t sg = file_.group("/snapshots/gas");
     const std::vector<hsize_t> cells{static_cast<hsize_t>(grid.n[2]), static_cast<hsize_t>(grid.n[1]),
                                      static_cast<hsize_t>(grid.n[0])};
     std::vector<hsize_t> cells3 = cells;
     cells3.push_back(3);
-    series_->gas_eps = h5::RowSeries(sg, "void_fraction", H5T_NATIVE_DOUBLE, cells, 1);
-    series_->gas_pressure = h5::RowSeries(sg, "pressure", H5T_NATIVE_DOUBLE, cells, 1);
-    series_->gas_velocity = h5::RowSeries(sg, "velocity", H5T_NATIVE_DOUBLE, cells3, 1);
+    series_->gas_eps = series(sg, "void_fraction", H5T_NATIVE_DOUBLE, cells, 1, keep_snapshots);
+    series_->gas_pressure = series(sg, "pressure", H5T_NATIVE_DOUBLE, cells, 1, keep_snapshots);
+    series_->gas_velocity = series(sg, "velocity", H5T_NATIVE_DOUBLE, cells3, 1, keep_snapshots);
   }
   const hid_t snap = file_.group("/snapshots");
-  series_->frame_time = h5::RowSeries(snap, "time", H5T_NATIVE_DOUBLE, {}, 64);
-  series_->frame_step = h5::RowSeries(snap, "step", H5T_NATIVE_INT64, {}, 64);
+  const hsize_t ks = keep_snapshots;
+  series_->frame_time = series(snap, "time", H5T_NATIVE_DOUBLE, {}, 64, ks);
+  series_->frame_step = series(snap, "step", H5T_NATIVE_INT64, {}, 64, ks);
   const std::vector<hsize_t> vec_row{particles_, 3};
-  series_->position = h5::RowSeries(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1);
-  series_->velocity = h5::RowSeries(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
-  series_->angular_velocity = h5::RowSeries(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1);
+  series_->position = series(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
+  series_->velocity = series(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
+  series_->angular_velocity = series(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
   if (wet_)
     series_->bridge_count =
-        h5::RowSeries(snap, "bridge_count", H5T_NATIVE_INT32, std::vector<hsize_t>{particles_}, 1);
-  // Units as attributes on each dataset are created before SWMR starts.
-  auto unit = [&](const RealColumn& col) {
-    h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
-    h5::write_attribute(ds.get(), "unit", std::string(col.unit));
-  };
-  for (const RealColumn& col : real_columns) unit(col);
-  if (wet_)
-    for (const RealColumn& col : wet_real_columns) unit(col);
-  if (gas_)
-    for (const RealColumn& col : gas_real_columns) unit(col);
+        series(snap, "bridge_count", H5T_NATIVE_INT32, std::vector<hsize_t>{particles_}, 1, ks);
+  if (resume) {
+    resume->state.get_reals("output.frame_times", frame_times_);
+    if (wet_) resume->state.get_ints("output.last_events", series_->last_events);
+    if (frame_times_.size() != keep_snapshots)
+      throw h5::Error(h5_path_ + ": the checkpoint's snapshot times do not match its snapshot count");
+  } else {
+    // Units as attributes on each dataset are created before SWMR starts.
+    auto unit = [&](const RealColumn& col) {
+      h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
+      h5::write_attribute(ds.get(), "unit", std::string(col.unit));
+    };
+    for (const RealColumn& col : real_columns) unit(col);
+    if (wet_)
+      for (const RealColumn& col : wet_real_columns) unit(col);
+    if (gas_)
+      for (const RealColumn& col : gas_real_columns) unit(col);
+  }
   file_.start_swmr();
   file_.flush();
+}
+
+void RunOutput::save_state(Checkpoint& c) const {
+  c.records = static_cast<std::int64_t>(series_->reals.front().rows());
+  c.snapshots = static_cast<std::int64_t>(series_->frame_time.rows());
+  c.state.put_reals("output.frame_times", frame_times_);
+  c.state.put_ints("output.last_events", series_->last_events);
 }
 
 RunOutput::~RunOutput() = default;

@@ -18,12 +18,13 @@
 #include "engine/diagnostics.hpp"
 #include "engine/simulation.hpp"
 #include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
 
 namespace wetbed::io {
 
 struct RunSummary {
-  std::string status;   // "completed" or "failed"
+  std::string status;   // "completed", "failed" or "interrupted"
   std::string message;  // the error, when failed
   double wall_seconds = 0.0;
   std::int64_t steps = 0;
@@ -35,8 +36,9 @@ struct RunSummary {
 
 class RunOutput {
  public:
+  // With `resume`, continues the run file of a checkpointed run (see io/checkpoint.hpp).
   RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
-            const std::string& command_line);
+            const std::string& command_line, const Checkpoint* resume = nullptr);
   ~RunOutput();
 
   // One time-series record; mixing_index is written when the run has analyses.
@@ -44,6 +46,9 @@ class RunOutput {
   void snapshot(const Simulation& sim);
   // Closes the file with the summary and, when given, the analysis results.
   void finish(const RunSummary& summary, const BedResults* analysis = nullptr);
+
+  // The output's part of a checkpoint: rows written, snapshot times, event totals.
+  void save_state(Checkpoint& c) const;
 
   const std::string& h5_path() const { return h5_path_; }
   const std::string& json_path() const { return json_path_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
@@ -11,7 +12,9 @@
 #include "engine/bed_analysis.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
+#include "io/checkpoint.hpp"
 #include "io/initial_state.hpp"
+#include "io/interrupt.hpp"
 #include "io/progress.hpp"
 
 namespace wetbed::io {
@@ -103,11 +106,17 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     for (const auto& n : rc.notes) spdlog::info("{}", n);
   for (const auto& w : rc.warnings) spdlog::warn("{}", w);
 
+  install_interrupt_handlers();
+  const Checkpoint* resume = options.resume;
   std::unique_ptr<Simulation> sim;
   try {
-    sim = scene.packing.method == PackingMethod::File
+    sim = resume ? std::make_unique<Simulation>(scene, resume->state, options.threads)
+          : scene.packing.method == PackingMethod::File
               ? std::make_unique<Simulation>(scene, load_initial_state(scene), options.threads)
               : std::make_unique<Simulation>(scene, options.threads);
+  } catch (const StateError& e) {
+    fmt::print(stderr, "{}: the checkpoint does not fit the case: {}\n", options.resume_path, e.what());
+    return exit_bad_input;
   } catch (const PackingError& e) {
     fmt::print(stderr, "{}: {}: {}\n", rc.source, e.key(), e.what());
     return exit_bad_input;
@@ -115,9 +124,12 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     fmt::print(stderr, "{}: packing.file: {}\n", rc.source, e.what());
     return exit_bad_input;
   }
-  RunOutput output(out_dir, rc, *sim, options.command_line);
+  RunOutput output(out_dir, rc, *sim, options.command_line, resume);
   std::unique_ptr<BedAnalysis> analysis;
-  if (scene.analysis.enabled) analysis = std::make_unique<BedAnalysis>(scene);
+  if (scene.analysis.enabled) {
+    analysis = std::make_unique<BedAnalysis>(scene);
+    if (resume) analysis->restore_state(resume->state);
+  }
   auto record = [&](const Diagnostics& d) {
     output.record(d, analysis ? analysis->observe(sim->particles(), d) : 0.0);
   };
@@ -127,15 +139,45 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
       scene.snapshot_interval > 0 ? steps_for(scene.snapshot_interval, scene.dt) : total;
   const double weight = sim->weight();
 
+  // Checkpoints fall on time-series records (so that the outputs line up on resume).
+  const std::int64_t ckpt_every =
+      scene.checkpoint_interval > 0
+          ? ts_every * std::max<std::int64_t>(1, (steps_for(scene.checkpoint_interval, scene.dt) + ts_every - 1) / ts_every)
+          : 0;
+  const std::string ckpt_path = checkpoint_path(out_dir, rc.name);
+  const std::int64_t first_step = sim->step();
+  const double prior_wall = resume ? resume->wall_seconds : 0.0;
+
   Progress progress(rc.name, static_cast<double>(total) * scene.dt, sim->particles().size(),
-                    options.quiet);
+                    options.quiet, sim->time());
+  auto write_ckpt = [&] {
+    Checkpoint c;
+    c.case_toml = rc.resolved_toml;
+    c.case_name = rc.name;
+    c.case_source = rc.source;
+    c.out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
+    c.command_line = options.command_line;
+    c.step = sim->step();
+    c.time = sim->time();
+    c.wall_seconds = prior_wall + progress.elapsed();
+    sim->save_state(c.state);
+    if (analysis) analysis->save_state(c.state);
+    output.save_state(c);
+    write_checkpoint(ckpt_path, c);
+  };
   RunSummary summary;
   summary.threads = sim->threads();
   summary.weight = weight;
   Diagnostics last = sim->diagnostics();
-  record(last);
-  output.snapshot(*sim);
-  std::int64_t last_snapshot = 0;
+  std::int64_t last_snapshot = -1;
+  if (!resume) {  // a resumed run wrote its first record and snapshot before
+    record(last);
+    output.snapshot(*sim);
+    last_snapshot = 0;
+  } else if (!options.quiet) {
+    fmt::print(stderr, "wetbed: resuming {} at step {} (t = {:.6g} s) from {}\n", rc.name, sim->step(),
+               sim->time(), options.resume_path);
+  }
   try {
     while (sim->step() < total) {
       const std::int64_t s = sim->step();
@@ -146,7 +188,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
         last = sim->diagnostics();
         record(last);
         if (options.on_progress) options.on_progress(sim->time(), sim->step());
-        progress.update(sim->time(), sim->step(),
+        progress.update(sim->time(), sim->step() - first_step,
                         fmt::format("contacts {}{}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
                                     last.wet ? fmt::format("  bridges {}", last.bridges + last.wall_bridges) : "",
                                     last.gas ? fmt::format("  dp {:.1f} Pa", last.pressure_drop) : "",
@@ -156,8 +198,26 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
         output.snapshot(*sim);
         last_snapshot = sim->step();
       }
+      const bool at_record = sim->step() % ts_every == 0;
+      if (ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
+      if (const int sig = interrupt_signal(); sig != 0 && at_record && sim->step() < total) {
+        if (ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
+        progress.finish();
+        summary.status = "interrupted";
+        summary.message = fmt::format("stopped by {} at step {} (t = {:.6g} s); continue with "
+                                      "wetbed run --resume {}",
+                                      signal_name(sig), sim->step(), sim->time(), ckpt_path);
+        fmt::print(stderr, "wetbed: run {} {}; its outputs are complete up to there\n", rc.name,
+                   summary.message);
+        // The last state as a snapshot for viewing (a resumed run drops it again).
+        if (last_snapshot != sim->step()) {
+          output.snapshot(*sim);
+          last_snapshot = sim->step();
+        }
+        break;
+      }
     }
-    summary.status = "completed";
+    if (summary.status.empty()) summary.status = "completed";
   } catch (const SimulationError& e) {
     progress.finish();
     summary.status = "failed";
@@ -171,7 +231,11 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     last = sim->diagnostics();
   }
   progress.finish();
-  summary.wall_seconds = progress.elapsed();
+  summary.wall_seconds = prior_wall + progress.elapsed();
+  if (summary.status == "completed") {
+    std::error_code ignored;  // a finished run needs no checkpoint
+    std::filesystem::remove(ckpt_path, ignored);
+  }
   summary.steps = sim->step();
   summary.particle_steps_per_second =
       summary.wall_seconds > 0
@@ -186,6 +250,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     print_summary(rc, summary, output.h5_path());
     if (results) print_analysis(*results, weight / (scene.box.x() * scene.box.y()));
   }
+  if (summary.status == "interrupted") return 128 + interrupt_signal();
   return summary.status == "completed" ? exit_ok : exit_run_failed;
 }
 

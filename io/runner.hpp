@@ -5,6 +5,7 @@
 #include <string>
 
 #include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
 
 namespace wetbed::io {
@@ -16,6 +17,9 @@ struct RunOptions {
   std::string command_line;  // recorded in the output
   // Called at every time-series record with the simulated time and the steps done.
   std::function<void(double, std::int64_t)> on_progress;
+  // Continue a checkpointed run (the case must be the checkpoint's; see io/checkpoint.hpp).
+  const Checkpoint* resume = nullptr;
+  std::string resume_path;  // named in messages
 };
 
 // Exit codes of the command line.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -15,7 +16,9 @@
 
 #include "engine/errors.hpp"
 #include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
+#include "io/interrupt.hpp"
 #include "io/progress.hpp"
 #include "io/runner.hpp"
 
@@ -31,7 +34,8 @@ struct Entry {
   ResolvedCase rc;
   std::string out_dir;
   bool done = false;       // completed earlier with the same resolved case
-  std::string status;      // completed, failed, done earlier
+  std::string status;      // completed, failed, interrupted, not started, done earlier
+  double resumed_from = -1.0;  // s, when continued from a checkpoint
   double wall = 0.0, rate = 0.0;
 };
 
@@ -226,10 +230,10 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
     total_time += entries[k].rc.scene.duration;
   }
   std::atomic<std::size_t> next{0};
-  std::atomic<int> finished{0}, failed{0};
+  std::atomic<int> finished{0}, failed{0}, running{0};
   std::mutex print_mutex;
   auto worker = [&] {
-    for (std::size_t q = next++; q < todo.size(); q = next++) {
+    for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
       Entry& e = entries[todo[q]];
       const std::size_t slot = todo[q];
       const auto particles = static_cast<std::int64_t>(e.rc.scene.particle_count);
@@ -242,6 +246,28 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
         done_time[slot] = t;
         done_steps[slot] = steps * particles;
       };
+      // An unfinished run of the same resolved case continues from its checkpoint.
+      std::optional<Checkpoint> ckpt;
+      const std::string ckpt_file = checkpoint_path(e.out_dir, e.name);
+      if (fs::exists(ckpt_file)) {
+        try {
+          ckpt = read_checkpoint(ckpt_file);
+          if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
+        } catch (const std::exception& err) {
+          std::lock_guard lock(print_mutex);
+          fmt::print(stderr, "\nwetbed: run {}: its checkpoint is unreadable, starting afresh: {}\n", e.name, err.what());
+        }
+      }
+      if (ckpt) {
+        ro.resume = &*ckpt;
+        ro.resume_path = ckpt_file;
+        e.resumed_from = ckpt->time;
+        const std::int64_t base = ckpt->step;  // rates count this process's steps only
+        ro.on_progress = [&, slot, particles, base](double t, std::int64_t steps) {
+          done_time[slot] = t;
+          done_steps[slot] = (steps - base) * particles;
+        };
+      }
       int code = exit_run_failed;
       const auto start = std::chrono::steady_clock::now();
       try {
@@ -252,15 +278,21 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
       }
       e.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       e.rate = e.wall > 0 ? static_cast<double>(done_steps[slot]) / e.wall : 0.0;
-      e.status = code == exit_ok ? "completed" : "failed";
+      e.status = code == exit_ok ? "completed" : code >= 128 ? "interrupted" : "failed";
       if (code != exit_ok) ++failed;
       ++finished;
     }
+    --running;
   };
   Progress progress("sweep " + fs::path(path).stem().string(), total_time, 1, options.quiet);
   std::vector<std::thread> pool;
-  for (int j = 0; j < jobs && !todo.empty(); ++j) pool.emplace_back(worker);
-  while (finished.load() < static_cast<int>(todo.size())) {
+  install_interrupt_handlers();  // a signal stops the running cases cleanly and starts no more
+  for (std::size_t k : todo) entries[k].status = "not started";
+  for (int j = 0; j < jobs && !todo.empty(); ++j) {
+    ++running;
+    pool.emplace_back(worker);
+  }
+  while (running.load() > 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     double t = 0.0;
     std::int64_t steps = 0;
@@ -291,14 +323,24 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
     out << json;
   }
   if (!options.quiet) {
-    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier\n", path,
-               static_cast<int>(todo.size()) - failed.load(), failed.load(), entries.size() - todo.size());
+    auto count = [&](const char* status) {
+      return std::count_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.status == status; });
+    };
+    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier{}\n", path, count("completed"),
+               count("failed"), count("done earlier"),
+               interrupt_signal() ? fmt::format(", {} interrupted, {} not started", count("interrupted"),
+                                                count("not started"))
+                                  : std::string());
     for (const Entry& e : entries)
       fmt::print("  {:<36} {:<13} {}\n", e.name, e.status,
-                 e.status == "done earlier" ? std::string()
-                                            : fmt::format("{:.1f} s wall, {:.3g} particle-steps/s", e.wall, e.rate));
+                 e.status == "done earlier" || e.status == "not started"
+                     ? std::string()
+                     : fmt::format("{:.1f} s wall, {:.3g} particle-steps/s{}", e.wall, e.rate,
+                                   e.resumed_from >= 0 ? fmt::format(" (resumed at {:.4g} s)", e.resumed_from)
+                                                       : std::string()));
     fmt::print("  list              {}\n", (fs::path(out_dir) / "sweep.json").string());
   }
+  if (interrupt_signal() != 0) return 128 + interrupt_signal();
   return failed.load() ? exit_run_failed : exit_ok;
 }
 

@@ -18,7 +18,7 @@ endfunction()
 wetbed_test(kernel_tests kernels/contact_test.cpp kernels/bridge_test.cpp kernels/drag_test.cpp)
 wetbed_test(engine_tests engine/pair_table_test.cpp engine/neighbor_test.cpp
   engine/determinism_test.cpp engine/bridge_state_test.cpp engine/guards_test.cpp
-  engine/analysis_test.cpp)
+  engine/analysis_test.cpp engine/checkpoint_test.cpp)
 wetbed_test(physics_tests physics/collision_test.cpp physics/wet_collision_test.cpp
   physics/wet_wall_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)
@@ -38,6 +38,11 @@ set_tests_properties(cli PROPERTIES TIMEOUT 600)
 add_test(NAME extreme COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/extreme_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(extreme PROPERTIES TIMEOUT 900)
+
+# Interrupted runs resumed from their checkpoints give the same bytes (issue 8).
+add_test(NAME restart COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_test.py
+         --wetbed $<TARGET_FILE:wetbed>)
+set_tests_properties(restart PROPERTIES TIMEOUT 600)
 
 # The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
 add_test(NAME layers COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py

@@ -1,0 +1,270 @@
+// Checkpoint state of a simulation (issue 8): what save_state writes and restore_state
+// reads back. The list is every member that outlives a step; the scratch of a step (pair
+// forces, neighbour workspace, the cell grid binned anew at each rebuild) is left out.
+#include <string>
+
+#include "engine/simulation.hpp"
+
+namespace wetbed {
+
+namespace {
+
+void put_tallies(StateArchive& a, const std::string& name, const std::vector<BridgeTally>& t) {
+  std::vector<std::int64_t> ints;
+  std::vector<double> reals;
+  for (const BridgeTally& b : t) {
+    ints.insert(ints.end(), {b.formed, b.ruptured, b.alive, b.evaluations, b.h_min_clamps});
+    reals.insert(reals.end(), {b.capillary_work, b.viscous_work});
+  }
+  a.put_ints(name + ".counts", ints);
+  a.put_reals(name + ".work", reals);
+}
+
+std::vector<BridgeTally> get_tallies(const StateArchive& a, const std::string& name) {
+  const std::vector<std::int64_t>& ints = a.int_array(name + ".counts");
+  const std::vector<double>& reals = a.real_array(name + ".work");
+  if (ints.size() % 5 != 0 || reals.size() * 5 != ints.size() * 2)
+    throw StateError("the checkpoint's '" + name + "' tallies are malformed");
+  std::vector<BridgeTally> t(ints.size() / 5);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    t[k].formed = ints[5 * k];
+    t[k].ruptured = ints[5 * k + 1];
+    t[k].alive = ints[5 * k + 2];
+    t[k].evaluations = ints[5 * k + 3];
+    t[k].h_min_clamps = ints[5 * k + 4];
+    t[k].capillary_work = reals[2 * k];
+    t[k].viscous_work = reals[2 * k + 1];
+  }
+  return t;
+}
+
+template <class WorstOverlap>
+void put_overlaps(StateArchive& a, const std::string& name, const std::vector<WorstOverlap>& w) {
+  std::vector<double> f;
+  std::vector<std::int64_t> where;
+  for (const auto& o : w) {
+    f.push_back(o.fraction);
+    where.push_back(o.where);
+  }
+  a.put_reals(name + ".fraction", f);
+  a.put_ints(name + ".where", where);
+}
+
+template <class WorstOverlap>
+void get_overlaps(const StateArchive& a, const std::string& name, std::vector<WorstOverlap>& w) {
+  const std::vector<double>& f = a.real_array(name + ".fraction");
+  const std::vector<std::int64_t>& where = a.int_array(name + ".where");
+  if (f.size() != where.size()) throw StateError("the checkpoint's '" + name + "' is malformed");
+  w.resize(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    w[k].fraction = f[k];
+    w[k].where = where[k];
+  }
+}
+
+ParticleStore particles_from(const StateArchive& a) {
+  ParticleStore p;
+  // Optional arrays are present in the archive only when the saved run had them.
+  if (a.has("particle.wall_bridge")) p.wall_bridge.resize(1);
+  if (a.has("particle.gas_fx")) p.gas_fx.resize(1), p.gas_fy.resize(1), p.gas_fz.resize(1);
+  p.for_each_named_array([&](const char* name, auto& array) {
+    using T = typename std::decay_t<decltype(array)>::value_type;
+    if constexpr (std::is_floating_point_v<T>) a.get_reals(std::string("particle.") + name, array);
+    else a.get_ints(std::string("particle.") + name, array);
+  });
+  const std::size_t n = p.id.size();
+  p.for_each_array([&](auto& array) {
+    if (array.size() != n) throw StateError("the checkpoint's particle arrays differ in length");
+  });
+  return p;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, const StateArchive& state, int threads)
+    : Simulation(scene, particles_from(state), threads) {
+  restore_state(state);
+}
+
+void Simulation::save_state(StateArchive& a) const {
+  a.put_int("sim.step", step_);
+  a.put_int("sim.rebuilds", rebuilds_);
+  a.put_int("sim.history_lost", history_lost_);
+  a.put_int("sim.pair_clamps_total", pair_clamps_total_);
+  a.put_int("sim.next_gas_step", next_gas_step_);
+  a.put_real("sim.implicit_viscous_work", implicit_viscous_work_);
+  a.put_int("sim.particles", static_cast<std::int64_t>(p_.size()));
+  a.put_int("sim.wet", wet_);
+
+  ParticleStore& p = const_cast<ParticleStore&>(p_);  // for_each_named_array is not const
+  p.for_each_named_array([&](const char* name, const auto& array) {
+    using T = typename std::decay_t<decltype(array)>::value_type;
+    if constexpr (std::is_floating_point_v<T>) a.put_reals(std::string("particle.") + name, array);
+    else a.put_ints(std::string("particle.") + name, array);
+  });
+
+  a.put_ints("pairs.first", pairs_.first);
+  a.put_ints("pairs.second", pairs_.second);
+  a.put_ints("pairs.slot", pairs_.slot);
+  a.put_ints("pairs.offset", pairs_.offset);
+  a.put_ints("pairs.rev_offset", pairs_.rev_offset);
+  a.put_ints("pairs.rev_pair", pairs_.rev_pair);
+
+  // The table between rebuilds: one unindexed slot per listed pair.
+  std::vector<std::int64_t> keys(table_.slots());
+  for (std::size_t s = 0; s < keys.size(); ++s)
+    keys[s] = static_cast<std::int64_t>(table_.key_of(static_cast<std::int32_t>(s)));
+  a.put_ints("table.keys", keys);
+  a.put_reals("table.spring_x", table_.spring_x);
+  a.put_reals("table.spring_y", table_.spring_y);
+  a.put_reals("table.spring_z", table_.spring_z);
+  a.put_ints("table.flags", table_.flags);
+
+  a.put_reals("block.max_disp2", block_max_disp2_);
+  a.put_ints("block.outside", block_outside_);
+  a.put_ints("block.pair_clamps", pair_clamps_);
+  a.put_ints("block.wall_clamps", wall_clamps_);
+  a.put_reals("block.floor_force", block_floor_force_);
+  std::vector<double> wf;
+  for (const Vec3& f : block_wall_force_) wf.insert(wf.end(), {f.x(), f.y(), f.z()});
+  a.put_reals("block.wall_force", wf);
+  a.put_ints("block.wall_contacts", block_wall_contacts_);
+  put_overlaps(a, "block.pair_overlap", pair_overlap_);
+  put_overlaps(a, "block.wall_overlap", wall_overlap_);
+  put_tallies(a, "tally.pair", pair_tally_);
+  put_tallies(a, "tally.wall", wall_tally_);
+  put_tallies(a, "tally.pair_total", {pair_tally_total_});
+  a.put_reals("lubrication.cn", lub_cn_);
+  a.put_reals("lubrication.ct", lub_ct_);
+  if (gas_) gas_->save_state(a);
+}
+
+void Simulation::restore_state(const StateArchive& a) {
+  if (a.integer("sim.particles") != static_cast<std::int64_t>(p_.size()))
+    throw StateError("the checkpoint holds " + std::to_string(a.integer("sim.particles")) +
+                     " particles where the case has " + std::to_string(p_.size()));
+  if ((gas_ != nullptr) != a.has("gas.eps"))
+    throw StateError(gas_ ? "the checkpoint has no gas state but the case has gas"
+                          : "the checkpoint has gas state but the case has none");
+  if (p_.wall_bridge.empty() == a.has("particle.wall_bridge"))
+    throw StateError("the checkpoint and the case differ in their wall bridges");
+  if (a.integer("sim.wet") != static_cast<std::int64_t>(wet_))
+    throw StateError("the checkpoint and the case differ in their liquid (wet or dry)");
+  p_ = particles_from(a);
+  p_.rebuild_id_index();
+  step_ = a.integer("sim.step");
+  rebuilds_ = a.integer("sim.rebuilds");
+  history_lost_ = a.integer("sim.history_lost");
+  pair_clamps_total_ = a.integer("sim.pair_clamps_total");
+  next_gas_step_ = a.integer("sim.next_gas_step");
+  implicit_viscous_work_ = a.real("sim.implicit_viscous_work");
+
+  a.get_ints("pairs.first", pairs_.first);
+  a.get_ints("pairs.second", pairs_.second);
+  a.get_ints("pairs.slot", pairs_.slot);
+  a.get_ints("pairs.offset", pairs_.offset);
+  a.get_ints("pairs.rev_offset", pairs_.rev_offset);
+  a.get_ints("pairs.rev_pair", pairs_.rev_pair);
+  if (pairs_.second.size() != pairs_.first.size() || pairs_.slot.size() != pairs_.first.size())
+    throw StateError("the checkpoint's pair list is malformed");
+
+  std::vector<PairTable::Key> keys;
+  a.get_ints("table.keys", keys);
+  table_.resize_unindexed(keys.size());
+  for (std::size_t s = 0; s < keys.size(); ++s)
+    table_.set_unindexed(static_cast<std::int32_t>(s), keys[s], table_, PairTable::npos);
+  a.get_reals_sized("table.spring_x", table_.spring_x);
+  a.get_reals_sized("table.spring_y", table_.spring_y);
+  a.get_reals_sized("table.spring_z", table_.spring_z);
+  std::vector<std::int64_t> flags = a.int_array("table.flags");
+  if (flags.size() != keys.size()) throw StateError("the checkpoint's pair table is malformed");
+  for (std::size_t s = 0; s < keys.size(); ++s) table_.flags[s] = static_cast<std::uint8_t>(flags[s]);
+  pair_force_.resize(pairs_.size());
+
+  a.get_reals("block.max_disp2", block_max_disp2_);
+  a.get_ints("block.outside", block_outside_);
+  a.get_ints("block.pair_clamps", pair_clamps_);
+  a.get_ints("block.wall_clamps", wall_clamps_);
+  a.get_reals("block.floor_force", block_floor_force_);
+  const std::vector<double>& wf = a.real_array("block.wall_force");
+  block_wall_force_.resize(wf.size() / 3);
+  for (std::size_t b = 0; b < block_wall_force_.size(); ++b)
+    block_wall_force_[b] = Vec3(wf[3 * b], wf[3 * b + 1], wf[3 * b + 2]);
+  a.get_ints("block.wall_contacts", block_wall_contacts_);
+  get_overlaps(a, "block.pair_overlap", pair_overlap_);
+  get_overlaps(a, "block.wall_overlap", wall_overlap_);
+  pair_tally_ = get_tallies(a, "tally.pair");
+  wall_tally_ = get_tallies(a, "tally.wall");
+  const std::vector<BridgeTally> total = get_tallies(a, "tally.pair_total");
+  if (total.size() != 1) throw StateError("the checkpoint's bridge tally is malformed");
+  pair_tally_total_ = total[0];
+  a.get_reals("lubrication.cn", lub_cn_);
+  a.get_reals("lubrication.ct", lub_ct_);
+  if (gas_) gas_->restore_state(a);
+}
+
+void GasCoupling::save_state(StateArchive& a) const {
+  const GasSolver& g = solver_;
+  a.put_reals("gas.eps", g.eps);
+  a.put_reals("gas.eps_old", g.eps_old);
+  a.put_reals("gas.p", g.p);
+  for (int d = 0; d < 3; ++d) {
+    const std::string s = std::to_string(d);
+    a.put_reals("gas.u" + s, g.u[d]);
+    a.put_reals("gas.drag_a" + s, g.drag_a[d]);
+    a.put_reals("gas.drag_b" + s, g.drag_b[d]);
+    a.put_reals("gas.grad_p" + s, g.grad_p[d]);
+  }
+  a.put_reals("gas.c_p", c_p_);
+  a.put_reals("gas.eps_p", eps_p_);
+  a.put_reals("gas.solid_volume", solid_volume_);
+  const GasReport& r = report_;
+  a.put_ints("gas.report.ints", std::vector<std::int64_t>{r.solve.momentum_iterations, r.solve.pressure_iterations,
+                                                          r.solve.converged, r.eps_clamps, r.steps, started_});
+  a.put_reals("gas.report.reals",
+              std::vector<double>{r.solve.momentum_residual, r.solve.pressure_residual, r.solve.mass_residual,
+                                  r.solve.cfl, r.time, r.superficial_velocity, r.pressure_drop, r.min_eps,
+                                  r.max_eps, r.drag_on_particles.x(), r.drag_on_particles.y(),
+                                  r.drag_on_particles.z(), r.drag_on_gas.x(), r.drag_on_gas.y(),
+                                  r.drag_on_gas.z()});
+}
+
+void GasCoupling::restore_state(const StateArchive& a) {
+  GasSolver& g = solver_;
+  a.get_reals_sized("gas.eps", g.eps);
+  a.get_reals_sized("gas.eps_old", g.eps_old);
+  a.get_reals_sized("gas.p", g.p);
+  for (int d = 0; d < 3; ++d) {
+    const std::string s = std::to_string(d);
+    a.get_reals_sized("gas.u" + s, g.u[d]);
+    a.get_reals_sized("gas.drag_a" + s, g.drag_a[d]);
+    a.get_reals_sized("gas.drag_b" + s, g.drag_b[d]);
+    a.get_reals_sized("gas.grad_p" + s, g.grad_p[d]);
+  }
+  a.get_reals_sized("gas.c_p", c_p_);
+  a.get_reals_sized("gas.eps_p", eps_p_);
+  a.get_reals_sized("gas.solid_volume", solid_volume_);
+  const std::vector<std::int64_t>& ri = a.int_array("gas.report.ints");
+  const std::vector<double>& rr = a.real_array("gas.report.reals");
+  if (ri.size() != 6 || rr.size() != 15) throw StateError("the checkpoint's gas report is malformed");
+  GasReport& r = report_;
+  r.solve.momentum_iterations = static_cast<int>(ri[0]);
+  r.solve.pressure_iterations = static_cast<int>(ri[1]);
+  r.solve.converged = ri[2] != 0;
+  r.eps_clamps = ri[3];
+  r.steps = ri[4];
+  started_ = ri[5] != 0;
+  r.solve.momentum_residual = rr[0];
+  r.solve.pressure_residual = rr[1];
+  r.solve.mass_residual = rr[2];
+  r.solve.cfl = rr[3];
+  r.time = rr[4];
+  r.superficial_velocity = rr[5];
+  r.pressure_drop = rr[6];
+  r.min_eps = rr[7];
+  r.max_eps = rr[8];
+  r.drag_on_particles = Vec3(rr[9], rr[10], rr[11]);
+  r.drag_on_gas = Vec3(rr[12], rr[13], rr[14]);
+}
+
+}  // namespace wetbed

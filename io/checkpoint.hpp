@@ -1,0 +1,39 @@
+#pragma once
+// Checkpoints (issue 8): <run>.checkpoint.h5 beside the run's outputs, written at
+// output.checkpoint_interval of simulated time and when a run is interrupted (SIGINT,
+// SIGTERM), always at a time-series record. `wetbed run --resume FILE` continues from one
+// and gives the same bytes (particles, gas, time series, snapshots, analyses) as the run
+// never stopped; a sweep resumes its unfinished runs from theirs.
+//
+//   /meta           attributes: format, wetbed_version, case (the resolved TOML), case_name,
+//                   case_source, out_dir, command_line, step, time, records (time-series
+//                   rows written), snapshots (snapshot rows written), wall_seconds
+//   /state/real/*   the simulation's and the analyses' state (engine StateArchive), and the
+//   /state/int/*    output's (output.frame_times, output.last_events)
+//
+// The file is written under a temporary name and renamed, so a crash while writing leaves
+// the previous checkpoint whole.
+#include <cstdint>
+#include <string>
+
+#include "engine/state_archive.hpp"
+
+namespace wetbed::io {
+
+struct Checkpoint {
+  std::string case_toml, case_name, case_source, out_dir, command_line;
+  std::int64_t step = 0;
+  double time = 0.0;
+  std::int64_t records = 0, snapshots = 0;
+  double wall_seconds = 0.0;  // of the run up to the checkpoint
+  StateArchive state;
+};
+
+// The checkpoint path of a run's outputs.
+std::string checkpoint_path(const std::string& out_dir, const std::string& case_name);
+
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+// Throws std::runtime_error naming the file and the reason when it is no checkpoint.
+Checkpoint read_checkpoint(const std::string& path);
+
+}  // namespace wetbed::io

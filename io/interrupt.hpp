@@ -1,0 +1,13 @@
+#pragma once
+// SIGINT / SIGTERM: a run stops at its next time-series record, writes its last snapshot,
+// its analyses and its summary (status "interrupted"), and the command exits 128 + signal.
+namespace wetbed::io {
+
+// Installs the handlers (idempotent). The handler only sets a flag.
+void install_interrupt_handlers();
+// The signal received since the handlers were installed, 0 if none.
+int interrupt_signal();
+// The name of a signal ("SIGINT", "SIGTERM"; "signal N" otherwise).
+const char* signal_name(int sig);
+
+}  // namespace wetbed::io

@@ -1,0 +1,132 @@
+// Checkpoint state (issue 8): a run saved at step k and restored into a new Simulation
+// (another thread count, too) continues with the same bytes as the run never stopped, for
+// a dry scene, a wet one with implicit lubrication and a wet one with gas. The stop steps
+// are not multiples of anything the engine schedules (rebuilds, gas steps, reorders), so a
+// missed piece of state would show.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include <tbb/global_control.h>
+
+#include "engine/bed_analysis.hpp"
+#include "test_support.hpp"
+
+namespace wetbed {
+namespace {
+
+Scene agitated(double v_star, bool gas) {
+  Scene s = test::paper_particle_scene(Vec3(0.016, 0.010, 0.030));
+  s.gravity = Vec3(0, 0, -9.81);
+  s.particle_count = 12 * 7 * 12;
+  s.packing.method = PackingMethod::Lattice;
+  s.packing.lattice_spacing = 1.25e-3;
+  s.packing.region_min = Vec3::Constant(0.0006);
+  s.packing.region_max = Vec3(0.0154, 0.0094, 0.0294);
+  s.packing.initial_speed = 0.5;
+  s.packing.seed = 7;
+  s.packing.tag_by_median_height = true;
+  s.dt = 3.7e-6;
+  s.reorder_every = 2;
+  s.liquid.relative_volume = v_star;
+  s.liquid.implicit_lubrication = v_star > 0.0;
+  s.analysis.enabled = true;  // the observer's accumulators are part of a checkpoint
+  s.analysis.average_start = 0.0;
+  s.analysis.average_end = 1.0;
+  s.analysis.mixing_cells[0] = 4;
+  s.analysis.mixing_cells[1] = 3;
+  s.analysis.mixing_cells[2] = 8;
+  if (gas) {
+    s.gas.enabled = true;
+    s.gas.cells[0] = 4;
+    s.gas.cells[1] = 3;
+    s.gas.cells[2] = 8;
+    s.gas.inflow = {{0.0, 0.9}};
+    s.gas.dt = 1e-4;
+    s.dt = 1e-4 / 27;
+    s.gas.substeps = 27;
+  }
+  return s;
+}
+
+template <class A>
+bool same_bytes(const A& a, const A& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(typename A::value_type)) == 0;
+}
+
+// Every particle array and, with gas, every gas field equal to the byte.
+void expect_same_state(Simulation& a, Simulation& b) {
+  ASSERT_EQ(a.step(), b.step());
+  StateArchive sa, sb;
+  a.save_state(sa);
+  b.save_state(sb);
+  ASSERT_EQ(sa.reals.size(), sb.reals.size());
+  for (const auto& [name, values] : sa.reals)
+    EXPECT_TRUE(same_bytes(values, sb.reals.at(name))) << name;
+  for (const auto& [name, values] : sa.ints) EXPECT_EQ(values, sb.ints.at(name)) << name;
+}
+
+void check_restart(const Scene& s, std::int64_t stop, std::int64_t total) {
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 2);
+  Simulation straight(s, 2);
+  BedAnalysis watch_straight(s);
+  Simulation first(s, 1);
+  BedAnalysis watch_first(s);
+  const std::int64_t frame = 97;  // an analysis frame every 97 steps
+  auto run = [&](Simulation& sim, BedAnalysis& w, std::int64_t to) {
+    while (sim.step() < to) {
+      sim.advance(std::min(frame - sim.step() % frame, to - sim.step()));
+      if (sim.step() % frame == 0) w.observe(sim.particles(), sim.diagnostics());
+    }
+  };
+  run(straight, watch_straight, total);
+  run(first, watch_first, stop);
+  StateArchive saved;
+  first.save_state(saved);
+  watch_first.save_state(saved);
+  Simulation resumed(s, saved, 2);
+  BedAnalysis watch_resumed(s);
+  watch_resumed.restore_state(saved);
+  EXPECT_EQ(resumed.step(), stop);
+  run(resumed, watch_resumed, total);
+  const Diagnostics d = straight.diagnostics();
+  // The comparison covers real work after the stop: rebuilds and reorders happened.
+  ASSERT_GT(d.rebuilds, 4);
+  expect_same_state(straight, resumed);
+  const Diagnostics r = resumed.diagnostics();
+  EXPECT_EQ(std::memcmp(&d.kinetic_energy, &r.kinetic_energy, sizeof(double)), 0);
+  EXPECT_EQ(d.normal_force_clamps, r.normal_force_clamps);
+  EXPECT_EQ(d.bridges_formed, r.bridges_formed);
+  EXPECT_EQ(std::memcmp(&d.viscous_work, &r.viscous_work, sizeof(double)), 0);
+  EXPECT_EQ(watch_straight.mixing_index(), watch_resumed.mixing_index());
+  const BedResults ra = watch_straight.results(), rb = watch_resumed.results();
+  EXPECT_EQ(ra.profile_vz.size(), rb.profile_vz.size());
+  EXPECT_EQ(std::memcmp(ra.map_vz.data(), rb.map_vz.data(), ra.map_vz.size() * sizeof(double)), 0);
+}
+
+TEST(Checkpoint, DryRunRestoredGivesTheSameBytes) { check_restart(agitated(0.0, false), 1733, 4000); }
+
+TEST(Checkpoint, WetImplicitRunRestoredGivesTheSameBytes) {
+  check_restart(agitated(1e-3, false), 1733, 4000);
+}
+
+TEST(Checkpoint, WetRunWithGasRestoredGivesTheSameBytes) {
+  // 1733 is not a multiple of the 27 sub-steps of a gas step: the stop falls inside one.
+  check_restart(agitated(1e-4, true), 1733, 4000);
+}
+
+TEST(Checkpoint, RefusesAStateOfAnotherScene) {
+  Simulation wet(agitated(1e-3, false), 1);
+  StateArchive saved;
+  wet.save_state(saved);
+  EXPECT_THROW(Simulation(agitated(0.0, false), saved, 1), StateError);
+  EXPECT_THROW(Simulation(agitated(1e-3, true), saved, 1), StateError);
+  Scene fewer = agitated(1e-3, false);
+  fewer.particle_count = 12 * 7 * 6;
+  Simulation small(fewer, 1);
+  EXPECT_THROW(small.restore_state(saved), StateError);
+}
+
+}  // namespace
+}  // namespace wetbed
