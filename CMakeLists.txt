@@ -10,6 +10,7 @@ option(WETBED_NATIVE "Tune for the build machine's CPU (-march=native)" OFF)
 option(WETBED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WETBED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WETBED_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(WETBED_MPI "MPI sweeps (mpirun -np P wetbed sweep) when an MPI is found" ON)
 
 # Every target of the project gets the same strict flags. -ffp-contract=off keeps
 # results identical whether or not the compiler may fuse multiply-adds (-march=native).

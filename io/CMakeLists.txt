@@ -22,3 +22,16 @@ target_link_libraries(wetbed_io PUBLIC wetbed_engine tomlplusplus::tomlplusplus 
 add_executable(wetbed main.cpp)
 target_link_libraries(wetbed PRIVATE wetbed_io)
 set_target_properties(wetbed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# MPI sweeps (io/sweep_mpi.cpp): on when OpenMPI (or another MPI) is found.
+if(WETBED_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_sources(wetbed_io PRIVATE sweep_mpi.cpp)
+    target_link_libraries(wetbed_io PUBLIC MPI::MPI_CXX)
+    target_compile_definitions(wetbed_io PUBLIC WETBED_HAVE_MPI=1)
+    message(STATUS "wetbed: MPI sweeps on (${MPIEXEC_EXECUTABLE})")
+  else()
+    message(STATUS "wetbed: MPI not found, MPI sweeps off")
+  endif()
+endif()

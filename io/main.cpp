@@ -3,6 +3,7 @@
 //   wetbed run --resume RUN.checkpoint.h5 [--threads N] [--quiet]
 //   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
 //   wetbed sweep SWEEP.toml [--jobs J] [--threads N] [--set key=value ...] [--quiet]
+//   mpirun -np P wetbed sweep SWEEP.toml [--threads N]   runs spread over MPI ranks
 //   wetbed report RUN.h5 [RUN.h5 ...] [--json]
 //   wetbed convergence CASE.toml --vary KEY=V1,V2,... [--set ...] [--out DIR] [--threads N]
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include "io/report.hpp"
 #include "io/runner.hpp"
 #include "io/sweep.hpp"
+#include "io/sweep_mpi.hpp"
 
 int main(int argc, char** argv) {
   using namespace wetbed::io;
@@ -105,6 +107,16 @@ int main(int argc, char** argv) {
                               static_cast<std::size_t>(threads > 0 ? threads : hw));
     SweepOptions so{jobs, threads, overrides, quiet, command_line};
     try {
+      if (launched_by_mpi()) {
+#ifdef WETBED_HAVE_MPI
+        return run_sweep_mpi(sweep_path, so);
+#else
+        fmt::print(stderr, "wetbed sweep: started by an MPI launcher, but this wetbed was built without MPI "
+                           "(every rank would run the whole sweep); rebuild with OpenMPI installed "
+                           "(scripts/deps.sh) or run the sweep without mpirun\n");
+        return exit_bad_input;
+#endif
+      }
       return run_sweep(sweep_path, so);
     } catch (const std::exception& e) {
       fmt::print(stderr, "wetbed sweep: {}\n", e.what());

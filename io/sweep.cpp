@@ -1,4 +1,5 @@
 #include "io/sweep.hpp"
+#include "io/sweep_plan.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -28,16 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Entry {
-  std::string name, case_path;
-  std::vector<std::string> overrides;
-  ResolvedCase rc;
-  std::string out_dir;
-  bool done = false;       // completed earlier with the same resolved case
-  std::string status;      // completed, failed, interrupted, not started, done earlier
-  double resumed_from = -1.0;  // s, when continued from a checkpoint
-  double wall = 0.0, rate = 0.0;
-};
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
@@ -185,30 +176,124 @@ std::string json_string(const std::string& s) {
 
 }  // namespace
 
-int run_sweep(const std::string& path, const SweepOptions& options) {
+bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan& plan, bool print) {
   std::vector<std::string> problems;
-  std::string out_dir;
-  std::vector<Entry> entries = read_sweep(path, options, problems, out_dir);
-  for (Entry& e : entries) {
+  plan.path = path;
+  plan.entries = read_sweep(path, options, problems, plan.out_dir);
+  for (Entry& e : plan.entries) {
     try {
       e.rc = load_case(e.case_path, e.overrides);
       e.rc.name = e.name;
-      e.out_dir = (fs::path(out_dir) / e.name).string();
+      e.out_dir = (fs::path(plan.out_dir) / e.name).string();
       e.done = completed_before(e);
     } catch (const CaseError& err) {
       for (const auto& p : err.problems()) problems.push_back(fmt::format("{} (run {})", p, e.name));
     }
   }
   if (!problems.empty()) {
-    fmt::print(stderr, "wetbed: the sweep was refused:\n");
-    for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
-    return exit_bad_input;
+    if (print) {
+      fmt::print(stderr, "wetbed: the sweep was refused:\n");
+      for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
+    }
+    return false;
   }
+  for (std::size_t k = 0; k < plan.entries.size(); ++k)
+    if (plan.entries[k].done) plan.entries[k].status = "done earlier";
+    else {
+      plan.entries[k].status = "not started";
+      plan.todo.push_back(k);
+    }
+  return true;
+}
 
-  std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < entries.size(); ++k)
-    if (entries[k].done) entries[k].status = "done earlier";
-    else todo.push_back(k);
+int run_entry(Entry& e, int threads, const SweepOptions& options,
+              const std::function<void(double, std::int64_t)>& on_progress) {
+  RunOptions ro;
+  ro.out_dir = e.out_dir;
+  ro.threads = threads;
+  ro.quiet = true;
+  ro.command_line = options.command_line + " [run " + e.name + "]";
+  // An unfinished run of the same resolved case continues from its checkpoint.
+  std::optional<Checkpoint> ckpt;
+  const std::string ckpt_file = checkpoint_path(e.out_dir, e.name);
+  if (fs::exists(ckpt_file)) {
+    try {
+      ckpt = read_checkpoint(ckpt_file);
+      if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
+    } catch (const std::exception& err) {
+      fmt::print(stderr, "\nwetbed: run {}: its checkpoint is unreadable, starting afresh: {}\n", e.name, err.what());
+    }
+  }
+  const std::int64_t base = ckpt ? ckpt->step : 0;  // rates count this process's steps only
+  const auto particles = static_cast<std::int64_t>(e.rc.scene.particle_count);
+  std::int64_t steps_done = 0;
+  ro.on_progress = [&](double t, std::int64_t steps) {
+    steps_done = (steps - base) * particles;
+    if (on_progress) on_progress(t, steps_done);
+  };
+  if (ckpt) {
+    ro.resume = &*ckpt;
+    ro.resume_path = ckpt_file;
+    e.resumed_from = ckpt->time;
+  }
+  int code = exit_run_failed;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    code = run_case(e.rc, ro);
+  } catch (const std::exception& err) {
+    fmt::print(stderr, "\nwetbed: run {} failed: {}\n", e.name, err.what());
+  }
+  e.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.rate = e.wall > 0 ? static_cast<double>(steps_done) / e.wall : 0.0;
+  e.status = code == exit_ok ? "completed" : code >= 128 ? "interrupted" : "failed";
+  return code;
+}
+
+int finish_sweep(const SweepPlan& plan, const SweepOptions& options) {
+  const std::vector<Entry>& entries = plan.entries;
+  // The sweep's own record: every run, its status and where its output is.
+  fs::create_directories(plan.out_dir);
+  std::string json = "{\n  \"sweep\": " + json_string(plan.path) + ",\n  \"runs\": [";
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const Entry& e = entries[k];
+    json += fmt::format("{}\n    {{\"name\": {}, \"case\": {}, \"status\": {}, \"h5\": {}, \"wall_seconds\": {:.6g}{}}}",
+                        k ? "," : "", json_string(e.name), json_string(e.case_path), json_string(e.status),
+                        json_string((fs::path(e.out_dir) / (e.name + ".h5")).string()), e.wall,
+                        e.rank >= 0 ? fmt::format(", \"rank\": {}", e.rank) : std::string());
+  }
+  json += "\n  ]\n}\n";
+  {
+    std::ofstream out(fs::path(plan.out_dir) / "sweep.json");
+    out << json;
+  }
+  auto count = [&](const char* status) {
+    return std::count_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.status == status; });
+  };
+  if (!options.quiet) {
+    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier{}\n", plan.path, count("completed"),
+               count("failed"), count("done earlier"),
+               count("interrupted") + count("not started") > 0
+                   ? fmt::format(", {} interrupted, {} not started", count("interrupted"), count("not started"))
+                   : std::string());
+    for (const Entry& e : entries)
+      fmt::print("  {:<36} {:<13} {}\n", e.name, e.status,
+                 e.status == "done earlier" || e.status == "not started"
+                     ? std::string()
+                     : fmt::format("{:.1f} s wall, {:.3g} particle-steps/s{}{}", e.wall, e.rate,
+                                   e.resumed_from >= 0 ? fmt::format(" (resumed at {:.4g} s)", e.resumed_from)
+                                                       : std::string(),
+                                   e.rank >= 0 ? fmt::format(" on rank {}", e.rank) : std::string()));
+    fmt::print("  list              {}\n", (fs::path(plan.out_dir) / "sweep.json").string());
+  }
+  if (interrupt_signal() != 0) return 128 + interrupt_signal();
+  return count("failed") + count("interrupted") > 0 ? exit_run_failed : exit_ok;
+}
+
+int run_sweep(const std::string& path, const SweepOptions& options) {
+  SweepPlan plan;
+  if (!plan_sweep(path, options, plan, true)) return exit_bad_input;
+  std::vector<Entry>& entries = plan.entries;
+  const std::vector<std::size_t>& todo = plan.todo;
   const int cores = options.threads > 0 ? options.threads
                                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores,
@@ -217,10 +302,10 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   if (!options.quiet)
     fmt::print("wetbed sweep {}: {} runs ({} done earlier), {} at a time on {} thread{} each; output in {}\n",
                path, entries.size(), entries.size() - todo.size(), jobs, per_run, per_run > 1 ? "s" : "",
-               out_dir);
+               plan.out_dir);
   std::fflush(stdout);
 
-  // Simulated time of each run so far, for the one progress line.
+  // Simulated time and particle-steps of each run so far, for the one progress line.
   std::vector<std::atomic<double>> done_time(entries.size());
   std::vector<std::atomic<std::int64_t>> done_steps(entries.size());
   double total_time = 0.0;
@@ -231,54 +316,13 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   }
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0}, failed{0}, running{0};
-  std::mutex print_mutex;
   auto worker = [&] {
     for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
-      Entry& e = entries[todo[q]];
       const std::size_t slot = todo[q];
-      const auto particles = static_cast<std::int64_t>(e.rc.scene.particle_count);
-      RunOptions ro;
-      ro.out_dir = e.out_dir;
-      ro.threads = per_run;
-      ro.quiet = true;
-      ro.command_line = options.command_line + " [run " + e.name + "]";
-      ro.on_progress = [&, slot, particles](double t, std::int64_t steps) {
+      const int code = run_entry(entries[slot], per_run, options, [&, slot](double t, std::int64_t steps) {
         done_time[slot] = t;
-        done_steps[slot] = steps * particles;
-      };
-      // An unfinished run of the same resolved case continues from its checkpoint.
-      std::optional<Checkpoint> ckpt;
-      const std::string ckpt_file = checkpoint_path(e.out_dir, e.name);
-      if (fs::exists(ckpt_file)) {
-        try {
-          ckpt = read_checkpoint(ckpt_file);
-          if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
-        } catch (const std::exception& err) {
-          std::lock_guard lock(print_mutex);
-          fmt::print(stderr, "\nwetbed: run {}: its checkpoint is unreadable, starting afresh: {}\n", e.name, err.what());
-        }
-      }
-      if (ckpt) {
-        ro.resume = &*ckpt;
-        ro.resume_path = ckpt_file;
-        e.resumed_from = ckpt->time;
-        const std::int64_t base = ckpt->step;  // rates count this process's steps only
-        ro.on_progress = [&, slot, particles, base](double t, std::int64_t steps) {
-          done_time[slot] = t;
-          done_steps[slot] = (steps - base) * particles;
-        };
-      }
-      int code = exit_run_failed;
-      const auto start = std::chrono::steady_clock::now();
-      try {
-        code = run_case(e.rc, ro);
-      } catch (const std::exception& err) {
-        std::lock_guard lock(print_mutex);
-        fmt::print(stderr, "\nwetbed: run {} failed: {}\n", e.name, err.what());
-      }
-      e.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      e.rate = e.wall > 0 ? static_cast<double>(done_steps[slot]) / e.wall : 0.0;
-      e.status = code == exit_ok ? "completed" : code >= 128 ? "interrupted" : "failed";
+        done_steps[slot] = steps;
+      });
       if (code != exit_ok) ++failed;
       ++finished;
     }
@@ -287,7 +331,6 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   Progress progress("sweep " + fs::path(path).stem().string(), total_time, 1, options.quiet);
   std::vector<std::thread> pool;
   install_interrupt_handlers();  // a signal stops the running cases cleanly and starts no more
-  for (std::size_t k : todo) entries[k].status = "not started";
   for (int j = 0; j < jobs && !todo.empty(); ++j) {
     ++running;
     pool.emplace_back(worker);
@@ -300,48 +343,13 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
       t += done_time[k];
       steps += done_steps[k];
     }
-    std::lock_guard lock(print_mutex);
     progress.update(t, steps,
                     fmt::format("runs {}/{} finished{}", finished.load(), todo.size(),
                                 failed.load() ? fmt::format(", {} failed", failed.load()) : ""));
   }
   for (auto& th : pool) th.join();
   progress.finish();
-
-  // The sweep's own record: every run, its status and where its output is.
-  fs::create_directories(out_dir);
-  std::string json = "{\n  \"sweep\": " + json_string(path) + ",\n  \"runs\": [";
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    const Entry& e = entries[k];
-    json += fmt::format("{}\n    {{\"name\": {}, \"case\": {}, \"status\": {}, \"h5\": {}, \"wall_seconds\": {:.6g}}}",
-                        k ? "," : "", json_string(e.name), json_string(e.case_path), json_string(e.status),
-                        json_string((fs::path(e.out_dir) / (e.name + ".h5")).string()), e.wall);
-  }
-  json += "\n  ]\n}\n";
-  {
-    std::ofstream out(fs::path(out_dir) / "sweep.json");
-    out << json;
-  }
-  if (!options.quiet) {
-    auto count = [&](const char* status) {
-      return std::count_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.status == status; });
-    };
-    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier{}\n", path, count("completed"),
-               count("failed"), count("done earlier"),
-               interrupt_signal() ? fmt::format(", {} interrupted, {} not started", count("interrupted"),
-                                                count("not started"))
-                                  : std::string());
-    for (const Entry& e : entries)
-      fmt::print("  {:<36} {:<13} {}\n", e.name, e.status,
-                 e.status == "done earlier" || e.status == "not started"
-                     ? std::string()
-                     : fmt::format("{:.1f} s wall, {:.3g} particle-steps/s{}", e.wall, e.rate,
-                                   e.resumed_from >= 0 ? fmt::format(" (resumed at {:.4g} s)", e.resumed_from)
-                                                       : std::string()));
-    fmt::print("  list              {}\n", (fs::path(out_dir) / "sweep.json").string());
-  }
-  if (interrupt_signal() != 0) return 128 + interrupt_signal();
-  return failed.load() ? exit_run_failed : exit_ok;
+  return finish_sweep(plan, options);
 }
 
 }  // namespace wetbed::io

@@ -44,6 +44,15 @@ add_test(NAME restart COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/r
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(restart PROPERTIES TIMEOUT 600)
 
+# MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes.
+if(TARGET MPI::MPI_CXX AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.py
+           --wetbed $<TARGET_FILE:wetbed> --mpirun ${MPIEXEC_EXECUTABLE})
+  # OpenMPI keeps allocations to the end of the process by design; LeakSanitizer would
+  # report them, so leak checking is off for this test only (ASan itself stays on).
+  set_tests_properties(mpi PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
 add_test(NAME layers COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
          ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,148 @@
+// `mpirun -np P wetbed sweep SWEEP.toml` (issue 8): the runs of a sweep spread over MPI
+// ranks. Every rank reads and checks the sweep (the same plan, from the same files); rank 0
+// hands out runs one at a time, first come first served, and runs cases itself on a worker
+// thread meanwhile (only its main thread calls MPI: MPI_THREAD_FUNNELED). A rank that
+// finishes a run reports it and takes the next. Each run uses its rank's own TBB threads
+// (--threads, or the node's cores shared by the ranks on the node). Results land in the
+// sweep's output folder as with the plain sweep; rank 0 writes sweep.json and the table.
+// A signal stops every rank's running case at its next record with a checkpoint; running
+// the sweep again resumes them.
+#include "io/sweep_mpi.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "io/interrupt.hpp"
+#include "io/runner.hpp"
+#include "io/sweep_plan.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+constexpr int tag_result = 1;  // worker -> 0: [entry, code, wall, rate, resumed_from, more]
+constexpr int tag_assign = 2;  // 0 -> worker: the entry to run, or -1: no more
+
+struct Result {
+  std::array<double, 6> v{-1, 0, 0, 0, -1, 1};
+};
+
+void apply(Entry& e, const Result& r, int rank) {
+  const int code = static_cast<int>(r.v[1]);
+  e.status = code == exit_ok ? "completed" : code >= 128 ? "interrupted" : "failed";
+  e.wall = r.v[2];
+  e.rate = r.v[3];
+  e.resumed_from = r.v[4];
+  e.rank = rank;
+}
+
+}  // namespace
+
+int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node);
+  int node_ranks = 1;
+  MPI_Comm_size(node, &node_ranks);
+  MPI_Comm_free(&node);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = options.threads > 0 ? options.threads : std::max(1, cores / node_ranks);
+  SweepOptions quiet = options;
+  quiet.quiet = true;
+
+  SweepPlan plan;
+  const bool ok = plan_sweep(path, options, plan, rank == 0);
+  if (!ok) {
+    MPI_Finalize();
+    return exit_bad_input;
+  }
+  install_interrupt_handlers();
+  if (rank == 0 && !options.quiet) {
+    fmt::print("wetbed sweep {} on {} MPI ranks: {} runs ({} done earlier), one at a time per rank on {} "
+               "thread{} each; output in {}\n",
+               path, size, plan.entries.size(), plan.entries.size() - plan.todo.size(), threads,
+               threads > 1 ? "s" : "", plan.out_dir);
+    std::fflush(stdout);
+  }
+
+  if (rank != 0) {
+    Result r;  // the first message only asks for work
+    for (;;) {
+      MPI_Send(r.v.data(), 6, MPI_DOUBLE, 0, tag_result, MPI_COMM_WORLD);
+      long long next = -1;
+      MPI_Recv(&next, 1, MPI_LONG_LONG, 0, tag_assign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (next < 0) break;
+      Entry& e = plan.entries[static_cast<std::size_t>(next)];
+      const int code = run_entry(e, threads, quiet, {});
+      r.v = {static_cast<double>(next), static_cast<double>(code), e.wall, e.rate, e.resumed_from,
+             interrupt_signal() == 0 ? 1.0 : 0.0};
+    }
+    MPI_Finalize();
+    return interrupt_signal() ? 128 + interrupt_signal() : exit_ok;
+  }
+
+  // Rank 0: the queue, a local worker, and the messages of the others.
+  std::mutex queue;
+  std::size_t next = 0;
+  auto take = [&]() -> long long {
+    std::lock_guard lock(queue);
+    if (interrupt_signal() != 0 || next >= plan.todo.size()) return -1;
+    return static_cast<long long>(plan.todo[next++]);
+  };
+  auto report = [&](const Entry& e, int by) {
+    if (options.quiet) return;
+    std::lock_guard lock(queue);
+    fmt::print("[sweep] {} {} on rank {} ({:.1f} s wall){}\n", e.name, e.status, by, e.wall,
+               e.resumed_from >= 0 ? fmt::format(", resumed at {:.4g} s", e.resumed_from) : std::string());
+    std::fflush(stdout);
+  };
+  std::thread local([&] {
+    for (long long k = take(); k >= 0; k = take()) {
+      Entry& e = plan.entries[static_cast<std::size_t>(k)];
+      run_entry(e, threads, quiet, {});
+      e.rank = 0;
+      report(e, 0);
+    }
+  });
+  int remote = size - 1;  // workers still asking
+  while (remote > 0) {
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, tag_result, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    Result r;
+    MPI_Recv(r.v.data(), 6, MPI_DOUBLE, st.MPI_SOURCE, tag_result, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (r.v[0] >= 0) {
+      Entry& e = plan.entries[static_cast<std::size_t>(r.v[0])];
+      {
+        std::lock_guard lock(queue);
+        apply(e, r, st.MPI_SOURCE);
+      }
+      report(e, st.MPI_SOURCE);
+    }
+    const long long assign = r.v[5] > 0 ? take() : -1;
+    MPI_Send(&assign, 1, MPI_LONG_LONG, st.MPI_SOURCE, tag_assign, MPI_COMM_WORLD);
+    if (assign < 0) --remote;
+  }
+  local.join();
+  const int code = finish_sweep(plan, options);
+  MPI_Finalize();
+  return code;
+}
+
+}  // namespace wetbed::io
