@@ -8,11 +8,13 @@ add_executable(wetbed_gas_bench gas_bench.cpp settled_bed.cpp)
 target_compile_definitions(wetbed_gas_bench PRIVATE WETBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(wetbed_gas_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetbed_gas_bench PRIVATE wetbed_io benchmark::benchmark)
+add_executable(wetbed_protocol_bench protocol_bench.cpp)
+target_link_libraries(wetbed_protocol_bench PRIVATE wetbed_io benchmark::benchmark)
 
 # Smoke run in the test suite (label "bench"): every benchmark for one short measurement on
 # a bed settled for 5 ms only, so that the benchmarks keep compiling and running. Not a
 # speed measurement. The sanitizer preset skips it.
 add_test(NAME bench_smoke COMMAND ${CMAKE_COMMAND} -E env WETBED_BENCH_SETTLE_TIME=0.005
          WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}
-         sh -c "$<TARGET_FILE:wetbed_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_gas_bench> --benchmark_min_time=0.01")
+         sh -c "$<TARGET_FILE:wetbed_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_gas_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_protocol_bench>")
 set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 600)

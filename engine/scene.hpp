@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <cmath>
 #include <vector>
 
 #include "kernels/vec.hpp"
@@ -133,6 +134,18 @@ struct Scene {
   double density = 0.0;   // kg/m^3
   Material particle_material;
   Material wall_material;
+  // The floor (z = 0 wall) oscillating vertically: z_f(t) = A (1 - cos(2 pi (t - t0) / T))
+  // from t0 on, at rest before (a smooth start; the floor never goes below z = 0). Dry
+  // scenes without gas only (the benchmark protocol "vib", issue 7).
+  struct FloorVibration {
+    double amplitude = 0.0, period = 0.0, start = 0.0;  // m, s, s
+    bool enabled() const { return amplitude > 0.0 && period > 0.0; }
+    double phase(double t) const { return 2.0 * 3.14159265358979323846 * (t - start) / period; }
+    double height(double t) const { return enabled() && t > start ? amplitude * (1.0 - std::cos(phase(t))) : 0.0; }
+    double velocity(double t) const {
+      return enabled() && t > start ? amplitude * 2.0 * 3.14159265358979323846 / period * std::sin(phase(t)) : 0.0;
+    }
+  } floor_vibration;
   bool rotation = true;   // integrate angular velocity (spheres always carry it)
   Liquid liquid;          // dry unless liquid.relative_volume > 0
   Gas gas;                // no gas unless gas.enabled

@@ -514,6 +514,10 @@ void Simulation::gather_impl(bool kick) {
   const BridgeConstants bc = bridge_;
   const double spring_dt = kick ? scene_.dt : 0.0;
   [[maybe_unused]] const bool implicit = implicit_lubrication_;
+  // The floor at the time of these positions (after the drift when kicking).
+  const double t_walls = time() + (kick ? scene_.dt : 0.0);
+  const double floor_z = scene_.floor_vibration.height(t_walls);
+  const double floor_vz = scene_.floor_vibration.velocity(t_walls);
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -549,7 +553,8 @@ void Simulation::gather_impl(bool kick) {
       }
       for (int a = 0; a < 3; ++a) {
         const bool low = pos[a] < 0.5 * box[a];
-        const double gap = (low ? pos[a] : box[a] - pos[a]) - r;
+        const bool floor = a == 2 && low;
+        const double gap = (low ? pos[a] - (floor ? floor_z : 0.0) : box[a] - pos[a]) - r;
         double* spring[3] = {&p.wall_spring[a][0][i], &p.wall_spring[a][1][i],
                              &p.wall_spring[a][2][i]};
         bool bridged = false;
@@ -568,7 +573,8 @@ void Simulation::gather_impl(bool kick) {
         }
         Vec3 n = Vec3::Zero();
         n[a] = low ? -1.0 : 1.0;
-        const Vec3 v_r = v + r * w.cross(n);
+        Vec3 v_r = v + r * w.cross(n);
+        if (floor) v_r.z() -= floor_vz;
         const double v_rn = v_r.dot(n);
         const Vec3 v_rt = v_r - v_rn * n;
         double f_n = 0.0;
@@ -601,7 +607,7 @@ void Simulation::gather_impl(bool kick) {
             tally.h_min_clamps += gap < bc.h_min;
           }
         }
-        if (a == 2 && low) floor_force += f_n;
+        if (floor) floor_force += f_n;
         const Vec3 f_wall = -f_n * n + f_t;
         f += f_wall;
         wall_force += f_wall;
@@ -658,10 +664,11 @@ Diagnostics Simulation::diagnostics() {
       d.max_overlap = std::max(d.max_overlap, overlap);
     }
   }
+  const double floor_z = scene_.floor_vibration.height(time());
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int a = 0; a < 3; ++a) {
       const double q = p.position(i)[a];
-      d.max_overlap = std::max(d.max_overlap, p.radius[i] - std::min(q, scene_.box[a] - q));
+      d.max_overlap = std::max(d.max_overlap, p.radius[i] - std::min(q - (a == 2 ? floor_z : 0.0), scene_.box[a] - q));
     }
   d.wall_contacts = sum_in_order(block_wall_contacts_);
   d.floor_force = sum_in_order(block_floor_force_);

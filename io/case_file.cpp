@@ -834,6 +834,20 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   }
   s.particle_material = read_material(r, "material", nullptr);
   s.wall_material = read_material(r, "walls", &s.particle_material);
+  if (auto v = r.real("walls.vibration_amplitude", 0.0, "m")) {
+    s.floor_vibration.amplitude = *v;
+    if (!(*v >= 0.0)) r.fail("walls.vibration_amplitude", "must be >= 0 m (0: the floor stands still)");
+  }
+  if (s.floor_vibration.amplitude > 0.0) {
+    if (auto v = r.real("walls.vibration_period", std::nullopt, "s")) {
+      s.floor_vibration.period = *v;
+      if (!(*v > 0.0)) r.fail("walls.vibration_period", "must be > 0 s");
+    }
+    if (auto v = r.real("walls.vibration_start", 0.0, "s")) s.floor_vibration.start = *v;
+  } else {
+    for (const char* k : {"walls.vibration_period", "walls.vibration_start"})
+      if (r.has(k)) r.fail(k, "needs walls.vibration_amplitude > 0 (the floor stands still without it)");
+  }
 
   if (auto v = r.real("run.duration", std::nullopt, "s")) {
     s.duration = *v;
@@ -866,6 +880,9 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   }
   read_liquid(r, s);
   read_gas(r, s, geometry_ok);
+  if (s.floor_vibration.amplitude > 0.0 && (s.gas.enabled || s.liquid.wet()))
+    r.fail("walls.vibration_amplitude", "a vibrating floor works in dry scenes without gas only (the gas "
+                                        "grid and the wall bridges assume a floor at z = 0)");
   const bool physics_ok = r.ok();  // particles, materials, liquid, gas and box are valid
   read_packing(r, s, physics_ok, source);
   read_time_step(r, s, out, physics_ok);

@@ -1,0 +1,155 @@
+// The reference protocol of issue 7, so that peers (LIGGGHTS, MFiX-DEM) can run the same
+// work: the Müller box (44 x 10 x 120 mm), 9240 spheres of 1.2 mm, 1000 kg/m^3,
+// k_n = 800, k_t = 229 N/m, e = 0.97, mu_s = 0.1, dt = 5e-6 s, no gas. Settled from a
+// simple cubic lattice of spacing 1.25 mm (35 x 8 x 33 sites) with velocities uniform in
+// +-0.05 m/s per component over 60000 steps; then three timed segments of 20000 steps:
+//   packed      the settled bed as it is
+//   kick        every particle given a velocity uniform in +-0.5 m/s per component
+//   vib         the floor oscillating vertically (amplitude 0.3 mm, period 0.02 s), timed
+//               after 20000 warm-up steps
+//   packed_wet  the settled bed wetted at V* = 1e-3 (MODEL.md liquid defaults, wall
+//               bridges on); bridges form in the first step
+// Each segment is one iteration from the same settled state (exact, from a checkpoint
+// archive), repeated; report the median. Counter particle_steps_per_s = 9240 x 20000 /
+// wall seconds. The settled state is cached in protocol_settled.h5 (working directory or
+// $WETBED_BENCH_CACHE).
+//
+//   build/release/bench/wetbed_protocol_bench --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+//
+// $WETBED_BENCH_SETTLE_TIME (any value) shortens the settling to 600 steps and the
+// segments to 200 (the test suite's smoke run; not a measurement).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "engine/random.hpp"
+#include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
+
+namespace wetbed::bench {
+namespace {
+
+enum Segment { Packed = 0, Kick = 1, Vib = 2, PackedWet = 3 };
+
+bool smoke() { return std::getenv("WETBED_BENCH_SETTLE_TIME") != nullptr; }
+std::int64_t settle_steps() { return smoke() ? 600 : 60000; }
+std::int64_t segment_steps() { return smoke() ? 200 : 20000; }
+constexpr double dt = 5e-6;
+
+Scene protocol_scene(Segment seg) {
+  Scene s;
+  s.box = Vec3(0.044, 0.010, 0.120);
+  s.gravity = Vec3(0.0, 0.0, -9.81);
+  s.particle_count = 35 * 8 * 33;
+  s.diameter = 1.2e-3;
+  s.density = 1000.0;
+  s.particle_material = Material{800.0, 229.0, 0.97, 0.10};
+  s.wall_material = s.particle_material;
+  s.skin = 0.1 * s.diameter;
+  s.dt = dt;
+  s.duration = 1.0;
+  s.packing.method = PackingMethod::Lattice;
+  s.packing.lattice_spacing = 1.25e-3;
+  s.packing.region_min = Vec3::Constant(0.625e-3);
+  s.packing.region_max = Vec3(0.044 - 0.6e-3, 0.010 - 0.6e-3, 0.120 - 0.6e-3);
+  s.packing.initial_speed = 0.05;
+  s.packing.seed = 20261215;
+  if (seg == PackedWet) s.liquid.relative_volume = 1e-3;  // MODEL.md defaults otherwise
+  if (seg == Vib) {
+    s.floor_vibration.amplitude = 0.3e-3;
+    s.floor_vibration.period = 0.02;
+    s.floor_vibration.start = static_cast<double>(settle_steps()) * dt;
+  }
+  return s;
+}
+
+std::string cache_file() {
+  const std::string name = smoke() ? "protocol_settled_smoke.h5" : "protocol_settled.h5";
+  if (const char* d = std::getenv("WETBED_BENCH_CACHE")) return std::string(d) + "/" + name;
+  return name;
+}
+
+// The settled state: from the cache when it holds this protocol, else settled once.
+const StateArchive& settled() {
+  static std::unique_ptr<StateArchive> state;
+  if (state) return *state;
+  const std::string key = "wetbed reference protocol 1: lattice 35x8x33, " +
+                          std::to_string(settle_steps()) + " steps of 5e-6 s";
+  const std::string path = cache_file();
+  if (std::filesystem::exists(path)) {
+    try {
+      io::Checkpoint c = io::read_checkpoint(path);
+      if (c.case_toml == key) state = std::make_unique<StateArchive>(std::move(c.state));
+    } catch (const std::exception&) {
+    }
+  }
+  if (!state) {
+    std::fprintf(stderr, "settling the protocol bed, %lld steps (once; cached in %s)...\n",
+                 static_cast<long long>(settle_steps()), path.c_str());
+    Simulation sim(protocol_scene(Packed), 0);
+    sim.advance(settle_steps());
+    io::Checkpoint c;
+    c.case_toml = key;
+    c.step = sim.step();
+    c.time = sim.time();
+    sim.save_state(c.state);
+    io::write_checkpoint(path, c);
+    state = std::make_unique<StateArchive>(std::move(c.state));
+  }
+  return *state;
+}
+
+std::unique_ptr<Simulation> start(Segment seg, int threads) {
+  const Scene scene = protocol_scene(seg);
+  if (seg != PackedWet) return std::make_unique<Simulation>(scene, settled(), threads);
+  // Wet: the dry settled particles with the liquid switched on (bridges form at once).
+  Simulation dry(protocol_scene(Packed), settled(), 1);
+  ParticleStore p = dry.particles();
+  p.wall_bridge.clear();
+  return std::make_unique<Simulation>(scene, std::move(p), threads);
+}
+
+void BM_Protocol(benchmark::State& state, Segment seg) {
+  const int threads = static_cast<int>(state.range(0));
+  const std::int64_t steps = segment_steps();
+  Diagnostics d;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto sim = start(seg, threads);
+    if (seg == Kick) {
+      Random rng(7);
+      ParticleStore& p = sim->mutable_particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        p.set_velocity(i, Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
+    }
+    if (seg == Vib) sim->advance(steps);  // warm-up: the bed takes up the motion
+    state.ResumeTiming();
+    sim->advance(steps);
+    state.PauseTiming();
+    d = sim->diagnostics();
+    state.ResumeTiming();
+  }
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["threads"] = threads;
+  state.counters["contacts"] = static_cast<double>(d.pair_contacts + d.wall_contacts);
+  if (seg == PackedWet) state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
+}
+
+#define WETBED_PROTOCOL(name, seg)                                                        \
+  BENCHMARK_CAPTURE(BM_Protocol, name, seg)->Arg(1)->Arg(2)->ArgName("threads")->Iterations(1) \
+      ->UseRealTime()->Unit(benchmark::kSecond)
+WETBED_PROTOCOL(packed, Packed);
+WETBED_PROTOCOL(kick, Kick);
+WETBED_PROTOCOL(vib, Vib);
+WETBED_PROTOCOL(packed_wet, PackedWet);
+
+}  // namespace
+}  // namespace wetbed::bench
+
+BENCHMARK_MAIN();
