@@ -21,6 +21,8 @@
 // segments to 200 (the test suite's smoke run; not a measurement).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -148,6 +150,49 @@ WETBED_PROTOCOL(packed, Packed);
 WETBED_PROTOCOL(kick, Kick);
 WETBED_PROTOCOL(vib, Vib);
 WETBED_PROTOCOL(packed_wet, PackedWet);
+
+// Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
+// protocol's particles made wider and deeper (30 layers of a touching simple cubic
+// lattice, nx : ny = 4 : 1, the floor under gravity, velocities +-0.05 m/s), timed over
+// 200 steps after 100; and the bytes per particle the particle phase holds.
+Scene size_scene(std::int64_t n) {
+  Scene s = protocol_scene(Packed);
+  const int layers = 30;
+  const double per_layer = static_cast<double>(n) / layers;
+  const int ny = std::max(1, static_cast<int>(std::lround(std::sqrt(per_layer / 4.0))));
+  const int nx = static_cast<int>(std::ceil(per_layer / ny));
+  const double a = 1.2e-3 * 1.0001;  // a hair over touching: no initial overlap
+  s.box = Vec3(nx * a + 0.2e-3, ny * a + 0.2e-3, 2.0 * layers * a);
+  s.particle_count = static_cast<int>(n);
+  s.packing.lattice_spacing = a;
+  s.packing.region_min = Vec3::Constant(0.6e-3 + 0.05e-3);
+  s.packing.region_max = s.box - Vec3::Constant(0.6e-3);
+  return s;
+}
+
+void BM_Size(benchmark::State& state) {
+  const std::int64_t n = state.range(0);
+  const int threads = static_cast<int>(state.range(1));
+  const std::int64_t steps = smoke() ? 20 : 200;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto sim = std::make_unique<Simulation>(size_scene(n), threads);
+    sim->advance(steps / 2);
+    state.ResumeTiming();
+    sim->advance(steps);
+    state.PauseTiming();
+    bytes = sim->memory_bytes();
+    state.ResumeTiming();
+  }
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(steps * n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_particle_step"] = benchmark::Counter(
+      static_cast<double>(steps * n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["bytes_per_particle"] = static_cast<double>(bytes) / static_cast<double>(n);
+}
+BENCHMARK(BM_Size)->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})->ArgNames({"particles", "threads"})
+    ->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -35,6 +35,12 @@ class CellGrid {
   std::int32_t cell_start(std::int32_t rank) const { return cell_start_[rank]; }
   const std::vector<std::int32_t>& cell_particles() const { return cell_particles_; }
   std::int32_t cell_of_particle(std::size_t i) const { return cell_of_particle_[i]; }
+  // Bytes held by the grid's arrays (capacity).
+  std::size_t memory_bytes() const {
+    return (rank_of_linear_.capacity() + cell_start_.capacity() + cell_particles_.capacity() +
+            cell_of_particle_.capacity() + cursor_.capacity()) * sizeof(std::int32_t) +
+           coords_of_rank_.capacity() * sizeof(std::array<int, 3>);
+  }
 
   // True when particle indices already run in cell order (cell_particles is 0, 1, 2...),
   // as after a Morton reordering of the store. Explicit state, never assumed.

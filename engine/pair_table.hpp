@@ -42,6 +42,11 @@ class PairTable {
   std::size_t index_capacity() const { return index_.size(); }
   Key key_of(std::int32_t slot) const { return keys_[slot]; }
   bool erased(std::int32_t slot) const { return keys_[slot] == erased_key; }
+  // Bytes held by the table's arrays (capacity).
+  std::size_t memory_bytes() const {
+    return (spring_x.capacity() + spring_y.capacity() + spring_z.capacity()) * sizeof(double) +
+           flags.capacity() + keys_.capacity() * sizeof(Key) + index_.capacity() * sizeof(std::int32_t);
+  }
 
   // Empty the table, keeping allocated memory.
   void clear();

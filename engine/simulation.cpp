@@ -739,4 +739,27 @@ std::size_t Simulation::bridge_state_bytes() const {
          wall_tally_.size() * sizeof(BridgeTally);
 }
 
+std::size_t Simulation::memory_bytes() const {
+  std::size_t bytes = 0;
+  auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  const_cast<ParticleStore&>(p_).for_each_array([&](const auto& a) { add(a); });
+  add(pairs_.first);
+  add(pairs_.second);
+  add(pairs_.slot);
+  add(pairs_.offset);
+  add(pairs_.rev_offset);
+  add(pairs_.rev_pair);
+  for (const auto& b : workspace_.block_partners) add(b);
+  add(workspace_.counts);
+  bytes += table_.memory_bytes() + spare_table_.memory_bytes() + grid_.memory_bytes();
+  add(pair_force_);
+  add(lub_cn_);
+  add(lub_ct_);
+  add(pair_clamps_);
+  add(pair_overlap_);
+  add(pair_tally_);
+  add(block_carried_);
+  return bytes;
+}
+
 }  // namespace wetbed

@@ -130,6 +130,10 @@ class Simulation {
   // Bytes of bridge state held (wall-bridge flags; pair bridges share the PairTable's
   // flag byte): 0 for a dry scene.
   std::size_t bridge_state_bytes() const;
+  // Bytes the particle phase holds (array capacities: particles, pair list and its
+  // workspace, both pair tables, pair forces, lubrication coefficients, cell grid, per-block
+  // partials); the gas and the outputs are not included.
+  std::size_t memory_bytes() const;
 
  private:
   void initialise();

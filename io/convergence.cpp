@@ -15,6 +15,7 @@
 #include "io/analysis_output.hpp"
 #include "io/case_file.hpp"
 #include "io/hdf5.hpp"
+#include "io/json.hpp"
 #include "io/runner.hpp"
 
 namespace wetbed::io {
@@ -188,7 +189,8 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
   std::string csv = "setting,wall_seconds";
   for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
   csv += "\n";
-  std::string json = fmt::format("{{\n  \"case\": \"{}\",\n  \"key\": \"{}\",\n  \"reference\": \"{}\",\n  \"runs\": [", case_path, key, ref.text);
+  std::string json = fmt::format("{{\n  \"case\": {},\n  \"key\": {},\n  \"reference\": {},\n  \"runs\": [",
+                                 json_string(case_path), json_string(key), json_string(ref.text));
   fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
              settings.size(), key, ref.text);
   fmt::print("  {:>14} {:>10}", key, "wall (s)");
@@ -198,8 +200,8 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     const Setting& s = settings[k];
     fmt::print("  {:>14} {:>10.2f}", s.text, s.wall);
     csv += fmt::format("{},{:.6g}", s.text, s.wall);
-    json += fmt::format("{}\n    {{\"setting\": \"{}\", \"fineness\": {:.9g}, \"status\": \"{}\", \"wall_seconds\": {:.6g}",
-                        k ? "," : "", s.text, s.fineness, s.ok ? "completed" : "failed", s.wall);
+    json += fmt::format("{}\n    {{\"setting\": {}, \"fineness\": {:.9g}, \"status\": \"{}\", \"wall_seconds\": {:.6g}",
+                        k ? "," : "", json_string(s.text), s.fineness, s.ok ? "completed" : "failed", s.wall);
     for (std::size_t q = 0; q < names.size(); ++q) {
       const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
       const double o = order(k, q);

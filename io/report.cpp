@@ -8,6 +8,7 @@
 
 #include "io/analysis_output.hpp"
 #include "io/hdf5.hpp"
+#include "io/json.hpp"
 #include "io/runner.hpp"
 
 namespace wetbed::io {
@@ -75,8 +76,8 @@ int run_report(const std::vector<std::string>& files, bool json) {
     std::string out = "[";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const RunReport& r = runs[k];
-      out += fmt::format("{}\n  {{\"file\": \"{}\", \"name\": \"{}\", \"status\": \"{}\", \"analysis\": {}, "
-                         "\"from_series\": {}", k ? "," : "", r.path, r.name, r.status,
+      out += fmt::format("{}\n  {{\"file\": {}, \"name\": {}, \"status\": {}, \"analysis\": {}, "
+                         "\"from_series\": {}", k ? "," : "", json_string(r.path), json_string(r.name), json_string(r.status),
                          r.has_analysis ? "true" : "false", r.from_series ? "true" : "false");
       for (const Row& row : rows()) out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
       out += "}";

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "io/analysis_output.hpp"
+#include "io/json.hpp"
 #include "io/xdmf.hpp"
 
 namespace wetbed::io {
@@ -103,16 +104,6 @@ void write_text_file(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", c);
-    else out += c;
-  }
-  return out;
-}
 
 // The run file of a checkpointed run, rewritten whole without what its end added
 // (/summary, /analysis): a run killed while writing leaves its file marked open under
@@ -392,8 +383,8 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   f.close();
 
   std::string json = "{\n";
-  json += fmt::format("  \"status\": \"{}\",\n  \"message\": \"{}\",\n", s.status, json_escape(s.message));
-  json += fmt::format("  \"h5\": \"{}\",\n", json_escape(h5_path_));
+  json += fmt::format("  \"status\": {},\n  \"message\": {},\n", json_string(s.status), json_string(s.message));
+  json += fmt::format("  \"h5\": {},\n", json_string(h5_path_));
   json += fmt::format("  \"wall_seconds\": {:.6g},\n  \"steps\": {},\n", s.wall_seconds, s.steps);
   json += fmt::format("  \"particle_steps_per_second\": {:.6g},\n  \"threads\": {},\n",
                       s.particle_steps_per_second, s.threads);

@@ -20,6 +20,7 @@
 #include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
 #include "io/interrupt.hpp"
+#include "io/json.hpp"
 #include "io/progress.hpp"
 #include "io/runner.hpp"
 
@@ -161,18 +162,6 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
   return entries;
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
 
 }  // namespace
 
