@@ -843,7 +843,15 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
       s.floor_vibration.period = *v;
       if (!(*v > 0.0)) r.fail("walls.vibration_period", "must be > 0 s");
     }
-    if (auto v = r.real("walls.vibration_start", 0.0, "s")) s.floor_vibration.start = *v;
+    if (auto v = r.real("walls.vibration_start", 0.0, "s")) {
+      s.floor_vibration.start = *v;
+      if (!(*v >= 0.0)) r.fail("walls.vibration_start", "must be >= 0 s (the floor starts at z = 0)");
+    }
+    // The walls are told apart by which half of the box a particle is in.
+    if (s.box.z() > 0.0 && s.diameter > 0.0 && !(2.0 * s.floor_vibration.amplitude < 0.5 * s.box.z() - s.diameter))
+      r.fail("walls.vibration_amplitude", "is too large for the box: the floor's top (2 A = " +
+                                              format_number(2.0 * s.floor_vibration.amplitude) +
+                                              " m) must stay a diameter below half the box height");
   } else {
     for (const char* k : {"walls.vibration_period", "walls.vibration_start"})
       if (r.has(k)) r.fail(k, "needs walls.vibration_amplitude > 0 (the floor stands still without it)");

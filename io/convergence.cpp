@@ -15,6 +15,7 @@
 #include "io/analysis_output.hpp"
 #include "io/case_file.hpp"
 #include "io/hdf5.hpp"
+#include "io/interrupt.hpp"
 #include "io/json.hpp"
 #include "io/runner.hpp"
 
@@ -145,9 +146,14 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     ro.quiet = true;
     ro.command_line = options.command_line;
     const auto start = std::chrono::steady_clock::now();
-    s.ok = run_case(cases[k], ro) == exit_ok;
+    const int code = run_case(cases[k], ro);
+    s.ok = code == exit_ok;
     s.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (s.ok) observe(s, particles);
+    if (interrupt_signal() != 0) {  // Ctrl-C stops the study, not just the current run
+      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()), key, s.text);
+      return 128 + interrupt_signal();
+    }
   }
   const Setting& ref = settings.front();
   if (!ref.ok) {

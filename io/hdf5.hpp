@@ -17,6 +17,23 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// HDF5 prints its error stack by default; while probing a file we report the reason
+// ourselves, then restore the default.
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
 // An owned hid_t, closed with the matching H5*close.
 class Handle {
  public:

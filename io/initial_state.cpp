@@ -14,23 +14,6 @@ namespace wetbed::io {
 
 namespace {
 
-// HDF5 prints its error stack by default; while probing a file we report the reason
-// ourselves, then restore the default.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
 h5::Handle open_file(const std::string& path) {
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
@@ -73,7 +56,7 @@ std::vector<double> read_frame(hid_t file, const std::string& path, const std::s
 }  // namespace
 
 SnapshotShape snapshot_shape(const std::string& path) {
-  QuietHdf5 quiet;
+  h5::QuietErrors quiet;
   h5::Handle f = open_file(path);
   h5::Handle ds = open_dataset(f.get(), path, "/snapshots/position");
   const std::vector<hsize_t> d = dims_of(ds.get());
@@ -82,7 +65,7 @@ SnapshotShape snapshot_shape(const std::string& path) {
 }
 
 ParticleStore load_initial_state(const Scene& scene) {
-  QuietHdf5 quiet;
+  h5::QuietErrors quiet;
   const std::string& path = scene.packing.file;
   const SnapshotShape shape = snapshot_shape(path);
   if (shape.particles != scene.particle_count)

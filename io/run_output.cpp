@@ -113,8 +113,18 @@ void copy_for_resume(const std::string& path) {
   if (!std::filesystem::exists(path)) throw h5::Error(path + ": the run file of the checkpoint is missing");
   const std::string tmp = path + ".resume.tmp";
   {
-    h5::Handle src(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose,
-                   "opening " + path + " to resume it");
+    // SWMR reading opens a file whose writer was killed while writing it; a file killed
+    // while open without SWMR (in its closing summary) needs its flags cleared first.
+    hid_t id = H5I_INVALID_HID;
+    {
+      h5::QuietErrors quiet;
+      id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+      if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    }
+    if (id < 0)
+      throw h5::Error(path + ": the run file does not open to resume it; if its writer was killed "
+                             "while closing it, `h5clear -s " + path + "` (hdf5-tools) clears its flags");
+    h5::Handle src(id, H5Fclose, "opening " + path);
     h5::File dst = h5::File::create(tmp);
     h5::Handle src_root(H5Gopen2(src.get(), "/", H5P_DEFAULT), H5Gclose, "opening /");
     const hid_t dst_root = dst.group("/");

@@ -124,12 +124,17 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     fmt::print(stderr, "{}: packing.file: {}\n", rc.source, e.what());
     return exit_bad_input;
   }
-  RunOutput output(out_dir, rc, *sim, options.command_line, resume);
   std::unique_ptr<BedAnalysis> analysis;
   if (scene.analysis.enabled) {
     analysis = std::make_unique<BedAnalysis>(scene);
-    if (resume) analysis->restore_state(resume->state);
+    try {  // before the output, which cuts the run file back to the checkpoint
+      if (resume) analysis->restore_state(resume->state);
+    } catch (const StateError& e) {
+      fmt::print(stderr, "{}: the checkpoint does not fit the case: {}\n", options.resume_path, e.what());
+      return exit_bad_input;
+    }
   }
+  RunOutput output(out_dir, rc, *sim, options.command_line, resume);
   auto record = [&](const Diagnostics& d) {
     output.record(d, analysis ? analysis->observe(sim->particles(), d) : 0.0);
   };
@@ -163,13 +168,19 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     sim->save_state(c.state);
     if (analysis) analysis->save_state(c.state);
     output.save_state(c);
-    write_checkpoint(ckpt_path, c);
+    try {  // a checkpoint that cannot be written (disk full) must not end a long run
+      write_checkpoint(ckpt_path, c);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "wetbed: run {}: the checkpoint at step {} was not written: {}\n", rc.name,
+                 sim->step(), e.what());
+    }
   };
   RunSummary summary;
   summary.threads = sim->threads();
   summary.weight = weight;
   Diagnostics last = sim->diagnostics();
   std::int64_t last_snapshot = -1;
+  int stop_signal = 0;
   if (!resume) {  // a resumed run wrote its first record and snapshot before
     record(last);
     output.snapshot(*sim);
@@ -201,6 +212,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
       const bool at_record = sim->step() % ts_every == 0;
       if (ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
       if (const int sig = interrupt_signal(); sig != 0 && at_record && sim->step() < total) {
+        stop_signal = sig;
         if (ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
         progress.finish();
         summary.status = "interrupted";
@@ -250,7 +262,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     print_summary(rc, summary, output.h5_path());
     if (results) print_analysis(*results, weight / (scene.box.x() * scene.box.y()));
   }
-  if (summary.status == "interrupted") return 128 + interrupt_signal();
+  if (summary.status == "interrupted") return 128 + stop_signal;
   return summary.status == "completed" ? exit_ok : exit_run_failed;
 }
 

@@ -5,8 +5,10 @@
 // finishes a run reports it and takes the next. Each run uses its rank's own TBB threads
 // (--threads, or the node's cores shared by the ranks on the node). Results land in the
 // sweep's output folder as with the plain sweep; rank 0 writes sweep.json and the table.
-// A signal stops every rank's running case at its next record with a checkpoint; running
-// the sweep again resumes them.
+// A signal stops every rank's running case at its next record with a checkpoint (mpirun and
+// srun forward SIGTERM to every rank, then kill after a grace period: the periodic
+// checkpoints cover a case that does not reach its record in time); running the sweep
+// again resumes them. A signal to rank 0 alone only stops the handing out of runs.
 #include "io/sweep_mpi.hpp"
 
 #include <mpi.h>
@@ -44,11 +46,27 @@ void apply(Entry& e, const Result& r, int rank) {
   e.rank = rank;
 }
 
+// MPI_Finalize on every way out, exceptions included.
+struct MpiSession {
+  MpiSession() {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    if (provided < MPI_THREAD_FUNNELED) {
+      fmt::print(stderr, "wetbed sweep: this MPI does not allow threads next to MPI calls "
+                         "(MPI_THREAD_FUNNELED); rank 0 runs no cases of its own\n");
+      funneled = false;
+    }
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  bool funneled = true;
+};
+
 }  // namespace
 
 int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MpiSession mpi;
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -63,9 +81,13 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
   quiet.quiet = true;
 
   SweepPlan plan;
-  const bool ok = plan_sweep(path, options, plan, rank == 0);
-  if (!ok) {
-    MPI_Finalize();
+  // Every rank must agree, or rank 0 would wait for ranks that left.
+  int ok = plan_sweep(path, options, plan, rank == 0) ? 1 : 0, all_ok = 0;
+  MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (!all_ok) {
+    if (ok && rank == 0)
+      fmt::print(stderr, "wetbed sweep: another rank could not read the sweep (are the files on a file "
+                         "system every node sees?)\n");
     return exit_bad_input;
   }
   install_interrupt_handlers();
@@ -89,7 +111,6 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
       r.v = {static_cast<double>(next), static_cast<double>(code), e.wall, e.rate, e.resumed_from,
              interrupt_signal() == 0 ? 1.0 : 0.0};
     }
-    MPI_Finalize();
     return interrupt_signal() ? 128 + interrupt_signal() : exit_ok;
   }
 
@@ -109,7 +130,7 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
     std::fflush(stdout);
   };
   std::thread local([&] {
-    for (long long k = take(); k >= 0; k = take()) {
+    for (long long k = mpi.funneled ? take() : -1; k >= 0; k = take()) {
       Entry& e = plan.entries[static_cast<std::size_t>(k)];
       run_entry(e, threads, quiet, {});
       e.rank = 0;
@@ -140,9 +161,7 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
     if (assign < 0) --remote;
   }
   local.join();
-  const int code = finish_sweep(plan, options);
-  MPI_Finalize();
-  return code;
+  return finish_sweep(plan, options);
 }
 
 }  // namespace wetbed::io

@@ -320,3 +320,29 @@ TEST(CaseFile, RefusesBadGasInput) {
 
 }  // namespace
 }  // namespace wetbed::io
+
+namespace wetbed::io {
+namespace {
+
+// The vibrating floor (issue 7's vib protocol): resolved into the scene; refused where the
+// engine cannot honour it, naming the key.
+TEST(CaseFile, FloorVibrationResolvesAndIsRefusedWhereItCannotWork) {
+  const ResolvedCase rc = load_case_text(valid_case, "vib.toml",
+                                         {"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02",
+                                          "walls.vibration_start=0.1"});
+  EXPECT_EQ(rc.scene.floor_vibration.amplitude, 3e-4);
+  EXPECT_EQ(rc.scene.floor_vibration.period, 0.02);
+  EXPECT_EQ(rc.scene.floor_vibration.start, 0.1);
+  EXPECT_FALSE(load_case_text(valid_case, "still.toml").scene.floor_vibration.enabled());
+  expect_refused({"walls.vibration_amplitude=3e-4"}, "walls.vibration_period", "is required");
+  expect_refused({"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "walls.vibration_start=-1"},
+                 "walls.vibration_start", "must be >= 0 s");
+  expect_refused({"walls.vibration_amplitude=0.03", "walls.vibration_period=0.02"}, "walls.vibration_amplitude",
+                 "too large for the box");
+  expect_refused({"walls.vibration_period=0.02"}, "walls.vibration_period", "needs walls.vibration_amplitude > 0");
+  expect_refused({"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "liquid.relative_volume=1e-4"},
+                 "walls.vibration_amplitude", "dry scenes without gas only");
+}
+
+}  // namespace
+}  // namespace wetbed::io
