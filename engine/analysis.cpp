@@ -235,6 +235,10 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
   const double sse_one = sxx > 0.0 ? std::max(0.0, (sdd[n] - sd[n] * sd[n] / N) - sxy * sxy / sxx) : 0.0;
   if (!(best_sse < 0.5 * sse_one)) best.found = false;
   best.rms_residual = std::sqrt(best_sse / static_cast<double>(n));
+  // A packed bed's pressure drop vanishes with the flow (Ergun): the fixed-bed line must
+  // run to near zero at U = 0. A "line" through noise on a sliver of the ramp (a run that
+  // stopped just after the ramp began) is steep and misses zero by far: no U_mf.
+  if (!(std::abs(best.intercept) <= 0.5 * std::abs(best.plateau))) best.found = false;
   // A meeting point outside the ramp is no U_mf (e.g. a bed that never fluidised).
   if (!(best.velocity >= u[order.front()] && best.velocity <= u[order.back()])) best.found = false;
   return best;

@@ -181,6 +181,8 @@ RunReport read_run_report(const std::string& path) {
       r.particle_steps_per_second = h5::read_double_attribute(s.get(), "particle_steps_per_second");
     if (H5Aexists(s.get(), "weight") > 0 && area > 0.0)
       r.weight_per_area = h5::read_double_attribute(s.get(), "weight") / area;
+    // The time the run reached (a failed or interrupted run stops short of the case's).
+    if (H5Aexists(s.get(), "time") > 0) r.duration = h5::read_double_attribute(s.get(), "time");
   } else {
     r.status = "unfinished";
   }

@@ -164,6 +164,23 @@ TEST(MinimumFluidisation, FixedBedLineMeetsThePlateau) {
   EXPECT_FALSE(fit_minimum_fluidisation(u, line).found);
 }
 
+TEST(MinimumFluidisation, NoneFromASliverOfTheRamp) {
+  // A run stopped 35 ms into the ramp (U from 0.9 to 0.897 m/s) sees only the fluidised
+  // bed's fluctuations (dp = 181 +- 50 Pa, the wet bed's): any "knee" there is noise, and
+  // its fixed-bed line is steep and far from dp = 0 at U = 0 (Ergun). Over 20 noise draws
+  // no U_mf may be reported.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 50.0);
+  for (int draw = 0; draw < 20; ++draw) {
+    std::vector<double> u, dp;
+    for (int k = 0; k < 35; ++k) {
+      u.push_back(0.9 - 0.003 * k / 34.0);
+      dp.push_back(181.0 + noise(rng));
+    }
+    EXPECT_FALSE(fit_minimum_fluidisation(u, dp).found) << "draw " << draw;
+  }
+}
+
 TEST(MixingTime, FirstReachingTheFractionOfThePlateau) {
   // M(t) = 0.9 (1 - exp(-t/tau)) sampled every 1 ms: 95 % of 0.9 at t = tau ln 20.
   const double tau = 0.8;
