@@ -37,6 +37,11 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 
+# MPI sweeps (io/sweep_mpi.cpp, the mpi test): found here so that io/ and tests/ both see it.
+if(WETBED_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)

@@ -25,7 +25,6 @@ set_target_properties(wetbed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_
 
 # MPI sweeps (io/sweep_mpi.cpp): on when OpenMPI (or another MPI) is found.
 if(WETBED_MPI)
-  find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     target_sources(wetbed_io PRIVATE sweep_mpi.cpp)
     target_link_libraries(wetbed_io PUBLIC MPI::MPI_CXX)

@@ -44,13 +44,14 @@ add_test(NAME restart COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/r
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(restart PROPERTIES TIMEOUT 600)
 
-# MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes.
-if(TARGET MPI::MPI_CXX AND MPIEXEC_EXECUTABLE)
+# MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes. Not in
+# the sanitizer build: OpenMPI patches the allocator (its memory hooks) under ASan's
+# interceptors; the MPI path is the plain sweep's code plus messages, tested here in
+# Release.
+if(WETBED_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND NOT WETBED_SANITIZE)
   add_test(NAME mpi COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.py
            --wetbed $<TARGET_FILE:wetbed> --mpirun ${MPIEXEC_EXECUTABLE})
-  # OpenMPI keeps allocations to the end of the process by design; LeakSanitizer would
-  # report them, so leak checking is off for this test only (ASan itself stays on).
-  set_tests_properties(mpi PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(mpi PROPERTIES TIMEOUT 600)
 endif()
 
 # The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
