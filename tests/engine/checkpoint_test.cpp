@@ -51,8 +51,9 @@ Scene agitated(double v_star, bool gas) {
 
 template <class A>
 bool same_bytes(const A& a, const A& b) {
+  // (memcmp of an empty array would take a null pointer, which UBSan rejects.)
   return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), a.size() * sizeof(typename A::value_type)) == 0;
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(typename A::value_type)) == 0);
 }
 
 // Every particle array and, with gas, every gas field equal to the byte.
