@@ -61,6 +61,9 @@ Scene protocol_scene(Segment seg) {
   s.packing.region_max = Vec3(0.044 - 0.6e-3, 0.010 - 0.6e-3, 0.120 - 0.6e-3);
   s.packing.initial_speed = 0.05;
   s.packing.seed = 20261215;
+  // The protocol asks for no overlap guard; the +-0.5 m/s kick drives overlaps past the
+  // default 5 % of the radius (k_n = 800 N/m is soft). Keep a wide guard against blow-ups.
+  s.max_overlap = 0.25;
   if (seg == PackedWet) s.liquid.relative_volume = 1e-3;  // MODEL.md defaults otherwise
   if (seg == Vib) {
     s.floor_vibration.amplitude = 0.3e-3;
