@@ -24,40 +24,16 @@ import unittest
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_test import SMALL_WET_BED  # noqa: E402
+
 WETBED = None
 
-BED = """
-[box]
-size = [0.020, 0.005, 0.060]
-[particles]
-count = 500
-diameter = 1.2e-3
-density = 1000.0
-[material]
-normal_stiffness = 800.0
-tangential_stiffness = 229.0
-restitution = 0.97
-friction = 0.1
-[liquid]
-relative_volume = 1e-4
-[packing]
-method = "random"
-region_min = [0.0006, 0.0006, 0.0006]
-region_max = [0.0194, 0.0044, 0.0550]
-seed = 7
-[gas]
-cells = [6, 2, 12]
-superficial_velocity = 0.9
-[analysis]
-average = [0.05, 0.1]
-[guards]
-max_overlap = 0.10
-[run]
-duration = 0.1
-[output]
-snapshot_interval = 0.01
-checkpoint_interval = 0.02
-"""
+# The CLI suite's small wet bed with gas and analyses, snapshots every 10 ms and a
+# checkpoint every 20 ms.
+BED = SMALL_WET_BED.replace("snapshot_interval = 0.05",
+                            "snapshot_interval = 0.01\ncheckpoint_interval = 0.02")
+assert "checkpoint_interval" in BED
 
 # Written at the end of a run (status, wall time, rates): not part of the trajectory.
 RUN_ONLY = {"wall_seconds", "particle_steps_per_second", "threads", "status", "message"}
