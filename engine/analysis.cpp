@@ -269,6 +269,40 @@ WindowStats window_stats(std::span<const double> t, std::span<const double> v, d
   return w;
 }
 
+MeanError mean_standard_error(std::span<const double> v) {
+  MeanError e;
+  const std::size_t n = v.size();
+  if (n < 8) {
+    e.standard_error = e.correlation_samples = std::numeric_limits<double>::quiet_NaN();
+    return e;
+  }
+  double mean = 0.0;
+  for (const double x : v) mean += x;
+  mean /= static_cast<double>(n);
+  auto autocovariance = [&](std::size_t lag) {
+    double s = 0.0;
+    for (std::size_t k = 0; k + lag < n; ++k) s += (v[k] - mean) * (v[k + lag] - mean);
+    return s / static_cast<double>(n);  // the biased estimator: a positive-definite sequence
+  };
+  const double c0 = autocovariance(0);
+  if (!(c0 > 0.0)) {
+    e.correlation_samples = 1.0;
+    return e;
+  }
+  double tau = -1.0;  // tau = -1 + 2 sum_m (rho_2m + rho_2m+1), rho_0 = 1
+  double last_pair = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 0; 2 * m + 1 < n / 2; ++m) {
+    double pair = (m == 0 ? 1.0 : autocovariance(2 * m) / c0) + autocovariance(2 * m + 1) / c0;
+    if (!(pair > 0.0)) break;
+    pair = std::min(pair, last_pair);  // Geyer's monotone sequence
+    last_pair = pair;
+    tau += 2.0 * pair;
+  }
+  e.correlation_samples = std::max(tau, 1.0);
+  e.standard_error = std::sqrt(c0 * e.correlation_samples / static_cast<double>(n));
+  return e;
+}
+
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag) {
   if (z.empty()) return;
   std::vector<double> sorted(z.begin(), z.end());

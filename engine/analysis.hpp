@@ -93,6 +93,16 @@ struct WindowStats {
 };
 WindowStats window_stats(std::span<const double> t, std::span<const double> v, double t0, double t1);
 
+// The standard error of the mean of a correlated series (equally spaced samples):
+// sqrt(var tau / N) with the integrated autocorrelation time tau = 1 + 2 sum_k rho_k in
+// samples, summed by Geyer's initial positive sequence (pairs rho_2m + rho_2m+1 while
+// positive), so an oscillating series' negative lobes end the sum. NaN below 8 samples.
+struct MeanError {
+  double standard_error = 0.0;
+  double correlation_samples = 0.0;  // tau, samples
+};
+MeanError mean_standard_error(std::span<const double> v);
+
 // Median-height tags (MODEL.md 5): 1 above the median of z, 0 at or below.
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag);
 

@@ -42,7 +42,9 @@ struct Diagnostics {
   std::int64_t pressure_iterations = 0;  // CG iterations of the pressure solve (0: direct)
   double pressure_residual = 0.0;     // relative residual of the pressure solve
   double mass_residual = 0.0;         // max |d(eps)/dt + div(eps u)| h_z over cells, m/s
-  double gas_cfl = 0.0;               // max |u| dt_g / h over faces
+  double gas_cfl = 0.0;               // max |u| dt_g / h over faces (of a sub-step if split)
+  std::int64_t gas_cfl_substepped = 0;  // gas steps split by gas.max_cfl, since t = 0
+  std::int64_t gas_solves = 0;        // gas solves since t = 0, sub-steps counted
   double min_void_fraction = 1.0;     // over cells
   std::int64_t void_fraction_clamps = 0;  // cells clamped at eps_min, since t = 0
   double drag_on_particles_z = 0.0;   // sum of particle drag forces along z, N

@@ -160,13 +160,16 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
     });
   }
   // 4. The gas step.
-  report_.solve = solver_.step(dt, u_in);
+  const FaceFields* u_felt = nullptr;
+  const FaceFields* gp_felt = nullptr;
+  solve(t, dt, u_felt, gp_felt);
   report_.time = t;
   report_.superficial_velocity = u_in;
   report_.pressure_drop = solver_.pressure_drop();
   ++report_.steps;
   // 5. The gas force on each particle, fixed until the next gas step.
-  const auto& gp = solver_.grad_p;
+  const FaceFields& ufelt = *u_felt;
+  const FaceFields& gp = *gp_felt;
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     Vec3 drag_sum = Vec3::Zero();
     for (std::size_t i = begin; i < end; ++i) {
@@ -174,7 +177,7 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
       Vec3 ug = Vec3::Zero(), grad = Vec3::Zero();
       for (int a = 0; a < 3; ++a)
         for_faces(st, a, [&](int f, double w) {
-          ug[a] += w * uf[a][static_cast<std::size_t>(f)];
+          ug[a] += w * ufelt[a][static_cast<std::size_t>(f)];
           grad[a] += w * gp[a][static_cast<std::size_t>(f)];
         });
       const Vec3 drag = c_p_[i] * (ug - p.velocity(i));
@@ -194,10 +197,72 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
     grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       if (!grid_.free_face(a, idx[a])) return;
       const std::size_t fs = static_cast<std::size_t>(f);
-      sum += grid_.face_volume(a, idx[a]) * (solver_.drag_a[a][fs] * uf[a][fs] - solver_.drag_b[a][fs]);
+      sum += grid_.face_volume(a, idx[a]) * (solver_.drag_a[a][fs] * ufelt[a][fs] - solver_.drag_b[a][fs]);
     });
     report_.drag_on_gas[a] = sum;
   }
+}
+
+void GasCoupling::solve(double t, double dt, const FaceFields*& u, const FaceFields*& grad_p) {
+  GasSolver& g = solver_;
+  u = &g.u;
+  grad_p = &g.grad_p;
+  // The CFL number this step would take with the velocities it starts from (the inflow
+  // face is among them, so a first step at rest sees U / eps there).
+  const double limit = scene_.gas.max_cfl;
+  int n = 1;
+  if (limit > 0.0) {
+    double cfl = 0.0;
+    for (int a = 0; a < 3; ++a)
+      for (const double v : g.u[a]) cfl = std::max(cfl, std::abs(v) * dt / grid_.h[a]);
+    if (cfl > limit) n = static_cast<int>(std::min(std::ceil(cfl / limit), 1000.0));
+  }
+  report_.last_substeps = n;
+  report_.solves += n;
+  const Gas& gas = scene_.gas;
+  if (n == 1) {
+    report_.solve = g.step(dt, gas.superficial_velocity(t));
+    return;
+  }
+  ++report_.cfl_substepped;
+  eps_start_ = g.eps_old;
+  eps_end_ = g.eps;
+  for (int a = 0; a < 3; ++a) {
+    u_mean_[a].assign(g.u[a].size(), 0.0);
+    grad_p_mean_[a].assign(g.grad_p[a].size(), 0.0);
+  }
+  const double h = dt / n;
+  GasStepStats total;
+  for (int k = 0; k < n; ++k) {
+    const double s0 = static_cast<double>(k) / n, s1 = static_cast<double>(k + 1) / n;
+    for (std::size_t c = 0; c < eps_end_.size(); ++c) {
+      const double de = eps_end_[c] - eps_start_[c];
+      g.eps_old[c] = k == 0 ? eps_start_[c] : eps_start_[c] + s0 * de;
+      g.eps[c] = k + 1 == n ? eps_end_[c] : eps_start_[c] + s1 * de;
+    }
+    const GasStepStats st = g.step(h, gas.superficial_velocity(t + k * h));
+    total.converged = total.converged && st.converged;
+    total.momentum_iterations += st.momentum_iterations;
+    total.pressure_iterations += st.pressure_iterations;
+    total.momentum_residual = std::max(total.momentum_residual, st.momentum_residual);
+    total.pressure_residual = std::max(total.pressure_residual, st.pressure_residual);
+    total.mass_residual = std::max(total.mass_residual, st.mass_residual);
+    total.cfl = std::max(total.cfl, st.cfl);
+    for (int a = 0; a < 3; ++a) {
+      for (std::size_t f = 0; f < g.u[a].size(); ++f) u_mean_[a][f] += g.u[a][f];
+      for (std::size_t f = 0; f < g.grad_p[a].size(); ++f) grad_p_mean_[a][f] += g.grad_p[a][f];
+    }
+  }
+  // eps_old back to the step's start: the solver's state is as after one step of dt.
+  g.eps_old = eps_start_;
+  const double inv = 1.0 / n;
+  for (int a = 0; a < 3; ++a) {
+    for (double& v : u_mean_[a]) v *= inv;
+    for (double& v : grad_p_mean_[a]) v *= inv;
+  }
+  report_.solve = total;
+  u = &u_mean_;
+  grad_p = &grad_p_mean_;
 }
 
 Vec3 GasCoupling::gas_velocity_at(const Vec3& x) const {

@@ -7,10 +7,13 @@
 //   3. deposit the drag as a linear function of the gas velocity on the faces,
 //      A = sum w c_i / V_f and B = sum w c_i v_i / V_f, which the gas solver treats
 //      implicitly (F_gp = A u - B);
-//   4. solve the gas step;
+//   4. solve the gas step; when the face velocities at its start would carry gas over
+//      more than gas.max_cfl of a cell, in n equal sub-steps with eps interpolated
+//      linearly from its old to its new value and A, B held;
 //   5. per particle, the gas force for the coming particle steps:
 //        F_i = c_i (u_g(x_i) - v_i) - V_p grad p(x_i)
-//      with u_g and grad p interpolated from the new fields with the weights of step 3.
+//      with u_g and grad p interpolated from the new fields with the weights of step 3
+//      (from the mean of the sub-steps' fields when the step was sub-stepped).
 // The particles hold F_i fixed over the gas step's particle sub-steps, so the momentum
 // they take from the gas, dt_g sum F_drag, is exactly what the gas gives up,
 // dt_g sum_f V_f (A u - B): the same weights both ways make the two sums equal to
@@ -38,6 +41,9 @@ struct GasReport {
   Vec3 drag_on_particles = Vec3::Zero();  // sum of particle drag forces, N
   Vec3 drag_on_gas = Vec3::Zero();        // sum over faces of V_f (A u - B), N
   std::int64_t steps = 0;             // gas steps so far
+  std::int64_t cfl_substepped = 0;    // of them, solved in sub-steps (gas.max_cfl)
+  std::int64_t solves = 0;            // gas solves so far, sub-steps counted
+  int last_substeps = 1;              // sub-steps of the last gas step
 };
 
 class GasCoupling {
@@ -74,6 +80,9 @@ class GasCoupling {
   template <class F>
   void for_cells(const Stencil& s, F&& f) const;         // f(cell, weight), void fraction
   void deposit_void_fraction(const ParticleStore& p);
+  // Step 4: the gas solve(s) of a step; returns the fields the particles feel.
+  using FaceFields = std::array<std::vector<double>, 3>;
+  void solve(double t, double dt, const FaceFields*& u, const FaceFields*& grad_p);
 
   Scene scene_;
   GasGrid grid_;
@@ -81,6 +90,8 @@ class GasCoupling {
   std::vector<double> c_p_, eps_p_;    // per particle: drag coefficient c_i, eps_i
   std::vector<double> solid_volume_;   // per cell, m^3
   std::vector<Vec3> block_drag_;
+  std::vector<double> eps_start_, eps_end_;  // sub-stepping buffers
+  FaceFields u_mean_, grad_p_mean_;
   std::array<std::array<int, 3>, 3> face_stride_;  // index stride of faces of a along b
   std::array<double, 3> inv_h_;
   GasReport report_;

@@ -95,6 +95,11 @@ struct Gas {
   double tolerance = 1e-10;      // relative residual of the iterative solves
   int max_iterations = 2000;
   int substeps = 1;              // particle steps per gas step (resolved)
+  // Largest CFL number |u| dt_g / h a gas solve may take (MODEL.md 6): a gas step whose
+  // face velocities would carry gas further is solved in equal sub-steps (counted), with
+  // the void fraction interpolated between its start and end and the particles given the
+  // sub-steps' mean fields. 0 turns the limit off.
+  double max_cfl = 0.5;
 
   double superficial_velocity(double t) const {
     if (inflow.empty()) return 0.0;

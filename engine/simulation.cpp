@@ -712,6 +712,8 @@ Diagnostics Simulation::diagnostics() {
     d.pressure_residual = r.solve.pressure_residual;
     d.mass_residual = r.solve.mass_residual;
     d.gas_cfl = r.solve.cfl;
+    d.gas_cfl_substepped = r.cfl_substepped;
+    d.gas_solves = r.solves;
     d.min_void_fraction = r.min_eps;
     d.void_fraction_clamps = r.eps_clamps;
     d.drag_on_particles_z = r.drag_on_particles.z();

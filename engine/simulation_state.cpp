@@ -227,6 +227,7 @@ void GasCoupling::save_state(StateArchive& a) const {
                                   r.max_eps, r.drag_on_particles.x(), r.drag_on_particles.y(),
                                   r.drag_on_particles.z(), r.drag_on_gas.x(), r.drag_on_gas.y(),
                                   r.drag_on_gas.z()});
+  a.put_ints("gas.report.cfl", std::vector<std::int64_t>{r.cfl_substepped, r.solves, r.last_substeps});
 }
 
 void GasCoupling::restore_state(const StateArchive& a) {
@@ -265,6 +266,18 @@ void GasCoupling::restore_state(const StateArchive& a) {
   r.max_eps = rr[8];
   r.drag_on_particles = Vec3(rr[9], rr[10], rr[11]);
   r.drag_on_gas = Vec3(rr[12], rr[13], rr[14]);
+  // Checkpoints written before the CFL limit have no counters: every step one solve.
+  if (a.has("gas.report.cfl")) {
+    const std::vector<std::int64_t>& rc = a.int_array("gas.report.cfl");
+    if (rc.size() != 3) throw StateError("the checkpoint's gas CFL counters are malformed");
+    r.cfl_substepped = rc[0];
+    r.solves = rc[1];
+    r.last_substeps = static_cast<int>(rc[2]);
+  } else {
+    r.cfl_substepped = 0;
+    r.solves = r.steps;
+    r.last_substeps = 1;
+  }
 }
 
 }  // namespace wetbed

@@ -468,6 +468,10 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
     g.dt = *v;
     if (!(*v > 0.0)) r.fail("gas.dt", "must be > 0 s (got " + format_number(*v) + ")");
   }
+  if (auto v = r.real("gas.max_cfl", 0.5, "")) {
+    g.max_cfl = *v;
+    if (!(*v >= 0.0)) r.fail("gas.max_cfl", "must be >= 0 (the largest CFL number of a gas solve; 0 = no limit)");
+  }
   const bool constant = r.has("gas.superficial_velocity");
   toml::node* schedule = r.raw("gas.inflow");
   if (constant && schedule) {

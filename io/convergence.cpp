@@ -12,12 +12,14 @@
 
 #include <fmt/format.h>
 
+#include "engine/analysis.hpp"
 #include "io/analysis_output.hpp"
 #include "io/case_file.hpp"
 #include "io/hdf5.hpp"
 #include "io/interrupt.hpp"
 #include "io/json.hpp"
 #include "io/runner.hpp"
+#include "io/sweep_plan.hpp"
 
 namespace wetbed::io {
 
@@ -32,8 +34,10 @@ struct Setting {
   std::string out_dir, h5;
   double wall = 0.0;
   bool ok = false;
+  bool earlier = false;    // completed by an earlier study with the same resolved case
   std::vector<std::pair<std::string, double>> observables;  // name, value or NaN
   std::vector<double> profile;                              // v_z at ~20 mm
+  double pressure_drop_se = std::nan("");  // standard error of the windowed mean, Pa
 };
 
 std::vector<std::string> split(const std::string& s, char c) {
@@ -59,6 +63,18 @@ void observe(Setting& s, int particles) {
     };
     s.observables.emplace_back("pressure_drop_mean", fig("pressure_drop_mean"));
     s.observables.emplace_back("mixing_time", fig("mixing_time"));
+    // The sampling noise of the windowed mean: a bubbling bed's pressure drop is
+    // correlated over a bubble period, so the mean of a short window is uncertain.
+    const Array t = read_array(s.h5, "/timeseries/time");
+    const Array dp = read_array(s.h5, "/timeseries/pressure_drop");
+    const double t0 = fig("window_start"), t1 = fig("window_end");
+    if (t.data.size() == dp.data.size() && t.data.size() > 1 && std::isfinite(t0) && std::isfinite(t1)) {
+      const double slack = 0.5 * (t.data[1] - t.data[0]);
+      std::vector<double> in;
+      for (std::size_t k = 0; k < t.data.size(); ++k)
+        if (t.data[k] >= t0 - slack && t.data[k] <= t1 + slack) in.push_back(dp.data[k]);
+      s.pressure_drop_se = mean_standard_error(in).standard_error;
+    }
     const Array h = read_array(s.h5, "/analysis/profiles/heights");
     const Array vz = read_array(s.h5, "/analysis/profiles/vz");
     if (!h.data.empty() && vz.shape.size() == 2) {
@@ -115,7 +131,7 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
   }
   std::sort(settings.begin(), settings.end(), [](const Setting& a, const Setting& b) { return a.fineness > b.fineness; });
   // Every setting is checked before any runs.
-  std::vector<ResolvedCase> cases;
+  std::vector<Entry> entries;
   const std::string stem = fs::path(case_path).stem().string();
   const std::string out = options.out_dir.empty() ? "runs/" + stem + "-convergence" : options.out_dir;
   std::vector<std::string> problems;
@@ -123,10 +139,15 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     std::vector<std::string> o = options.overrides;
     o.push_back(key + "=" + settings[k].toml_value);
     try {
-      cases.push_back(load_case(case_path, o));
-      cases.back().name = fmt::format("{}-{}", stem, k);
-      settings[k].out_dir = (fs::path(out) / cases.back().name).string();
-      settings[k].h5 = (fs::path(settings[k].out_dir) / (cases.back().name + ".h5")).string();
+      Entry e;
+      e.rc = load_case(case_path, o);
+      e.name = e.rc.name = fmt::format("{}-{}", stem, k);
+      e.case_path = case_path;
+      e.overrides = o;
+      e.out_dir = settings[k].out_dir = (fs::path(out) / e.name).string();
+      settings[k].h5 = (fs::path(e.out_dir) / (e.name + ".h5")).string();
+      e.done = completed_before(e);
+      entries.push_back(std::move(e));
     } catch (const CaseError& e) {
       for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, key, settings[k].text));
     }
@@ -136,19 +157,25 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
     return exit_bad_input;
   }
-  const int particles = cases.front().scene.particle_count;
+  const int particles = entries.front().rc.scene.particle_count;
+  SweepOptions so;
+  so.command_line = options.command_line;
   for (std::size_t k = 0; k < settings.size(); ++k) {
     Setting& s = settings[k];
-    if (!options.quiet) fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", key, s.text, k + 1, settings.size());
-    RunOptions ro;
-    ro.out_dir = s.out_dir;
-    ro.threads = options.threads;
-    ro.quiet = true;
-    ro.command_line = options.command_line;
-    const auto start = std::chrono::steady_clock::now();
-    const int code = run_case(cases[k], ro);
-    s.ok = code == exit_ok;
-    s.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    Entry& e = entries[k];
+    // A study run again reuses the runs it completed and continues an interrupted one from
+    // its checkpoint: each setting is a run of its own.
+    if (e.done) {
+      s.ok = s.earlier = true;
+      s.wall = read_run_report(s.h5).wall_seconds;
+      if (!options.quiet)
+        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", key, s.text, k + 1,
+                   settings.size(), s.wall);
+    } else {
+      if (!options.quiet) fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", key, s.text, k + 1, settings.size());
+      s.ok = run_entry(e, options.threads, so, nullptr) == exit_ok;
+      s.wall = e.resumed_from > 0.0 ? read_run_report(s.h5).wall_seconds : e.wall;
+    }
     if (s.ok) observe(s, particles);
     if (interrupt_signal() != 0) {  // Ctrl-C stops the study, not just the current run
       fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()), key, s.text);
@@ -181,6 +208,15 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
       err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
     }
   }
+  // What a difference of two windowed means can resolve: twice the standard error of the
+  // difference (the two runs' bubbles are independent draws).
+  std::vector<double> noise(settings.size(), std::nan(""));
+  for (std::size_t k = 1; k < settings.size(); ++k)
+    noise[k] = 2.0 * std::hypot(ref.pressure_drop_se, settings[k].pressure_drop_se);
+  const auto dp_index = std::find(names.begin(), names.end(), "pressure_drop_mean") - names.begin();
+  auto below_noise = [&](std::size_t k, std::size_t q) {
+    return static_cast<std::ptrdiff_t>(q) == dp_index && std::isfinite(noise[k]) && err[k][q] <= noise[k];
+  };
   // Observed order between successive settings: log(e_coarse/e_fine)/log(h_coarse/h_fine).
   auto order = [&](std::size_t k, std::size_t q) {
     if (k + 1 >= settings.size() || k < 1) return std::nan("");
@@ -190,21 +226,42 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     const double spacing = grid ? std::cbrt(ratio) : ratio;                // h ratio
     return std::log(b / a) / std::log(spacing);
   };
+  // The fitted order: least squares of log(error) on log(h) over every setting but the
+  // reference with an error above zero (h relative to the reference's).
+  auto fitted_order = [&](std::size_t q, int& used) {
+    std::vector<std::pair<double, double>> pts;
+    for (std::size_t k = 1; k < settings.size(); ++k)
+      if (err[k][q] > 0.0) {
+        const double ratio = settings[0].fineness / settings[k].fineness;
+        pts.emplace_back(std::log(grid ? std::cbrt(ratio) : ratio), std::log(err[k][q]));
+      }
+    used = static_cast<int>(pts.size());
+    if (pts.size() < 2) return std::nan("");
+    double mx = 0.0, my = 0.0;
+    for (const auto& [x, y] : pts) mx += x, my += y;
+    mx /= static_cast<double>(pts.size());
+    my /= static_cast<double>(pts.size());
+    double sxy = 0.0, sxx = 0.0;
+    for (const auto& [x, y] : pts) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
+    return sxx > 0.0 ? sxy / sxx : std::nan("");
+  };
 
   fs::create_directories(out);
   std::string csv = "setting,wall_seconds";
   for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
-  csv += "\n";
+  csv += ",pressure_drop_mean_standard_error,pressure_drop_mean_noise\n";
   std::string json = fmt::format("{{\n  \"case\": {},\n  \"key\": {},\n  \"reference\": {},\n  \"runs\": [",
                                  json_string(case_path), json_string(key), json_string(ref.text));
   fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
              settings.size(), key, ref.text);
   fmt::print("  {:>14} {:>10}", key, "wall (s)");
   for (const auto& n : names) fmt::print(" {:>26}", n + " err (order)");
+  if (dp_index < static_cast<std::ptrdiff_t>(names.size())) fmt::print(" {:>22}", "pressure_drop noise");
   fmt::print("\n");
+  auto js = [](double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); };
   for (std::size_t k = 0; k < settings.size(); ++k) {
     const Setting& s = settings[k];
-    fmt::print("  {:>14} {:>10.2f}", s.text, s.wall);
+    fmt::print("  {:>14} {:>10.2f}", s.text + (s.earlier ? "*" : ""), s.wall);
     csv += fmt::format("{},{:.6g}", s.text, s.wall);
     json += fmt::format("{}\n    {{\"setting\": {}, \"fineness\": {:.9g}, \"status\": \"{}\", \"wall_seconds\": {:.6g}",
                         k ? "," : "", json_string(s.text), s.fineness, s.ok ? "completed" : "failed", s.wall);
@@ -212,23 +269,40 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
       const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
       const double o = order(k, q);
       fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
-                                   : fmt::format("{} ({})", number(err[k][q]), number(o)));
+                                   : fmt::format("{}{} ({})", below_noise(k, q) ? "~" : "", number(err[k][q]),
+                                                 number(o)));
       csv += fmt::format(",{},{},{}", number(value), number(err[k][q]), number(o));
-      auto js = [](double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); };
       json += fmt::format(", \"{}\": {}, \"{}_error\": {}, \"{}_order\": {}", names[q], js(value), names[q],
                           js(err[k][q]), names[q], js(o));
     }
+    if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
+      fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(noise[k]));
     fmt::print("\n");
-    csv += "\n";
-    json += "}";
+    csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(noise[k]));
+    json += fmt::format(", \"pressure_drop_mean_standard_error\": {}, \"pressure_drop_mean_noise\": {}, "
+                        "\"done_earlier\": {}}}", js(s.pressure_drop_se), js(noise[k]), s.earlier ? "true" : "false");
   }
-  json += "\n  ]\n}\n";
+  json += "\n  ],\n  \"fitted_order\": {";
+  fmt::print("  fitted order (least squares of log error on log h, all settings but the reference):");
+  for (std::size_t q = 0; q < names.size(); ++q) {
+    int used = 0;
+    const double p = fitted_order(q, used);
+    fmt::print("{} {} {} ({} points)", q ? ";" : "", names[q], number(p), used);
+    json += fmt::format("{}\"{}\": {}", q ? ", " : "", names[q], std::isfinite(p) ? fmt::format("{:.6g}", p) : "null");
+  }
+  fmt::print("\n");
+  json += "}\n}\n";
   const std::string json_path = (fs::path(out) / "convergence.json").string();
   {
     std::ofstream(fs::path(out) / "convergence.csv") << csv;
     std::ofstream(json_path) << json;
   }
   fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
+  if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
+    fmt::print("  ~: below the noise, twice the standard error of the difference of two windowed means "
+               "(autocorrelation-corrected); such an error and its order say nothing\n");
+  if (std::any_of(settings.begin(), settings.end(), [](const Setting& s) { return s.earlier; }))
+    fmt::print("  *: completed by an earlier study with the same resolved case, reused (its wall time as recorded)\n");
   fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
   // The work-precision diagram, when python3 with matplotlib is there.
   const std::string script = std::string(WETBED_SOURCE_DIR) + "/scripts/plot_convergence.py";

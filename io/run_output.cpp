@@ -71,6 +71,8 @@ const RealColumn gas_real_columns[] = {
 };
 const CountColumn gas_count_columns[] = {
     {"gas_steps", &Diagnostics::gas_steps},
+    {"gas_solves", &Diagnostics::gas_solves},
+    {"gas_cfl_substepped", &Diagnostics::gas_cfl_substepped},
     {"momentum_iterations", &Diagnostics::momentum_iterations},
     {"pressure_iterations", &Diagnostics::pressure_iterations},
     {"void_fraction_clamps", &Diagnostics::void_fraction_clamps},

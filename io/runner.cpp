@@ -63,6 +63,10 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
                "drag imbalance {:.2g}\n",
                d.momentum_iterations, d.pressure_iterations, d.momentum_residual, d.pressure_residual,
                d.mass_residual, d.gas_cfl, d.min_void_fraction, d.void_fraction_clamps, d.drag_imbalance);
+    if (d.gas_cfl_substepped > 0)
+      fmt::print("  gas CFL limit     {} of {} gas steps split into sub-steps to keep CFL <= {} "
+                 "(gas.max_cfl); {} solves in all\n",
+                 d.gas_cfl_substepped, d.gas_steps, sc.gas.max_cfl, d.gas_solves);
   }
   fmt::print("  output            {} (+ .xdmf for ParaView{}, .summary.json, .resolved.toml)\n", h5,
              d.gas ? ", .gas.xdmf for the gas fields" : "");

@@ -58,6 +58,8 @@ std::string safe_word(std::string s) {
   return out;
 }
 
+}  // namespace
+
 bool completed_before(const Entry& e) {
   const fs::path dir(e.out_dir);
   const fs::path json = dir / (e.name + ".summary.json"), toml_file = dir / (e.name + ".resolved.toml");
@@ -65,6 +67,8 @@ bool completed_before(const Entry& e) {
   if (read_text(json).find("\"status\": \"completed\"") == std::string::npos) return false;
   return read_text(toml_file) == e.rc.resolved_toml;
 }
+
+namespace {
 
 // Reads the sweep file into entries; problems name the file and key.
 std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& options,

@@ -33,6 +33,8 @@ struct SweepPlan {
 
 // Reads and checks every run; false (with the problems printed when `print`) if refused.
 bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan& plan, bool print);
+// True when the entry's output directory holds a completed run of the same resolved case.
+bool completed_before(const Entry& e);
 // Runs one entry on `threads` threads; on_progress(t, particle-steps done). Returns the
 // run's exit code and sets the entry's status, wall time and rate.
 int run_entry(Entry& e, int threads, const SweepOptions& options,

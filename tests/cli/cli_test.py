@@ -380,6 +380,30 @@ snapshot_interval = 0.05
 """
 
 
+class GasCflLimit(unittest.TestCase):
+    """A gas step longer than gas.max_cfl allows is solved in sub-steps, counted and said."""
+
+    def test_substeps_counted_and_reported(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            case = os.path.join(tmp, "bed.toml")
+            with open(case, "w") as f:
+                f.write(SMALL_WET_BED)
+            # ~1 m/s through the loose bed on 5 mm cells: CFL ~0.4 for 2 ms gas steps.
+            proc = run(["run", case, "--out", tmp, "--set", "gas.dt=2e-3", "--set", "gas.max_cfl=0.2",
+                        "--set", "run.duration=0.02",
+                        "--set", "analysis.average=[0.01,0.02]"])
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            self.assertRegex(proc.stdout, r"gas CFL limit +10 of 10 gas steps split into sub-steps")
+            with h5py.File(os.path.join(tmp, "bed.h5"), "r") as f:
+                ts = f["timeseries"]
+                self.assertEqual(ts["gas_cfl_substepped"][-1], 10)
+                self.assertGreaterEqual(ts["gas_solves"][-1], 30)
+                # The count is set from a step's start velocities, which rise ~2 % a step.
+                self.assertLessEqual(ts["gas_cfl"][1:].max(), 0.2 * 1.05)
+                self.assertLess(ts["mass_residual"][:].max(), 1e-12)
+                self.assertLess(ts["drag_imbalance"][:].max(), 1e-12)
+
+
 class Sweep(unittest.TestCase):
     """`wetbed sweep` over two liquid contents (a 500-particle bed, 0.1 s, so that the
     sanitizer build runs it too), every analysis in each run file, resumed
@@ -523,6 +547,37 @@ class Convergence(unittest.TestCase):
             self.assertLess(coarse["final_vz_particle_0_error"], 1e-3)
             self.assertLess(mid["final_vz_particle_0_error"], coarse["final_vz_particle_0_error"])
             self.assertTrue(os.path.exists(os.path.join(tmp, "convergence.csv")))
+
+    def test_bed_noise_fitted_order_and_reuse(self):
+        """A small wet bed over gas.dt: the pressure drop's sampling noise is reported, a
+        fitted order is written, and running the study again reuses its completed runs."""
+        with tempfile.TemporaryDirectory() as tmp:
+            case = os.path.join(tmp, "bed.toml")
+            with open(case, "w") as f:
+                f.write(SMALL_WET_BED)
+            args = ["convergence", case, "--vary", "gas.dt=2.5e-5,5e-5,1e-4", "--out",
+                    os.path.join(tmp, "study"), "--set", "run.dt=2.5e-6", "--threads", "2"]
+            first = run(args)
+            self.assertEqual(first.returncode, 0, first.stderr)
+            with open(os.path.join(tmp, "study", "convergence.json")) as f:
+                t = json.load(f)
+            ref, mid, coarse = t["runs"]
+            self.assertGreater(ref["pressure_drop_mean_standard_error"], 0.0)
+            # Noise of a difference: twice the quadrature sum of two standard errors.
+            self.assertAlmostEqual(
+                mid["pressure_drop_mean_noise"],
+                2 * np.hypot(ref["pressure_drop_mean_standard_error"],
+                             mid["pressure_drop_mean_standard_error"]), delta=1e-6)
+            self.assertIn("pressure_drop_mean", t["fitted_order"])
+            self.assertFalse(any(r["done_earlier"] for r in t["runs"]))
+            second = run(args)
+            self.assertEqual(second.returncode, 0, second.stderr)
+            self.assertEqual(second.stderr.count("done earlier"), 3, second.stderr)
+            with open(os.path.join(tmp, "study", "convergence.json")) as f:
+                again = json.load(f)
+            self.assertTrue(all(r["done_earlier"] for r in again["runs"]))
+            for a, b in zip(t["runs"], again["runs"]):
+                self.assertEqual(a["pressure_drop_mean"], b["pressure_drop_mean"])
 
     def test_needs_three_values(self):
         proc = run(["convergence", self.CASE, "--vary", "dt=1e-6,2e-6"])

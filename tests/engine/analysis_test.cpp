@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -194,6 +195,44 @@ TEST(MixingTime, FirstReachingTheFractionOfThePlateau) {
   const WindowStats w = window_stats(t, m, 10.0, 15.0);
   EXPECT_EQ(w.samples, 5001);
   EXPECT_NEAR(w.mean, 0.9, 1e-5);
+}
+
+// The standard error of a correlated mean, on AR(1) series x_k = a x_k-1 + sqrt(1 - a^2) w_k
+// (unit variance, integrated autocorrelation time (1 + a)/(1 - a) samples): the estimate
+// against the spread of the means of 200 independent series. 200 replicates pin a standard
+// deviation to ~5 %, so 15 % is three of those; the estimator's own bias at N/tau ~ 200 is
+// a few per cent.
+TEST(MeanError, MatchesTheSpreadOfCorrelatedMeans) {
+  for (const double a : {0.0, 0.9}) {
+    const double tau = (1.0 + a) / (1.0 - a);
+    const int n = 4000, replicates = 200;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> w(0.0, 1.0);
+    double sum_mean = 0.0, sum_mean2 = 0.0, sum_se = 0.0, sum_tau = 0.0;
+    std::vector<double> x(n);
+    for (int r = 0; r < replicates; ++r) {
+      double v = w(rng);
+      for (int k = 0; k < n; ++k) {
+        v = a * v + std::sqrt(1.0 - a * a) * w(rng);
+        x[static_cast<std::size_t>(k)] = v;
+      }
+      double m = 0.0;
+      for (const double q : x) m += q;
+      m /= n;
+      sum_mean += m;
+      sum_mean2 += m * m;
+      const MeanError e = mean_standard_error(x);
+      sum_se += e.standard_error;
+      sum_tau += e.correlation_samples;
+    }
+    const double spread = std::sqrt(sum_mean2 / replicates - std::pow(sum_mean / replicates, 2));
+    const double se = sum_se / replicates, tau_est = sum_tau / replicates;
+    std::printf("  a = %.1f: tau %.2f (exact %.2f); standard error %.4f, spread of the means %.4f "
+                "(exact %.4f)\n", a, tau_est, tau, se, spread, std::sqrt(tau / n));
+    EXPECT_NEAR(tau_est / tau, 1.0, 0.15);
+    EXPECT_NEAR(se / spread, 1.0, 0.15);
+  }
+  EXPECT_TRUE(std::isnan(mean_standard_error(std::vector<double>{1.0, 2.0}).standard_error));
 }
 
 TEST(Tags, MedianHeightSplitsTheBedInHalves) {

@@ -181,6 +181,90 @@ TEST(GasCoupling, FixedBedPressureDropFollowsErgun) {
   }
 }
 
+// The CFL limit (MODEL.md 6). A column 10 x 10 x 40 mm, 4 x 4 x 8 cells, at U = 0.5 m/s
+// with one speck of a particle (0.1 um): the gas starts uniform and develops wall boundary
+// layers.
+// One gas step of 0.02 s would carry gas over ~4 cells; with gas.max_cfl = 0.25 it is
+// solved in n sub-steps, which must be the n short steps they stand for (the speck's drag,
+// held over the sub-steps but refreshed every short step, is the only difference), while
+// the long step solved whole lands elsewhere (backward Euler's first-order lag).
+TEST(GasCoupling, CflLimitSubStepsTheGasStep) {
+  const double long_dt = 0.02;
+  struct Outcome {
+    std::vector<double> uz;
+    GasReport report;
+  };
+  auto run = [&](double gas_dt, int steps, double max_cfl) {
+    Scene s = gas_scene(Vec3(0.010, 0.010, 0.040), {4, 4, 8}, 0.5);
+    s.gravity = Vec3::Zero();
+    s.diameter = 1e-7;  // the held-drag difference scales as d^1.7: 2.4e-5 m/s at 10 um
+    s.skin = 2e-3;
+    s.particle_count = 1;
+    s.gas.dt = gas_dt;
+    s.gas.substeps = 1000;
+    s.dt = gas_dt / s.gas.substeps;
+    s.gas.max_cfl = max_cfl;
+    Simulation sim(s, particles_at(s, {Vec3(0.001, 0.001, 0.039)}, {Vec3::Zero()}), 1);
+    for (int k = 0; k < steps; ++k) sim.gas_step();
+    return Outcome{sim.gas()->solver().u[2], sim.gas()->report()};
+  };
+  const Outcome split = run(long_dt, 1, 0.25);
+  const int n = split.report.last_substeps;
+  const Outcome short_steps = run(long_dt / n, n, 0.0);
+  const Outcome whole = run(long_dt, 1, 0.0);
+  auto max_diff = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0.0;
+    for (std::size_t f = 0; f < a.size(); ++f) d = std::max(d, std::abs(a[f] - b[f]));
+    return d;
+  };
+  const double d_split = max_diff(split.uz, short_steps.uz), d_whole = max_diff(whole.uz, short_steps.uz);
+  std::printf("  one step of %.3g s: CFL %.2f whole -> %d sub-steps (each CFL %.3f); max |u_z| "
+              "difference from %d short steps: split %.2e m/s, whole %.2e m/s\n",
+              long_dt, whole.report.solve.cfl, n, split.report.solve.cfl, n, d_split, d_whole);
+  EXPECT_EQ(split.report.cfl_substepped, 1);
+  EXPECT_EQ(split.report.solves, n);
+  // The start velocities (uniform U/eps ~ 0.5 m/s on 2.5 mm faces) predict the count.
+  EXPECT_GE(n, 4);
+  // The count comes from the start velocities; the core speeds up by ~9 % as the boundary
+  // layers grow, and the reported CFL is from the velocities a sub-step ends with.
+  EXPECT_LE(split.report.solve.cfl, 0.25 * 1.15);
+  EXPECT_EQ(whole.report.cfl_substepped, 0);
+  EXPECT_GT(d_whole, 1e-3) << "the long step should lag the boundary layers measurably";
+  EXPECT_LT(d_split, 1e-5 * d_whole);  // 2.3e-7 of it at this speck size
+}
+
+// Sub-stepped gas steps with moving particles: every sub-step satisfies continuity with
+// the interpolated void fraction, and the particles feel the sub-steps' mean field, so the
+// drag they take is still exactly what the gas gives up over the step.
+TEST(GasCoupling, CflSubStepsKeepContinuityAndMomentum) {
+  Scene s = gas_scene(Vec3(0.012, 0.010, 0.030), {4, 4, 10}, 0.5);
+  s.gas.solver = GasSolverKind::Cholesky;
+  s.particle_count = 400;
+  s.packing.region_min = Vec3::Constant(0.0006);
+  s.packing.region_max = Vec3(0.0114, 0.0094, 0.0200);
+  s.packing.initial_speed = 0.3;
+  s.gas.dt = 2e-3;  // CFL ~0.5 at the inlet's U / eps on 2.5 mm faces
+  s.gas.substeps = 500;
+  s.gas.max_cfl = 0.1;
+  Simulation sim(s, 2);
+  double worst_mass = 0.0, worst_balance = 0.0;
+  for (int step = 0; step < 4; ++step) {
+    sim.advance(s.gas.substeps);
+    const Diagnostics d = sim.diagnostics();
+    worst_mass = std::max(worst_mass, d.mass_residual);
+    worst_balance = std::max(worst_balance, d.drag_imbalance);
+  }
+  const Diagnostics d = sim.diagnostics();
+  std::printf("  %lld gas steps, %lld sub-stepped, %lld solves; mass residual %.2e m/s, drag "
+              "imbalance %.2e, last CFL %.3f\n", static_cast<long long>(d.gas_steps),
+              static_cast<long long>(d.gas_cfl_substepped), static_cast<long long>(d.gas_solves), worst_mass,
+              worst_balance, d.gas_cfl);
+  EXPECT_EQ(d.gas_cfl_substepped, d.gas_steps);
+  EXPECT_GT(d.gas_solves, 4 * d.gas_steps);
+  EXPECT_LT(worst_mass, 1e-13);  // direct solver: round-off, as unsplit
+  EXPECT_LT(worst_balance, 1e-12);
+}
+
 // One sphere of 0.1 mm falling from rest in still air reaches the slip at which the drag
 // law balances its weight less buoyancy (about 0.25 m/s, Re about 2; relaxation time
 // 0.025 s, so 0.25 s leaves e^-10 of the transient).

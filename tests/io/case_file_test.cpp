@@ -272,6 +272,7 @@ TEST(CaseFile, GasDefaultsFollowModelMd) {
   EXPECT_EQ(g.drag, DragLaw::Paper);
   EXPECT_EQ(g.void_fraction, VoidFraction::Trilinear);
   EXPECT_FALSE(g.free_slip_y);
+  EXPECT_DOUBLE_EQ(g.max_cfl, 0.5);
   EXPECT_DOUBLE_EQ(g.superficial_velocity(3.0), 0.9);
   // t_c/20 = 3.7355e-6 s is rounded down to 1e-4/27 so that 27 steps make a gas step.
   EXPECT_EQ(g.substeps, 27);
@@ -307,6 +308,7 @@ TEST(CaseFile, RefusesBadGasInput) {
   refused("cells = [12, 3, 24]\ninflow = [[1.0, 0.9], [0.5, 0.0]]\n", "gas.inflow", "increasing times");
   refused("cells = [12, 3, 24]\ninflow = [[0.0, 0.9]]\nsuperficial_velocity = 0.9\n", "gas.inflow", "not both");
   refused("cells = [12, 3, 24]\nsolverr = \"cg\"\n", "gas.solverr", "did you mean gas.solver");
+  refused("cells = [12, 3, 24]\nmax_cfl = -0.5\n", "gas.max_cfl", "must be >= 0");
   // A given particle step must divide the gas step.
   const auto p = problems(gas_case, {"run.dt=3e-6"});
   ASSERT_EQ(p.size(), 1u);
