@@ -9,7 +9,9 @@
 //
 // At each rebuild the table is compacted to the live pairs (touching or bridged), the
 // new pair list appends one slot per listed pair, and live state is carried over by key,
-// so history survives both the rebuild and any reordering of the particles.
+// so history survives both the rebuild and any reordering of the particles. The spring is
+// kept from the side of the pair's lower id (the pair pass negates it when the higher id is
+// the list's first member), so a reorder that swaps the members does not flip it.
 #include <cstdint>
 #include <vector>
 

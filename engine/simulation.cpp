@@ -463,14 +463,17 @@ void Simulation::pair_pass_impl(double spring_dt) {
         f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
                                             clamped);
         clamps += clamped;
-        Vec3 spring(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
+        // The table keeps the spring of the lower id's side: a reorder may make either
+        // member first, and the pass works from the first's side (negation is exact).
+        const double side = p.id[i] < p.id[j] ? 1.0 : -1.0;
+        Vec3 spring = side * Vec3(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
         bool sliding = false;
         f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t,
                                                 c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
                                                 spring_dt, sliding);
-        table.spring_x[s] = spring.x();
-        table.spring_y[s] = spring.y();
-        table.spring_z[s] = spring.z();
+        table.spring_x[s] = side * spring.x();
+        table.spring_y[s] = side * spring.y();
+        table.spring_z[s] = side * spring.z();
         flags = pair_flag::contact;
       } else {
         table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;

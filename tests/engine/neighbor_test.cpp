@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "engine/cell_grid.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/random.hpp"
+#include "engine/packing.hpp"
+#include "engine/simulation.hpp"
 #include "test_support.hpp"
 
 namespace wetbed {
@@ -110,6 +113,49 @@ TEST(CellGrid, MortonReorderSortsParticlesByCell) {
     step_sum += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
   }
   EXPECT_LT(step_sum / (grid.cell_count() - 1), 3.0);
+}
+
+// A pair's tangential spring lives in the world frame and acts on the pair's first member;
+// a Morton reorder can make the other member first. Two spheres held together by a liquid
+// bridge, side by side along a diagonal of the xy plane, glide along +x across cell
+// boundaries (so the Morton order of their cells flips back and forth) while one spins
+// against the other (so the spring is loaded). With reordering every rebuild the run must
+// be the run without reordering: the same operations on the same numbers, negated where
+// the pair is taken the other way round, so to the last bit.
+TEST(PairHistory, SurvivesAReorderThatSwapsThePair) {
+  auto run = [](int reorder_every, int& swaps) {
+    Scene s = test::paper_particle_scene(Vec3(0.030, 0.010, 0.010));
+    s.liquid.relative_volume = 1e-3;
+    s.particle_count = 2;
+    s.reorder_every = reorder_every;
+    const double l = 1.199e-3 / std::sqrt(2.0);
+    const std::vector<Vec3> x = {Vec3(0.003, 0.005, 0.005), Vec3(0.003 + l, 0.005 - l, 0.005)};
+    const std::vector<Vec3> v = {Vec3(0.2, 0.0, 0.0), Vec3(0.2, 0.0, 0.0)};
+    Simulation sim(s, particles_at(s, x, v), 1);
+    ParticleStore& p = sim.mutable_particles();  // the construction may have reordered
+    p.wz[p.id[0] == 1 ? 0 : 1] = 100.0;
+    swaps = 0;
+    std::int32_t first = sim.particles().id[0];
+    for (int chunk = 0; chunk < 100; ++chunk) {
+      sim.advance(1000);
+      swaps += sim.particles().id[0] != first;
+      first = sim.particles().id[0];
+    }
+    return sim;
+  };
+  int swaps_on = 0, swaps_off = 0;
+  Simulation on = run(1, swaps_on);
+  Simulation off = run(0, swaps_off);
+  ASSERT_GT(swaps_on, 1) << "the scene should make the reorder swap the pair";
+  EXPECT_EQ(swaps_off, 0);
+  ASSERT_EQ(on.diagnostics().pair_contacts, 1) << "the bridge should hold the spheres in contact";
+  const ParticleStore &a = on.particles(), &b = off.particles();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::size_t j = a.id[i] == b.id[i] ? i : 1 - i;
+    EXPECT_EQ(a.position(i), b.position(j)) << "particle id " << a.id[i];
+    EXPECT_EQ(a.velocity(i), b.velocity(j)) << "particle id " << a.id[i];
+    EXPECT_EQ(a.angular_velocity(i), b.angular_velocity(j)) << "particle id " << a.id[i];
+  }
 }
 
 }  // namespace
