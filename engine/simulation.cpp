@@ -364,6 +364,7 @@ void Simulation::rebuild() {
   std::swap(table_, spare_table_);
 
   pair_force_.resize(pairs_.size());
+  pair_active_.assign(pairs_.size(), 0);
   pair_clamps_total_ += sum_in_order(pair_clamps_);
   pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
   pair_overlap_.assign(block_count(pairs_.size(), pair_block), WorstOverlap{});
@@ -375,6 +376,7 @@ void Simulation::rebuild() {
   std::copy(p_.x.begin(), p_.x.end(), p_.x_ref.begin());
   std::copy(p_.y.begin(), p_.y.end(), p_.y_ref.begin());
   std::copy(p_.z.begin(), p_.z.end(), p_.z_ref.begin());
+  full_wall_sweep_ = true;
   ++rebuilds_;
 }
 
@@ -407,6 +409,14 @@ void Simulation::pair_pass_impl(double spring_dt) {
     lub_cn_.assign(pairs_.size(), 0.0);
     lub_ct_.assign(pairs_.size(), 0.0);
   }
+  // A pair that neither touches nor is bridged has zero state: its flags are zero exactly
+  // when its spring is (set together below, zero in a new slot), so only a pair that was
+  // live is written when it lets go. Most pairs of a fluidised bed are neither.
+  auto release = [&table](std::int32_t s) {
+    if (table.flags[s] == 0) return;
+    table.flags[s] = 0;
+    table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+  };
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0;
@@ -422,9 +432,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
         if constexpr (Wet) tally.ruptured += bridged_before;
-        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
-        table.flags[s] = 0;
-        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+        pair_active_[k] = 0;
+        release(s);
         continue;
       }
       const double l = std::sqrt(l2);
@@ -440,9 +449,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
         tally.alive += bridged;
       }
       if (gap >= 0.0 && !bridged) {
-        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
-        table.flags[s] = 0;
-        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+        pair_active_[k] = 0;
+        release(s);
         continue;
       }
       const Vec3 n = d / l;
@@ -500,6 +508,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
+      pair_active_[k] = 1;
     }
     pair_clamps_[b] += clamps;
     pair_overlap_[b] = worst;
@@ -521,6 +530,15 @@ void Simulation::gather_impl(bool kick) {
   const double t_walls = time() + (kick ? scene_.dt : 0.0);
   const double floor_z = scene_.floor_vibration.height(t_walls);
   const double floor_vz = scene_.floor_vibration.velocity(t_walls);
+  // A spring is live only in contact and zeroed on the first step off the wall. Between
+  // rebuilds no particle moves a skin/2 (the rebuild rule), so that step finds it within
+  // the skin (plus the floor's whole stroke); the full sweep after a rebuild catches any
+  // that left faster. Off the band the springs are already zero: no stores (this pass is
+  // memory-bound, and nine spring arrays are most of its traffic).
+  const double zero_band = full_wall_sweep_ ? std::numeric_limits<double>::infinity()
+                                            : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
+  full_wall_sweep_ = false;
+  const std::uint8_t* active = pair_active_.data();
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -535,13 +553,18 @@ void Simulation::gather_impl(bool kick) {
       Vec3 f = p.mass[i] * g;
       if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
       Vec3 t = Vec3::Zero();
+      // Only pairs that touch or are bridged carry a force: the others (most of the list
+      // in a fluidised bed) cost a byte, not a 48-byte record, of a random access.
       for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+        if (!active[k]) continue;
         const PairForce& pf = pair_force_[k];
         f += Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
       }
       for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
-        const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+        const std::int32_t k = pairs_.rev_pair[q];
+        if (!active[k]) continue;
+        const PairForce& pf = pair_force_[k];
         f -= Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
       }
@@ -571,7 +594,7 @@ void Simulation::gather_impl(bool kick) {
           p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
         }
         if (gap >= 0.0) {
-          *spring[0] = *spring[1] = *spring[2] = 0.0;
+          if (gap < zero_band) *spring[0] = *spring[1] = *spring[2] = 0.0;
           if (!bridged) continue;
         }
         Vec3 n = Vec3::Zero();
@@ -758,6 +781,7 @@ std::size_t Simulation::memory_bytes() const {
   add(workspace_.counts);
   bytes += table_.memory_bytes() + spare_table_.memory_bytes() + grid_.memory_bytes();
   add(pair_force_);
+  add(pair_active_);
   add(lub_cn_);
   add(lub_ct_);
   add(pair_clamps_);

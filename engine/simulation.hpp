@@ -154,6 +154,7 @@ class Simulation {
   PairListWorkspace workspace_;
   PairTable table_, spare_table_;
   AlignedVector<PairForce> pair_force_;
+  AlignedVector<std::uint8_t> pair_active_;  // per pair: 1 when pair_force_ holds its force
   ContactConstants pp_, pw_;
   BridgeConstants bridge_;
   bool wet_ = false;
@@ -186,6 +187,10 @@ class Simulation {
   // Implicit lubrication only: the viscous coefficients of each listed pair (0: no
   // bridge) from the last pair pass, and the energy the relaxation took out.
   bool implicit_lubrication_ = false;
+  // The gathers zero the wall springs of particles off a wall only within a band of it
+  // (where a particle lands on the step it leaves a contact); the first gather after a
+  // rebuild, which follows any step that moved a particle further, zeroes them all.
+  bool full_wall_sweep_ = true;
   AlignedVector<double> lub_cn_, lub_ct_;
   double implicit_viscous_work_ = 0.0;
   // Scenes with gas only.
