@@ -18,3 +18,9 @@ add_test(NAME bench_smoke COMMAND ${CMAKE_COMMAND} -E env WETBED_BENCH_SETTLE_TI
          WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}
          sh -c "$<TARGET_FILE:wetbed_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_gas_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_protocol_bench>")
 set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 600)
+# The sweep-throughput measurement (bench/sweep_throughput.py) on its small bed, a few ms.
+if(WETBED_PYTHON)
+  add_test(NAME sweep_throughput_smoke COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_throughput.py
+           --wetbed $<TARGET_FILE:wetbed> --smoke)
+  set_tests_properties(sweep_throughput_smoke PROPERTIES LABELS bench TIMEOUT 300)
+endif()

@@ -299,8 +299,10 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
   }
   fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
   if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
-    fmt::print("  ~: below the noise, twice the standard error of the difference of two windowed means "
-               "(autocorrelation-corrected); such an error and its order say nothing\n");
+    fmt::print("  ~: below the noise, twice the standard error of the difference of two independent windowed "
+               "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
+               "order means nothing; an error far below it says the runs have not yet decorrelated from "
+               "their common start, not that they converged\n");
   if (std::any_of(settings.begin(), settings.end(), [](const Setting& s) { return s.earlier; }))
     fmt::print("  *: completed by an earlier study with the same resolved case, reused (its wall time as recorded)\n");
   fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
