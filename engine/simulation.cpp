@@ -572,7 +572,6 @@ void Simulation::gather_impl(bool kick) {
       const Vec3 pos = p.position(i);
       const Vec3 v = p.velocity(i);
       const Vec3 w = p.angular_velocity(i);
-      const double sqrt_m = std::sqrt(p.mass[i]);
       [[maybe_unused]] double wall_volume = 0.0, wall_h_cr = 0.0;
       if constexpr (WallBridges) {
         bc.wall_geometry(r, wall_volume, wall_h_cr);
@@ -609,6 +608,7 @@ void Simulation::gather_impl(bool kick) {
           if (-gap > worst.fraction * r)
             worst = {-gap / r, static_cast<std::int64_t>(3 * i) + a};
           bool clamped = false;
+          const double sqrt_m = std::sqrt(p.mass[i]);  // here only: most particles touch no wall
           f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
                                               clamped);
           clamps += clamped;
