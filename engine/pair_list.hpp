@@ -1,8 +1,10 @@
 #pragma once
-// The half pair list: every pair (i, j), i < j in the store's current order, whose
-// surfaces are closer than `reach` (contact, plus any bridge rupture distance, plus the
-// skin). Pairs of particle i as the first member are contiguous and ascending in j's
-// search order; a reverse index lists, per particle, the pairs in which it is second.
+// The half pair list: every pair of particles whose surfaces are closer than `reach`
+// (contact, plus any bridge rupture distance, plus the skin), once. The first member is
+// the one in the earlier cell of the pair's two (z, y, x order), or in one cell the lower
+// index; so either member may have the lower index. Pairs of particle i as the first
+// member are contiguous and in i's search order; a reverse index lists, per particle, the
+// pairs in which it is second.
 // Both orders are fixed by the positions alone, which makes the force gather
 // deterministic.
 #include <cstdint>
@@ -35,8 +37,8 @@ struct PairListWorkspace {
 void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach,
                      PairList& list, PairListWorkspace& work);
 
-// O(N^2) reference build with the same inclusion rule and the same i < j convention
-// (pairs ordered by i, then j ascending). A test oracle.
+// O(N^2) reference build with the same inclusion rule, pairs as (i, j), i < j, ordered by
+// i, then j. A test oracle (compared as a set of unordered pairs).
 void build_pair_list_brute_force(const ParticleStore& particles, double reach,
                                  PairList& list);
 

@@ -29,12 +29,14 @@ ParticleStore random_particles(std::size_t n, const Vec3& box, double r_min, dou
   return p;
 }
 
+// The pairs as (lower, higher) index; each listed once.
 std::set<std::pair<std::int32_t, std::int32_t>> as_set(const PairList& l) {
   std::set<std::pair<std::int32_t, std::int32_t>> s;
   for (std::size_t k = 0; k < l.size(); ++k) {
-    EXPECT_LT(l.first[k], l.second[k]);
-    s.insert({l.first[k], l.second[k]});
+    EXPECT_NE(l.first[k], l.second[k]);
+    s.insert({std::min(l.first[k], l.second[k]), std::max(l.first[k], l.second[k])});
   }
+  EXPECT_EQ(s.size(), l.size()) << "a pair listed twice";
   return s;
 }
 
