@@ -21,7 +21,10 @@ def main():
     with open(a.table) as f:
         t = json.load(f)
     runs = t["runs"][1:]
-    names = [k[:-6] for k in t["runs"][0] if k.endswith("_error")]
+    # Observables have a value, an _error and an _order; the pressure drop's standard error
+    # and noise are drawn as a band in its panel instead.
+    names = [k[:-6] for k in t["runs"][0] if k.endswith("_error") and k[:-6] in t["runs"][0]
+             and not k.endswith("_standard_error")]
     fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.8), squeeze=False)
     for ax, n in zip(axes[0], names):
         pts = [(r["wall_seconds"], r[n + "_error"], r["setting"]) for r in runs
@@ -30,6 +33,11 @@ def main():
             ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-")
             for w, e, s in pts:
                 ax.annotate(s, (w, e), fontsize=7, textcoords="offset points", xytext=(4, 4))
+        noise = [r.get("pressure_drop_mean_noise") for r in runs]
+        if n == "pressure_drop_mean" and any(v for v in noise):
+            ax.axhline(max(v for v in noise if v), color="0.6", ls="--", lw=1)
+            ax.annotate("noise (2 x s.e. of a difference)", (0.02, 0.93), xycoords="axes fraction",
+                        fontsize=7, color="0.4")
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel(f"error of {n}")
         ax.set_title(n, fontsize=9)
