@@ -1,6 +1,5 @@
 #include "engine/pair_list.hpp"
 
-#include <array>
 #include <numeric>
 
 #include "engine/parallel.hpp"
@@ -9,15 +8,6 @@ namespace wetbed {
 
 namespace {
 constexpr std::size_t particles_per_block = 256;
-
-// The neighbour cells after a cell in (z, y, x) order: half of the 26.
-constexpr std::array<std::array<int, 3>, 13> forward_stencil = {{
-    {1, 0, 0},
-    {-1, 1, 0}, {0, 1, 0}, {1, 1, 0},
-    {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
-    {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-    {-1, 1, 1}, {0, 1, 1}, {1, 1, 1},
-}};
 
 bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double reach) {
   const double dx = p.x[j] - p.x[i];
@@ -47,9 +37,10 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   const auto& members = grid.cell_particles();
 
   // Pass 1 (parallel): each block collects its particles' partners, in a fixed order:
-  // the later particles of its own cell, then every particle of the 13 cells of the
-  // forward half of the 3 x 3 x 3 stencil (each pair of neighbouring cells is visited
-  // from one side only).
+  // the later particles of its own cell, then every particle of the neighbour cells of
+  // higher Morton rank (each pair of neighbouring cells is visited from one side only).
+  // Particles are stored in cell order at each reorder, so the first member is mostly the
+  // one earlier in memory, as the force passes like it.
   for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
                                              std::size_t b) {
     std::vector<std::int32_t>& out = work.block_partners[b];
@@ -64,16 +55,18 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
         out.push_back(j);
         ++found;
       }
-      for (const auto& d : forward_stencil) {
-        const std::int32_t cell = grid.rank(c[0] + d[0], c[1] + d[1], c[2] + d[2]);
-        if (cell < 0) continue;
-        for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
-          const std::int32_t j = members[m];
-          if (!within_reach(particles, i, j, reach)) continue;
-          out.push_back(j);
-          ++found;
-        }
-      }
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
+            if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
+            for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
+              const std::int32_t j = members[m];
+              if (!within_reach(particles, i, j, reach)) continue;
+              out.push_back(j);
+              ++found;
+            }
+          }
       work.counts[i] = found;
     }
   });

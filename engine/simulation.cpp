@@ -364,7 +364,6 @@ void Simulation::rebuild() {
   std::swap(table_, spare_table_);
 
   pair_force_.resize(pairs_.size());
-  pair_active_.assign(pairs_.size(), 0);
   pair_clamps_total_ += sum_in_order(pair_clamps_);
   pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
   pair_overlap_.assign(block_count(pairs_.size(), pair_block), WorstOverlap{});
@@ -432,7 +431,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
         if constexpr (Wet) tally.ruptured += bridged_before;
-        pair_active_[k] = 0;
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
       }
@@ -449,7 +448,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
         tally.alive += bridged;
       }
       if (gap >= 0.0 && !bridged) {
-        pair_active_[k] = 0;
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
       }
@@ -508,7 +507,6 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
-      pair_active_[k] = 1;
     }
     pair_clamps_[b] += clamps;
     pair_overlap_[b] = worst;
@@ -538,7 +536,6 @@ void Simulation::gather_impl(bool kick) {
   const double zero_band = full_wall_sweep_ ? std::numeric_limits<double>::infinity()
                                             : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
-  const std::uint8_t* active = pair_active_.data();
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -553,18 +550,15 @@ void Simulation::gather_impl(bool kick) {
       Vec3 f = p.mass[i] * g;
       if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
       Vec3 t = Vec3::Zero();
-      // Only pairs that touch or are bridged carry a force: the others (most of the list
-      // in a fluidised bed) cost a byte, not a 48-byte record, of a random access.
+      // Every listed pair, touching or not (a branch on whether it touches costs more in
+      // a dense bed, where it is unpredictable, than the loads it saves in a loose one).
       for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
-        if (!active[k]) continue;
         const PairForce& pf = pair_force_[k];
         f += Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
       }
       for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
-        const std::int32_t k = pairs_.rev_pair[q];
-        if (!active[k]) continue;
-        const PairForce& pf = pair_force_[k];
+        const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
         f -= Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
       }
@@ -781,7 +775,6 @@ std::size_t Simulation::memory_bytes() const {
   add(workspace_.counts);
   bytes += table_.memory_bytes() + spare_table_.memory_bytes() + grid_.memory_bytes();
   add(pair_force_);
-  add(pair_active_);
   add(lub_cn_);
   add(lub_ct_);
   add(pair_clamps_);

@@ -154,7 +154,6 @@ class Simulation {
   PairListWorkspace workspace_;
   PairTable table_, spare_table_;
   AlignedVector<PairForce> pair_force_;
-  AlignedVector<std::uint8_t> pair_active_;  // per pair: 1 when pair_force_ holds its force
   ContactConstants pp_, pw_;
   BridgeConstants bridge_;
   bool wet_ = false;

@@ -180,7 +180,6 @@ void Simulation::restore_state(const StateArchive& a) {
   if (flags.size() != keys.size()) throw StateError("the checkpoint's pair table is malformed");
   for (std::size_t s = 0; s < keys.size(); ++s) table_.flags[s] = static_cast<std::uint8_t>(flags[s]);
   pair_force_.resize(pairs_.size());
-  pair_active_.assign(pairs_.size(), 0);
 
   a.get_reals("block.max_disp2", block_max_disp2_);
   a.get_ints("block.outside", block_outside_);
