@@ -130,8 +130,15 @@ class Extreme(unittest.TestCase):
         self.assert_stable(h5, self.fall_energy(h5))
         with open(js) as f:
             s = json.load(f)
-        # At rest the walls carry the weight; 3 %: the bed still creeps at 0.1 s.
-        self.assertAlmostEqual(s["wall_support"] / s["weight"], 1.0, delta=0.03)
+        # At rest the walls carry the weight. At 0.1 s the packing still rings about rest
+        # (the instantaneous support swings by +-5 % of the weight, and which instant the
+        # run ends on depends on the build's rounding), so the check is on the mean over
+        # the last 20 ms, many periods of that ringing: within 1 % (measured 1.003-1.004
+        # in the Release and sanitizer builds).
+        with h5py.File(h5, "r") as f:
+            t = f["timeseries/time"][:]
+            support = f["timeseries/wall_support"][:]
+        self.assertAlmostEqual(support[t >= 0.08].mean() / s["weight"], 1.0, delta=0.01)
         self.assertLess(s["kinetic_energy"], 1e-9)
 
     def test_particle_in_a_corner_with_three_wall_bridges(self):
