@@ -22,33 +22,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-SMOKE_CASE = """
-[box]
-size = [0.020, 0.005, 0.060]
-[particles]
-count = 500
-diameter = 1.2e-3
-density = 1000.0
-[material]
-normal_stiffness = 800.0
-tangential_stiffness = 229.0
-restitution = 0.97
-friction = 0.1
-[liquid]
-relative_volume = 1e-4
-[packing]
-method = "random"
-region_min = [0.0006, 0.0006, 0.0006]
-region_max = [0.0194, 0.0044, 0.0550]
-seed = 7
-[gas]
-cells = [6, 2, 12]
-superficial_velocity = 0.9
-[guards]
-max_overlap = 0.10
-[run]
-duration = 0.01
-"""
+SMOKE_CASE = os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml")
 
 CONFIGS = [("2 runs at a time x 1 thread", 2), ("1 run at a time x 2 threads", 1)]
 
@@ -92,29 +66,21 @@ def main():
     a = ap.parse_args()
     wetbed = os.path.abspath(a.wetbed)
     values = ["0.0", "1e-5", "1e-4", "1e-3"]
-    tmp_case = None
     if a.smoke:
-        tmp_case = tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
-        tmp_case.write(SMOKE_CASE)
-        tmp_case.close()
-        case, reps, duration = tmp_case.name, 1, 0.005
+        case, reps, duration = SMOKE_CASE, 1, 0.005
     else:
         case, reps, duration = os.path.join(ROOT, "cases", "muller", "wet_1e-4.toml"), a.reps, a.duration
         settled = os.path.join(ROOT, "runs", "settle", "settle.h5")
         if not os.path.exists(settled):
             sys.exit("no settled bed at {}: run `wetbed run cases/muller/settle.toml` first".format(settled))
     results = {}
-    try:
-        # Interleaved repetitions, so that a slow spell of a shared machine hits both.
-        for rep in range(reps):
-            for label, jobs in CONFIGS:
-                rate, wall = sweep_once(wetbed, case, duration, jobs, a.threads, values)
-                results.setdefault(label, []).append(rate)
-                print("  rep {} {:<30} {:.3e} particle-steps/s ({:.1f} s)".format(rep + 1, label, rate, wall),
-                      flush=True)
-    finally:
-        if tmp_case:
-            os.unlink(tmp_case.name)
+    # Interleaved repetitions, so that a slow spell of a shared machine hits both.
+    for rep in range(reps):
+        for label, jobs in CONFIGS:
+            rate, wall = sweep_once(wetbed, case, duration, jobs, a.threads, values)
+            results.setdefault(label, []).append(rate)
+            print("  rep {} {:<30} {:.3e} particle-steps/s ({:.1f} s)".format(rep + 1, label, rate, wall),
+                  flush=True)
     med = {label: statistics.median(r) for label, r in results.items()}
     print("sweep of {} cases ({} s each{}), medians of {}:".format(len(values), duration,
                                                                    ", smoke bed" if a.smoke else "", reps))

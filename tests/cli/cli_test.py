@@ -347,37 +347,7 @@ class Failures(unittest.TestCase):
                 self.assertNotIn("summary", f)
 
 
-SMALL_WET_BED = """
-[box]
-size = [0.020, 0.005, 0.060]
-[particles]
-count = 500
-diameter = 1.2e-3
-density = 1000.0
-[material]
-normal_stiffness = 800.0
-tangential_stiffness = 229.0
-restitution = 0.97
-friction = 0.1
-[liquid]
-relative_volume = 1e-4
-[packing]
-method = "random"
-region_min = [0.0006, 0.0006, 0.0006]
-region_max = [0.0194, 0.0044, 0.0550]
-seed = 7
-[gas]
-cells = [6, 2, 12]
-superficial_velocity = 0.9
-[analysis]
-average = [0.05, 0.1]
-[guards]
-max_overlap = 0.10
-[run]
-duration = 0.1
-[output]
-snapshot_interval = 0.05
-"""
+SMALL_WET_BED = open(os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml")).read()
 
 
 class GasCflLimit(unittest.TestCase):
