@@ -71,6 +71,24 @@ void BM_Step(benchmark::State& state) {
   set_rate(state, *sim);
 }
 
+// The dry pair pass and step with the scalar contact law pair by pair, the reference the
+// vector pass (the default) matches to the bit: the speed-up measured in one run.
+void BM_DryPairPassScalar(benchmark::State& state) {
+  auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)));
+  sim->set_vector_pair_pass(false);
+  const double dt = sim->scene().dt;
+  sim->in_arena([&] {
+    for (auto _ : state) sim->pair_pass(dt);
+  });
+  set_rate(state, *sim);
+}
+void BM_DryStepScalar(benchmark::State& state) {
+  auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)));
+  sim->set_vector_pair_pass(false);
+  for (auto _ : state) sim->advance(1);
+  set_rate(state, *sim);
+}
+
 // {threads, bed}: 1, 2 and all threads, dry and wet.
 #define WETBED_THREADS                                                          \
   ->ArgsProduct({{1, 2, 0}, {0, 1}})->ArgNames({"threads", "wet"})->UseRealTime() \
@@ -79,6 +97,10 @@ BENCHMARK(BM_PairPass) WETBED_THREADS;
 BENCHMARK(BM_Gather) WETBED_THREADS;
 BENCHMARK(BM_Rebuild) WETBED_THREADS;
 BENCHMARK(BM_Step) WETBED_THREADS;
+BENCHMARK(BM_DryPairPassScalar)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DryStepScalar)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wetbed::bench

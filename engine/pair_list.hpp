@@ -16,6 +16,12 @@
 
 namespace wetbed {
 
+// The force of one pair on its first member, and n x F_t (the torque on member k is
+// R_k n x F_t for both members); one per listed pair, written by the pair pass.
+struct PairForce {
+  double fx, fy, fz, tx, ty, tz;
+};
+
 struct PairList {
   AlignedVector<std::int32_t> first, second;
   AlignedVector<std::int32_t> slot;    // the pair's slot in the PairTable

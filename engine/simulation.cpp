@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/analysis.hpp"
+#include "engine/dry_contacts.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/parallel.hpp"
@@ -381,7 +382,24 @@ void Simulation::rebuild() {
 
 void Simulation::pair_pass(double spring_dt) {
   if (wet_) pair_pass_impl<true>(spring_dt);
+  else if (vector_pair_pass_) dry_pair_pass(spring_dt);
   else pair_pass_impl<false>(spring_dt);
+}
+
+void Simulation::dry_pair_pass(double spring_dt) {
+  const ParticleStore& p = p_;
+  DryContactArgs a{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
+                   p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(),
+                   p.id.data(), pairs_.first.data(), pairs_.second.data(),
+                   table_.spring_x.data(), table_.spring_y.data(), table_.spring_z.data(),
+                   table_.flags.data(), pair_force_.data(), pp_.k_n, pp_.k_t, pp_.mu,
+                   pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt};
+  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+                                                std::size_t b) {
+    WorstOverlap worst;
+    pair_clamps_[b] += dry_contacts(a, begin, end, worst.fraction, worst.where);
+    pair_overlap_[b] = worst;
+  });
 }
 
 void Simulation::gather(bool kick) {

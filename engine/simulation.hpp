@@ -31,12 +31,6 @@
 
 namespace wetbed {
 
-// The force of one pair on its first member, and n x F_t (the torque on member k is
-// R_k n x F_t for both members).
-struct PairForce {
-  double fx, fy, fz, tx, ty, tz;
-};
-
 // Liquid-bridge events and energies of a block of pairs or particles. The work terms are
 // energy taken out of the relative motion (J): viscous >= 0; capillary is the net work
 // against the attraction, which a bridge that forms and ruptures at the same gap returns.
@@ -117,6 +111,10 @@ class Simulation {
   void relax_lubrication(double h);
   void rebuild();
   void pair_pass(double spring_dt);
+  // The dry pair pass runs as vector code (engine/dry_contacts.hpp) unless this is off;
+  // off, it is the scalar law pair by pair, which the vector code matches to the bit
+  // (a reference for tests and for A/B benchmarks in one binary).
+  void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }
   void gather(bool kick);
 
   bool wet() const { return wet_; }
@@ -140,6 +138,7 @@ class Simulation {
   void kick_drift_impl(bool kick, bool drift);
   template <bool Wet>
   void pair_pass_impl(double spring_dt);
+  void dry_pair_pass(double spring_dt);
   template <bool WallBridges, bool WithGas>
   void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
@@ -157,6 +156,7 @@ class Simulation {
   ContactConstants pp_, pw_;
   BridgeConstants bridge_;
   bool wet_ = false;
+  bool vector_pair_pass_ = true;
   double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
   double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
 

@@ -58,6 +58,48 @@ TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
   }
 }
 
+// The dry pair pass runs as vector code: every pair evaluates the whole contact law and
+// selects. It must give the bits of the scalar law (same IEEE operations per lane), over
+// collisions, sliding, the spring's rotation, clamps, walls, rebuilds and reorders.
+TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
+  const Scene s = agitated_lattice();
+  Simulation vector(s, 2), scalar(s, 2);
+  scalar.set_vector_pair_pass(false);
+  for (int round = 0; round < 3; ++round) {
+    vector.advance(2000);
+    scalar.advance(2000);
+    ASSERT_EQ(vector.pairs().first, scalar.pairs().first) << "round " << round;
+    const PairTable& a = vector.pair_table();
+    const PairTable& b = scalar.pair_table();
+    ASSERT_EQ(a.slots(), b.slots());
+    std::int64_t springs = 0;
+    for (std::size_t k = 0; k < a.slots(); ++k) {
+      springs += a.spring_x[k] != 0.0;
+      ASSERT_EQ(a.flags[k], b.flags[k]) << "pair " << k;
+      ASSERT_EQ(std::memcmp(&a.spring_x[k], &b.spring_x[k], sizeof(double)), 0) << "pair " << k;
+      ASSERT_EQ(std::memcmp(&a.spring_y[k], &b.spring_y[k], sizeof(double)), 0) << "pair " << k;
+      ASSERT_EQ(std::memcmp(&a.spring_z[k], &b.spring_z[k], sizeof(double)), 0) << "pair " << k;
+    }
+    // Tens of contacts are live at each comparison (the lattice is a granular gas at
+    // first); every step's springs feed the positions compared below.
+    EXPECT_GT(springs, 20) << "round " << round;
+    ParticleStore& pa = vector.mutable_particles();
+    ParticleStore& pb = scalar.mutable_particles();
+    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z,
+                       &ParticleStore::vx, &ParticleStore::vy, &ParticleStore::vz,
+                       &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz,
+                       &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz,
+                       &ParticleStore::tx, &ParticleStore::ty, &ParticleStore::tz})
+      EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+  }
+  const Diagnostics dv = vector.diagnostics(), ds = scalar.diagnostics();
+  EXPECT_GT(ds.normal_force_clamps, 1000);
+  EXPECT_EQ(dv.normal_force_clamps, ds.normal_force_clamps);
+  EXPECT_EQ(dv.rebuilds, ds.rebuilds);
+  EXPECT_EQ(dv.pair_contacts, ds.pair_contacts);
+  EXPECT_GT(ds.rebuilds, 5);
+}
+
 // The same with gas (U = 0.9 m/s through the agitated lattice, 4 x 3 x 8 cells): the
 // serial deposition, the single-threaded Eigen solves and per-particle forces keep the
 // bytes of particles and gas fields equal for any thread count.
