@@ -71,10 +71,10 @@ void BM_Step(benchmark::State& state) {
   set_rate(state, *sim);
 }
 
-// The dry pair pass and step with the scalar contact law pair by pair, the reference the
+// The pair pass and the step with the scalar contact law pair by pair, the reference the
 // vector pass (the default) matches to the bit: the speed-up measured in one run.
-void BM_DryPairPassScalar(benchmark::State& state) {
-  auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)));
+void BM_PairPassScalar(benchmark::State& state) {
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
   sim->set_vector_pair_pass(false);
   const double dt = sim->scene().dt;
   sim->in_arena([&] {
@@ -82,8 +82,8 @@ void BM_DryPairPassScalar(benchmark::State& state) {
   });
   set_rate(state, *sim);
 }
-void BM_DryStepScalar(benchmark::State& state) {
-  auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)));
+void BM_StepScalar(benchmark::State& state) {
+  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
   sim->set_vector_pair_pass(false);
   for (auto _ : state) sim->advance(1);
   set_rate(state, *sim);
@@ -97,10 +97,10 @@ BENCHMARK(BM_PairPass) WETBED_THREADS;
 BENCHMARK(BM_Gather) WETBED_THREADS;
 BENCHMARK(BM_Rebuild) WETBED_THREADS;
 BENCHMARK(BM_Step) WETBED_THREADS;
-BENCHMARK(BM_DryPairPassScalar)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DryStepScalar)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PairPassScalar)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepScalar)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -3,7 +3,6 @@ add_library(wetbed_engine STATIC
   analysis.cpp
   bed_analysis.cpp
   cell_grid.cpp
-  dry_contacts.cpp
   gas_coupling.cpp
   gas_solver.cpp
   packing.cpp

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "engine/analysis.hpp"
-#include "engine/dry_contacts.hpp"
+#include "engine/contact_lanes.hpp"
 #include "engine/errors.hpp"
 #include "engine/packing.hpp"
 #include "engine/parallel.hpp"
@@ -50,6 +50,7 @@ void Simulation::initialise() {
     r_min = std::min(r_min, r);
   }
   bridge_ = BridgeConstants::from(scene_.liquid, r_min == r_max ? r_max : -1.0);
+
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
   h_cr_max_ = wet_ ? kernels::rupture_distance(bridge_.theta, bridge_.pair_volume(r_max, r_max))
@@ -333,7 +334,17 @@ void Simulation::check_gas_fields() const {
       }
 }
 
+void Simulation::find_uniform_spheres() {
+  uniform_radius_ = p_.radius.empty() ? -1.0 : p_.radius[0];
+  uniform_mass_ = p_.mass.empty() ? -1.0 : p_.mass[0];
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.radius[i] != uniform_radius_) uniform_radius_ = -1.0;
+    if (p_.mass[i] != uniform_mass_) uniform_mass_ = -1.0;
+  }
+}
+
 void Simulation::rebuild() {
+  find_uniform_spheres();  // radii and masses may be set between builds (tests, set-up)
   grid_.bin(p_);
   if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
       !grid_.particles_sorted()) {
@@ -381,24 +392,94 @@ void Simulation::rebuild() {
 }
 
 void Simulation::pair_pass(double spring_dt) {
-  if (wet_) pair_pass_impl<true>(spring_dt);
-  else if (vector_pair_pass_) dry_pair_pass(spring_dt);
-  else pair_pass_impl<false>(spring_dt);
+  if (!vector_pair_pass_) {
+    if (wet_) pair_pass_impl<true>(spring_dt);
+    else pair_pass_impl<false>(spring_dt);
+  } else {
+    if (wet_) vector_pair_pass<true>(spring_dt);
+    else vector_pair_pass<false>(spring_dt);
+  }
 }
 
-void Simulation::dry_pair_pass(double spring_dt) {
+// The contact law as vector code (engine/contact_lanes.hpp); the per-pair epilogue stores
+// it, and wet adds the liquid bridge in the scalar pass's order of operations.
+template <bool Wet>
+void Simulation::vector_pair_pass(double spring_dt) {
   const ParticleStore& p = p_;
-  DryContactArgs a{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
-                   p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(),
-                   p.id.data(), pairs_.first.data(), pairs_.second.data(),
-                   table_.spring_x.data(), table_.spring_y.data(), table_.spring_z.data(),
-                   table_.flags.data(), pair_force_.data(), pp_.k_n, pp_.k_t, pp_.mu,
-                   pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt};
+  PairTable& table = table_;
+  const ContactLaneArgs args{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                             p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
+                             p.radius.data(), p.mass.data(), p.id.data(), pairs_.first.data(),
+                             pairs_.second.data(), table.spring_x.data(),
+                             table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
+                             pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
+                             Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_};
+  const BridgeConstants bc = bridge_;
+  const bool implicit = Wet && implicit_lubrication_;
+  if (implicit) {
+    lub_cn_.assign(pairs_.size(), 0.0);
+    lub_ct_.assign(pairs_.size(), 0.0);
+  }
+  std::uint8_t* const flags = table.flags.data();
+  PairForce* const force = pair_force_.data();
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
+    std::int64_t clamps = 0;
+    BridgeTally tally;
     WorstOverlap worst;
-    pair_clamps_[b] += dry_contacts(a, begin, end, worst.fraction, worst.where);
+    ContactLanes lanes;
+    contact_lanes(args, begin, end, lanes, [&](std::size_t k, const ContactLanes& L, std::size_t c) {
+      clamps += L.clamped[c] != 0.0;
+      const bool touch = L.touch[c] != 0.0;
+      if (touch) {
+        // The overlap guard keeps the first pair of the largest overlap / smaller radius.
+        const double r_small = std::min(L.r_i[c], L.r_j[c]);
+        if (-L.gap[c] > worst.fraction * r_small)
+          worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
+      }
+      PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
+      std::uint8_t fl = touch ? pair_flag::contact : 0;
+      if constexpr (Wet) {
+        const bool before = flags[k] & pair_flag::bridge;
+        bool bridged = false;
+        double volume = 0.0;
+        if (L.l2[c] < L.reach2[c]) {
+          double h_cr = 0.0;
+          bc.pair_geometry(L.r_i[c], L.r_j[c], volume, h_cr);
+          bridged = bc.exists(L.gap[c], h_cr, before);
+          tally.formed += bridged && !before;
+          tally.alive += bridged;
+        }
+        tally.ruptured += before && !bridged;
+        if (bridged) {
+          const double r_i = L.r_i[c], r_j = L.r_j[c], gap = L.gap[c];
+          const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
+          const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
+          const double r_b = kernels::bridge_radius(r_i, r_j);
+          const double r_lub = bc.reduced_lubrication ? r_i * r_j / (r_i + r_j) : r_b;
+          const BridgeForce bf =
+              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt)
+                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt);
+          if (implicit) {
+            lub_cn_[k] = bf.c_n;
+            lub_ct_[k] = bf.c_t;
+          }
+          const double f_n = L.f_n[c] + bf.f_n;
+          const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
+          tally.add(bf, spring_dt);
+          tally.h_min_clamps += gap < bc.h_min;
+          fl |= pair_flag::bridge;
+          const Vec3 fv = -f_n * n + f_t;
+          const Vec3 t = n.cross(f_t);
+          f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
+        }
+      }
+      flags[k] = fl;
+      force[k] = f;
+    });
+    pair_clamps_[b] += clamps;
     pair_overlap_[b] = worst;
+    if constexpr (Wet) pair_tally_[b].add_step(tally);
   });
 }
 

@@ -111,9 +111,9 @@ class Simulation {
   void relax_lubrication(double h);
   void rebuild();
   void pair_pass(double spring_dt);
-  // The dry pair pass runs as vector code (engine/dry_contacts.hpp) unless this is off;
-  // off, it is the scalar law pair by pair, which the vector code matches to the bit
-  // (a reference for tests and for A/B benchmarks in one binary).
+  // The pair pass runs the contact law as vector code (engine/contact_lanes.hpp) unless
+  // this is off; off, it is the scalar law pair by pair, which the vector code matches to
+  // the bit (a reference for tests and for A/B benchmarks in one binary).
   void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }
   void gather(bool kick);
 
@@ -135,10 +135,12 @@ class Simulation {
 
  private:
   void initialise();
+  void find_uniform_spheres();  // sets uniform_radius_ and uniform_mass_
   void kick_drift_impl(bool kick, bool drift);
   template <bool Wet>
   void pair_pass_impl(double spring_dt);
-  void dry_pair_pass(double spring_dt);
+  template <bool Wet>
+  void vector_pair_pass(double spring_dt);
   template <bool WallBridges, bool WithGas>
   void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
@@ -157,6 +159,7 @@ class Simulation {
   BridgeConstants bridge_;
   bool wet_ = false;
   bool vector_pair_pass_ = true;
+  double uniform_radius_ = -1.0, uniform_mass_ = -1.0;  // equal spheres, or -1
   double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
   double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
 

@@ -152,6 +152,7 @@ void Simulation::restore_state(const StateArchive& a) {
     throw StateError("the checkpoint and the case differ in their liquid (wet or dry)");
   p_ = particles_from(a);
   p_.rebuild_id_index();
+  find_uniform_spheres();
   step_ = a.integer("sim.step");
   rebuilds_ = a.integer("sim.rebuilds");
   history_lost_ = a.integer("sim.history_lost");

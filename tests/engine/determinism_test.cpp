@@ -58,11 +58,11 @@ TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
   }
 }
 
-// The dry pair pass runs as vector code: every pair evaluates the whole contact law and
-// selects. It must give the bits of the scalar law (same IEEE operations per lane), over
-// collisions, sliding, the spring's rotation, clamps, walls, rebuilds and reorders.
-TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
-  const Scene s = agitated_lattice();
+// The pair pass runs the contact law as vector code: every pair evaluates the whole law
+// and selects. It must give the bits of the scalar law (same IEEE operations per lane),
+// over collisions, sliding, the spring's rotation, clamps, walls, rebuilds and reorders;
+// wet, with bridges forming and rupturing, explicit and implicit lubrication.
+void expect_vector_pass_bits(const Scene& s) {
   Simulation vector(s, 2), scalar(s, 2);
   scalar.set_vector_pair_pass(false);
   for (int round = 0; round < 3; ++round) {
@@ -98,6 +98,27 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
   EXPECT_EQ(dv.rebuilds, ds.rebuilds);
   EXPECT_EQ(dv.pair_contacts, ds.pair_contacts);
   EXPECT_GT(ds.rebuilds, 5);
+  EXPECT_EQ(dv.bridges, ds.bridges);
+  EXPECT_EQ(dv.bridges_formed, ds.bridges_formed);
+  EXPECT_EQ(dv.bridges_ruptured, ds.bridges_ruptured);
+  EXPECT_EQ(dv.capillary_work, ds.capillary_work);
+  EXPECT_EQ(dv.viscous_work, ds.viscous_work);
+  if (s.liquid.wet()) {
+    EXPECT_GT(ds.bridges_formed, 500);
+    EXPECT_GT(ds.bridges_ruptured, 100);
+  }
+}
+
+TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
+  expect_vector_pass_bits(agitated_lattice());
+}
+
+TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
+  Scene s = agitated_lattice();
+  s.liquid.relative_volume = 1e-3;
+  expect_vector_pass_bits(s);
+  s.liquid.implicit_lubrication = true;
+  expect_vector_pass_bits(s);
 }
 
 // The same with gas (U = 0.9 m/s through the agitated lattice, 4 x 3 x 8 cells): the
