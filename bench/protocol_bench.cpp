@@ -42,6 +42,13 @@ bool smoke() { return std::getenv("WETBED_BENCH_SETTLE_TIME") != nullptr; }
 std::int64_t settle_steps() { return smoke() ? 600 : 60000; }
 std::int64_t segment_steps() { return smoke() ? 200 : 20000; }
 constexpr double dt = 5e-6;
+// The neighbour skin: 0.1 d (0.12 mm), or WETBED_PROTOCOL_SKIN (m) for the skin
+// measurement of docs/performance.md (the settled state is then re-listed at the start).
+constexpr double default_skin = 0.12e-3;
+double skin() {
+  const char* v = std::getenv("WETBED_PROTOCOL_SKIN");
+  return v ? std::strtod(v, nullptr) : default_skin;
+}
 
 Scene protocol_scene(Segment seg) {
   Scene s;
@@ -52,7 +59,7 @@ Scene protocol_scene(Segment seg) {
   s.density = 1000.0;
   s.particle_material = Material{800.0, 229.0, 0.97, 0.10};
   s.wall_material = s.particle_material;
-  s.skin = 0.1 * s.diameter;
+  s.skin = skin();
   s.dt = dt;
   s.duration = 1.0;
   s.packing.method = PackingMethod::Lattice;
@@ -96,7 +103,9 @@ const StateArchive& settled() {
   if (!state) {
     std::fprintf(stderr, "settling the protocol bed, %lld steps (once; cached in %s)...\n",
                  static_cast<long long>(settle_steps()), path.c_str());
-    Simulation sim(protocol_scene(Packed), 0);
+    Scene scene = protocol_scene(Packed);
+    scene.skin = default_skin;  // the cached state is the same for every skin measured
+    Simulation sim(scene, 0);
     sim.advance(settle_steps());
     io::Checkpoint c;
     c.case_toml = key;
@@ -111,7 +120,11 @@ const StateArchive& settled() {
 
 std::unique_ptr<Simulation> start(Segment seg, int threads) {
   const Scene scene = protocol_scene(seg);
-  if (seg != PackedWet) return std::make_unique<Simulation>(scene, settled(), threads);
+  if (seg != PackedWet) {
+    auto sim = std::make_unique<Simulation>(scene, settled(), threads);
+    if (scene.skin != default_skin) sim->refresh_forces();  // the list for this skin
+    return sim;
+  }
   // Wet: the dry settled particles with the liquid switched on (bridges form at once).
   Simulation dry(protocol_scene(Packed), settled(), 1);
   ParticleStore p = dry.particles();

@@ -42,6 +42,9 @@ inline constexpr std::size_t contact_lanes_chunk = 64;
 // The results of one chunk, lane c for pair begin + c.
 struct ContactLanes {
   static constexpr std::size_t C = contact_lanes_chunk;
+  // The lanes' pairs and members.
+  std::size_t k[C];
+  std::int32_t i[C], j[C];
   // Inputs gathered from the members.
   alignas(64) double dx[C], dy[C], dz[C], r_i[C], r_j[C], sw_x[C], sw_y[C], sw_z[C];
   alignas(64) double dvx[C], dvy[C], dvz[C], m_i[C], m_j[C], side[C];
@@ -49,7 +52,7 @@ struct ContactLanes {
   // lower id's side (zero unless touching).
   alignas(64) double s_x[C], s_y[C], s_z[C];
   // Geometry and relative motion.
-  alignas(64) double l2[C], reach2[C], gap[C], nx[C], ny[C], nz[C], v_rn[C];
+  alignas(64) double gap[C], nx[C], ny[C], nz[C], v_rn[C];
   alignas(64) double vt_x[C], vt_y[C], vt_z[C];
   // The contact law (zero unless touching): normal magnitude, tangential force, and
   // whether the pair touches / the normal force was clamped (1 or 0).
@@ -59,11 +62,12 @@ struct ContactLanes {
   alignas(64) double fx[C], fy[C], fz[C], tx[C], ty[C], tz[C];
 };
 
-// Runs the contact law over pairs [begin, end), calling epilogue(k, lanes, c) for each
-// pair k = chunk start + c in order.
-template <class Epilogue>
+// Runs the contact law over pairs [begin, end): apart(k) for a pair beyond the reach
+// (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
+// one within it, lane c, after its new spring is stored; each in increasing k.
+template <class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
-                   ContactLanes& L, Epilogue&& epilogue) {
+                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -87,16 +91,33 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
   const double r_u = a.uniform_radius, m_u = a.uniform_mass;
 
-  for (std::size_t c0 = begin; c0 < end; c0 += C) {
-    const std::size_t n = end - c0 < C ? end - c0 : C;
-    for (std::size_t c = 0; c < n; ++c) {
-      const std::int32_t i = first[c0 + c], j = second[c0 + c];
-      L.dx[c] = x[j] - x[i];
-      L.dy[c] = y[j] - y[i];
-      L.dz[c] = z[j] - z[i];
+  std::size_t k = begin;
+  while (k < end) {
+    // The next C pairs within reach; those beyond it (most of a loose bed's list) go to
+    // `apart` at once and cost no lanes.
+    std::size_t n = 0;
+    for (; k < end && n < C; ++k) {
+      const std::int32_t i = first[k], j = second[k];
+      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
       const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
-      L.r_i[c] = ri;
-      L.r_j[c] = rj;
+      const double reach = ri + rj + reach_extra;
+      if (dx * dx + dy * dy + dz * dz < reach * reach) {
+        L.k[n] = k;
+        L.i[n] = i;
+        L.j[n] = j;
+        L.dx[n] = dx;
+        L.dy[n] = dy;
+        L.dz[n] = dz;
+        L.r_i[n] = ri;
+        L.r_j[n] = rj;
+        ++n;
+      } else {
+        apart(k);
+      }
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::int32_t i = L.i[c], j = L.j[c];
+      const double ri = L.r_i[c], rj = L.r_j[c];
       // R_i w_i + R_j w_j and v_i - v_j, for the relative velocity of i's contact point.
       L.sw_x[c] = ri * wx[i] + rj * wx[j];
       L.sw_y[c] = ri * wy[i] + rj * wy[j];
@@ -107,10 +128,11 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.m_i[c] = uniform ? m_u : mass[i];
       L.m_j[c] = uniform ? m_u : mass[j];
       const double sd = id[i] < id[j] ? 1.0 : -1.0;
+      const std::size_t kc = L.k[c];
       L.side[c] = sd;
-      L.s_x[c] = sd * sx[c0 + c];
-      L.s_y[c] = sd * sy[c0 + c];
-      L.s_z[c] = sd * sz[c0 + c];
+      L.s_x[c] = sd * sx[kc];
+      L.s_y[c] = sd * sy[kc];
+      L.s_z[c] = sd * sz[kc];
     }
     // The lanes of a short chunk past its end: harmless values, results unused.
     for (std::size_t c = n; c < C; ++c) {
@@ -181,8 +203,6 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.s_x[c] = touch ? sd * s_x : 0.0;
       L.s_y[c] = touch ? sd * s_y : 0.0;
       L.s_z[c] = touch ? sd * s_z : 0.0;
-      L.l2[c] = l2;
-      L.reach2[c] = reach * reach;
       L.gap[c] = gap;
       L.nx[c] = nx;
       L.ny[c] = ny;
@@ -205,11 +225,11 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.tz[c] = touch ? nx * ft_y - ny * ft_x : 0.0;
     }
     for (std::size_t c = 0; c < n; ++c) {
-      sx[c0 + c] = L.s_x[c];
-      sy[c0 + c] = L.s_y[c];
-      sz[c0 + c] = L.s_z[c];
+      sx[L.k[c]] = L.s_x[c];
+      sy[L.k[c]] = L.s_y[c];
+      sz[L.k[c]] = L.s_z[c];
     }
-    for (std::size_t c = 0; c < n; ++c) epilogue(c0 + c, static_cast<const ContactLanes&>(L), c);
+    for (std::size_t c = 0; c < n; ++c) epilogue(L.k[c], static_cast<const ContactLanes&>(L), c);
   }
 }
 

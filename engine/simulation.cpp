@@ -428,7 +428,15 @@ void Simulation::vector_pair_pass(double spring_dt) {
     BridgeTally tally;
     WorstOverlap worst;
     ContactLanes lanes;
-    contact_lanes(args, begin, end, lanes, [&](std::size_t k, const ContactLanes& L, std::size_t c) {
+    const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
+      force[k] = PairForce{0, 0, 0, 0, 0, 0};
+      if (flags[k] == 0) return;  // zero state already (a pair neither touching nor bridged)
+      if constexpr (Wet) tally.ruptured += (flags[k] & pair_flag::bridge) != 0;
+      flags[k] = 0;
+      table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
+    };
+    contact_lanes(args, begin, end, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
+                                               __attribute__((always_inline)) {
       clamps += L.clamped[c] != 0.0;
       const bool touch = L.touch[c] != 0.0;
       if (touch) {
@@ -441,15 +449,12 @@ void Simulation::vector_pair_pass(double spring_dt) {
       std::uint8_t fl = touch ? pair_flag::contact : 0;
       if constexpr (Wet) {
         const bool before = flags[k] & pair_flag::bridge;
-        bool bridged = false;
-        double volume = 0.0;
-        if (L.l2[c] < L.reach2[c]) {
-          double h_cr = 0.0;
-          bc.pair_geometry(L.r_i[c], L.r_j[c], volume, h_cr);
-          bridged = bc.exists(L.gap[c], h_cr, before);
-          tally.formed += bridged && !before;
-          tally.alive += bridged;
-        }
+        // Within reach (contact_lanes' apart() takes the others).
+        double volume = 0.0, h_cr = 0.0;
+        bc.pair_geometry(L.r_i[c], L.r_j[c], volume, h_cr);
+        const bool bridged = bc.exists(L.gap[c], h_cr, before);
+        tally.formed += bridged && !before;
+        tally.alive += bridged;
         tally.ruptured += before && !bridged;
         if (bridged) {
           const double r_i = L.r_i[c], r_j = L.r_j[c], gap = L.gap[c];
