@@ -191,6 +191,7 @@ void BM_Size(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const std::int64_t steps = smoke() ? 20 : 200;
   std::size_t bytes = 0;
+  std::vector<std::pair<std::string, std::size_t>> parts;
   for (auto _ : state) {
     state.PauseTiming();
     auto sim = std::make_unique<Simulation>(size_scene(n), threads);
@@ -199,7 +200,16 @@ void BM_Size(benchmark::State& state) {
     sim->advance(steps);
     state.PauseTiming();
     bytes = sim->memory_bytes();
+    parts = sim->memory_breakdown();
     state.ResumeTiming();
+  }
+  // Bytes per particle of each part (Simulation::memory_breakdown), for
+  // docs/performance.md's memory table.
+  for (const auto& [name, b] : parts) {
+    std::string key = "mem_" + name;
+    for (char& ch : key)
+      if (ch == ' ') ch = '_';
+    state.counters[key] = static_cast<double>(b) / static_cast<double>(n);
   }
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(steps * n), benchmark::Counter::kIsIterationInvariantRate);

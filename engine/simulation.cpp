@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "engine/analysis.hpp"
 #include "engine/contact_lanes.hpp"
@@ -865,26 +866,47 @@ std::size_t Simulation::bridge_state_bytes() const {
          wall_tally_.size() * sizeof(BridgeTally);
 }
 
-std::size_t Simulation::memory_bytes() const {
+std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() const {
+  std::vector<std::pair<std::string, std::size_t>> parts;
   std::size_t bytes = 0;
   auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  auto part = [&](const char* name) {
+    parts.emplace_back(name, bytes);
+    bytes = 0;
+  };
   const_cast<ParticleStore&>(p_).for_each_array([&](const auto& a) { add(a); });
+  part("particles");
   add(pairs_.first);
   add(pairs_.second);
   add(pairs_.slot);
   add(pairs_.offset);
   add(pairs_.rev_offset);
   add(pairs_.rev_pair);
+  part("pair list");
   for (const auto& b : workspace_.block_partners) add(b);
   add(workspace_.counts);
-  bytes += table_.memory_bytes() + spare_table_.memory_bytes() + grid_.memory_bytes();
+  part("pair list workspace");
+  bytes += table_.memory_bytes();
+  part("pair table");
+  bytes += spare_table_.memory_bytes();
+  part("spare pair table");
   add(pair_force_);
+  part("pair forces");
   add(lub_cn_);
   add(lub_ct_);
+  part("lubrication");
+  bytes += grid_.memory_bytes();
   add(pair_clamps_);
   add(pair_overlap_);
   add(pair_tally_);
   add(block_carried_);
+  part("cell grid and block partials");
+  return parts;
+}
+
+std::size_t Simulation::memory_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto& [name, b] : memory_breakdown()) bytes += b;
   return bytes;
 }
 

@@ -12,6 +12,7 @@
 // the same bytes for any thread count.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -132,6 +133,8 @@ class Simulation {
   // workspace, both pair tables, pair forces, lubrication coefficients, cell grid, per-block
   // partials); the gas and the outputs are not included.
   std::size_t memory_bytes() const;
+  // The same by part (name, bytes), in a fixed order.
+  std::vector<std::pair<std::string, std::size_t>> memory_breakdown() const;
 
  private:
   void initialise();
