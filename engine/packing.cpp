@@ -17,8 +17,6 @@ void set_constants(const Scene& scene, ParticleStore& p) {
     p.id[i] = static_cast<std::int32_t>(i);
     p.radius[i] = r;
     p.mass[i] = m;
-    p.inv_mass[i] = 1.0 / m;
-    p.inv_inertia[i] = 1.0 / (0.4 * m * r * r);
   }
 }
 

@@ -78,7 +78,6 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   const std::size_t total = static_cast<std::size_t>(list.offset[n]);
   list.first.resize(total);
   list.second.resize(total);
-  list.slot.resize(total);
   for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
                                              std::size_t b) {
     const std::vector<std::int32_t>& partners = work.block_partners[b];
@@ -106,7 +105,6 @@ void build_pair_list_brute_force(const ParticleStore& particles, double reach,
     }
     list.offset[i + 1] = static_cast<std::int32_t>(list.first.size());
   }
-  list.slot.assign(list.size(), -1);
   index_second_members(n, list);
 }
 

@@ -24,7 +24,6 @@ struct PairForce {
 
 struct PairList {
   AlignedVector<std::int32_t> first, second;
-  AlignedVector<std::int32_t> slot;    // the pair's slot in the PairTable
   std::vector<std::int32_t> offset;      // pairs with first == i: [offset[i], offset[i+1])
   std::vector<std::int32_t> rev_offset;  // pairs with second == i: rev_pair[rev_offset[i]..]
   std::vector<std::int32_t> rev_pair;

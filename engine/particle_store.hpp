@@ -17,14 +17,16 @@ class ParticleStore {
 
   // Position, velocity, angular velocity, force and torque accumulators.
   Reals x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
-  // Constant per particle.
-  Reals radius, mass, inv_mass, inv_inertia;
+  // Constant per particle (1/m and 1/I are computed where needed: memory is the cost
+  // that matters, a division per particle is not).
+  Reals radius, mass;
   Ints id, tag;
   // Positions at the last neighbour-list build (for the displacement rebuild rule).
   Reals x_ref, y_ref, z_ref;
   // Tangential spring of the wall contact on each axis (a particle touches at most one
-  // of the two walls of an axis; the box validation guarantees it).
-  Reals wall_spring[3][3];
+  // of the two walls of an axis; the box validation guarantees it): its two components in
+  // the wall's plane, axes (a+1)%3 and (a+2)%3 (the normal one is zero by construction).
+  Reals wall_spring[3][2];
   // Wet scenes only (empty otherwise): bit a set when a liquid bridge joins the particle
   // to the nearer wall of axis a.
   Ints wall_bridge;
@@ -38,6 +40,9 @@ class ParticleStore {
   Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
   Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
   Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
+  // 1/m and 1/I of a solid sphere, I = 0.4 m R^2.
+  double inverse_mass(std::size_t i) const { return 1.0 / mass[i]; }
+  double inverse_inertia(std::size_t i) const { return 1.0 / (0.4 * mass[i] * radius[i] * radius[i]); }
   void set_position(std::size_t i, const Vec3& p) { x[i] = p.x(); y[i] = p.y(); z[i] = p.z(); }
   void set_velocity(std::size_t i, const Vec3& v) { vx[i] = v.x(); vy[i] = v.y(); vz[i] = v.z(); }
   void set_angular_velocity(std::size_t i, const Vec3& w) {
@@ -58,17 +63,17 @@ class ParticleStore {
   template <class F>
   void for_each_named_array(F&& f) {
     static const char* const names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy",
-                                        "fz", "tx", "ty", "tz", "radius", "mass", "inv_mass",
-                                        "inv_inertia", "x_ref", "y_ref", "z_ref"};
+                                        "fz", "tx", "ty", "tz", "radius", "mass", "x_ref",
+                                        "y_ref", "z_ref"};
     int k = 0;
     for (Reals* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                     &radius, &mass, &inv_mass, &inv_inertia, &x_ref, &y_ref, &z_ref})
+                     &radius, &mass, &x_ref, &y_ref, &z_ref})
       f(names[k++], *a);
-    static const char* const springs[3][3] = {{"wall_spring_xx", "wall_spring_xy", "wall_spring_xz"},
-                                              {"wall_spring_yx", "wall_spring_yy", "wall_spring_yz"},
-                                              {"wall_spring_zx", "wall_spring_zy", "wall_spring_zz"}};
+    static const char* const springs[3][2] = {{"wall_spring_xy", "wall_spring_xz"},
+                                              {"wall_spring_yz", "wall_spring_yx"},
+                                              {"wall_spring_zx", "wall_spring_zy"}};
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) f(springs[a][b], wall_spring[a][b]);
+      for (int b = 0; b < 2; ++b) f(springs[a][b], wall_spring[a][b]);
     f("id", id);
     f("tag", tag);
     if (!wall_bridge.empty()) f("wall_bridge", wall_bridge);

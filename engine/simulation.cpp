@@ -158,12 +158,12 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
     bool outside = false;
     for (std::size_t i = begin; i < end; ++i) {
       if (kick) {
-        const double a = h * p.inv_mass[i];
+        const double a = h * p.inverse_mass(i);
         p.vx[i] += a * p.fx[i];
         p.vy[i] += a * p.fy[i];
         p.vz[i] += a * p.fz[i];
         if (rotation) {
-          const double c = h * p.inv_inertia[i];
+          const double c = h * p.inverse_inertia(i);
           p.wx[i] += c * p.tx[i];
           p.wy[i] += c * p.ty[i];
           p.wz[i] += c * p.tz[i];
@@ -196,10 +196,10 @@ void Simulation::relax_lubrication(double h) {
   double work = 0.0;
   auto relax = [&](std::size_t i, std::size_t j, bool wall, const Vec3& n, double c_n, double c_t) {
     const double r_i = p.radius[i];
-    const double im_i = p.inv_mass[i], im_j = wall ? 0.0 : p.inv_mass[j];
-    const double ii_i = rotation ? p.inv_inertia[i] : 0.0;
+    const double im_i = p.inverse_mass(i), im_j = wall ? 0.0 : p.inverse_mass(j);
+    const double ii_i = rotation ? p.inverse_inertia(i) : 0.0;
     const double r_j = wall ? 0.0 : p.radius[j];
-    const double ii_j = wall || !rotation ? 0.0 : p.inv_inertia[j];
+    const double ii_j = wall || !rotation ? 0.0 : p.inverse_inertia(j);
     auto relative = [&] {
       Vec3 v = p.velocity(i) + r_i * p.angular_velocity(i).cross(n);
       if (!wall) v += -p.velocity(j) + r_j * p.angular_velocity(j).cross(n);
@@ -368,7 +368,6 @@ void Simulation::rebuild() {
       const std::int32_t old = old_table.find(key);
       const auto slot = static_cast<std::int32_t>(k);
       spare_table_.set_unindexed(slot, key, old_table, old);
-      pairs_.slot[k] = slot;
       carried += old != PairTable::npos;
     }
     block_carried_[b] = carried;
@@ -527,7 +526,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
     BridgeTally tally;
     WorstOverlap worst;
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = pairs_.first[k], j = pairs_.second[k], s = pairs_.slot[k];
+      const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+      const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
       const double r_i = p.radius[i], r_j = p.radius[j];
       const double l2 = d.squaredNorm();
@@ -675,12 +675,15 @@ void Simulation::gather_impl(bool kick) {
       if constexpr (WallBridges) {
         bc.wall_geometry(r, wall_volume, wall_h_cr);
       }
-      for (int a = 0; a < 3; ++a) {
+      // Each axis with its number known at compile time (the spring's in-plane axes).
+      auto wall = [&]<int a>() __attribute__((always_inline)) {
         const bool low = pos[a] < 0.5 * box[a];
         const bool floor = a == 2 && low;
         const double gap = (low ? pos[a] - (floor ? floor_z : 0.0) : box[a] - pos[a]) - r;
-        double* spring[3] = {&p.wall_spring[a][0][i], &p.wall_spring[a][1][i],
-                             &p.wall_spring[a][2][i]};
+        // The spring's in-plane components, axes (a+1)%3 and (a+2)%3.
+        constexpr int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+        double& spring_1 = p.wall_spring[a][0][i];
+        double& spring_2 = p.wall_spring[a][1][i];
         bool bridged = false;
         if constexpr (WallBridges) {
           const std::int32_t bit = 1 << a;
@@ -692,8 +695,8 @@ void Simulation::gather_impl(bool kick) {
           p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
         }
         if (gap >= 0.0) {
-          if (gap < zero_band) *spring[0] = *spring[1] = *spring[2] = 0.0;
-          if (!bridged) continue;
+          if (gap < zero_band) spring_1 = spring_2 = 0.0;
+          if (!bridged) return;
         }
         Vec3 n = Vec3::Zero();
         n[a] = low ? -1.0 : 1.0;
@@ -711,14 +714,15 @@ void Simulation::gather_impl(bool kick) {
           f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
                                               clamped);
           clamps += clamped;
-          Vec3 s(*spring[0], *spring[1], *spring[2]);
+          Vec3 s = Vec3::Zero();
+          s[a1] = spring_1;
+          s[a2] = spring_2;
           bool sliding = false;
           f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t,
                                                   c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
                                                   spring_dt, sliding);
-          *spring[0] = s.x();
-          *spring[1] = s.y();
-          *spring[2] = s.z();
+          spring_1 = s[a1];
+          spring_2 = s[a2];
           ++wall_contacts;
         }
         if constexpr (WallBridges) {
@@ -737,7 +741,10 @@ void Simulation::gather_impl(bool kick) {
         f += f_wall;
         wall_force += f_wall;
         t += r * n.cross(f_t);
-      }
+      };
+      wall.template operator()<0>();
+      wall.template operator()<1>();
+      wall.template operator()<2>();
       p.fx[i] = f.x();
       p.fy[i] = f.y();
       p.fz[i] = f.z();
@@ -745,12 +752,12 @@ void Simulation::gather_impl(bool kick) {
       p.ty[i] = t.y();
       p.tz[i] = t.z();
       if (kick) {
-        const double a = h * p.inv_mass[i];
+        const double a = h * p.inverse_mass(i);
         p.vx[i] += a * f.x();
         p.vy[i] += a * f.y();
         p.vz[i] += a * f.z();
         if (rotation) {
-          const double cc = h * p.inv_inertia[i];
+          const double cc = h * p.inverse_inertia(i);
           p.wx[i] += cc * t.x();
           p.wy[i] += cc * t.y();
           p.wz[i] += cc * t.z();
@@ -779,7 +786,7 @@ Diagnostics Simulation::diagnostics() {
   const ParticleStore& p = p_;
   for (std::size_t i = 0; i < p.size(); ++i) {
     d.kinetic_energy += 0.5 * p.mass[i] * p.velocity(i).squaredNorm();
-    d.rotational_energy += 0.5 / p.inv_inertia[i] * p.angular_velocity(i).squaredNorm();
+    d.rotational_energy += 0.5 / p.inverse_inertia(i) * p.angular_velocity(i).squaredNorm();
   }
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
@@ -852,7 +859,7 @@ std::vector<std::int32_t> Simulation::bridge_counts() const {
   std::vector<std::int32_t> count(p_.size(), 0);
   if (!wet_) return count;
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (table_.flags[pairs_.slot[k]] & pair_flag::bridge) {
+    if (table_.flags[k] & pair_flag::bridge) {
       ++count[pairs_.first[k]];
       ++count[pairs_.second[k]];
     }
@@ -878,7 +885,6 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   part("particles");
   add(pairs_.first);
   add(pairs_.second);
-  add(pairs_.slot);
   add(pairs_.offset);
   add(pairs_.rev_offset);
   add(pairs_.rev_pair);

@@ -105,7 +105,6 @@ void Simulation::save_state(StateArchive& a) const {
 
   a.put_ints("pairs.first", pairs_.first);
   a.put_ints("pairs.second", pairs_.second);
-  a.put_ints("pairs.slot", pairs_.slot);
   a.put_ints("pairs.offset", pairs_.offset);
   a.put_ints("pairs.rev_offset", pairs_.rev_offset);
   a.put_ints("pairs.rev_pair", pairs_.rev_pair);
@@ -162,12 +161,20 @@ void Simulation::restore_state(const StateArchive& a) {
 
   a.get_ints("pairs.first", pairs_.first);
   a.get_ints("pairs.second", pairs_.second);
-  a.get_ints("pairs.slot", pairs_.slot);
   a.get_ints("pairs.offset", pairs_.offset);
   a.get_ints("pairs.rev_offset", pairs_.rev_offset);
   a.get_ints("pairs.rev_pair", pairs_.rev_pair);
-  if (pairs_.second.size() != pairs_.first.size() || pairs_.slot.size() != pairs_.first.size())
+  if (pairs_.second.size() != pairs_.first.size())
     throw StateError("the checkpoint's pair list is malformed");
+  // Pair k's state is in table slot k (checkpoints before the slot index was dropped
+  // wrote it, always the identity).
+  if (a.has("pairs.slot")) {
+    std::vector<std::int32_t> slot;
+    a.get_ints("pairs.slot", slot);
+    for (std::size_t k = 0; k < slot.size(); ++k)
+      if (slot[k] != static_cast<std::int32_t>(k))
+        throw StateError("the checkpoint's pair table is not in pair-list order");
+  }
 
   std::vector<PairTable::Key> keys;
   a.get_ints("table.keys", keys);
@@ -178,7 +185,8 @@ void Simulation::restore_state(const StateArchive& a) {
   a.get_reals_sized("table.spring_y", table_.spring_y);
   a.get_reals_sized("table.spring_z", table_.spring_z);
   std::vector<std::int64_t> flags = a.int_array("table.flags");
-  if (flags.size() != keys.size()) throw StateError("the checkpoint's pair table is malformed");
+  if (flags.size() != keys.size() || keys.size() != pairs_.size())
+    throw StateError("the checkpoint's pair table is malformed");
   for (std::size_t s = 0; s < keys.size(); ++s) table_.flags[s] = static_cast<std::uint8_t>(flags[s]);
   pair_force_.resize(pairs_.size());
 

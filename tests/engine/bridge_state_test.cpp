@@ -33,7 +33,7 @@ TEST(BridgeState, DrySceneHoldsNoBridgeStateAndEvaluatesNoBridge) {
   EXPECT_EQ(d.bridges + d.wall_bridges + d.bridges_formed, 0);
   EXPECT_GT(d.pair_contacts, 0);  // it did collide
   for (std::size_t k = 0; k < dry.pairs().size(); ++k)
-    EXPECT_EQ(dry.pair_table().flags[dry.pairs().slot[k]] & pair_flag::bridge, 0);
+    EXPECT_EQ(dry.pair_table().flags[k] & pair_flag::bridge, 0);
 }
 
 TEST(BridgeState, WetSceneCountsItsBridgesConsistently) {

@@ -106,7 +106,7 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
     const PairTable& t = sim.pair_table();
     const PairList& l = sim.pairs();
     for (std::size_t k = 0; k < l.size(); ++k) {
-      const std::int32_t slot = l.slot[k];
+      const auto slot = static_cast<std::int32_t>(k);  // pair k's state is in slot k
       if (!t.flags[slot]) continue;
       out[PairTable::key(sim.particles().id[l.first[k]], sim.particles().id[l.second[k]])] =
           Vec3(t.spring_x[slot], t.spring_y[slot], t.spring_z[slot]);
