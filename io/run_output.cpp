@@ -400,7 +400,8 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   json += fmt::format("  \"wall_seconds\": {:.6g},\n  \"steps\": {},\n", s.wall_seconds, s.steps);
   json += fmt::format("  \"particle_steps_per_second\": {:.6g},\n  \"threads\": {},\n",
                       s.particle_steps_per_second, s.threads);
-  json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g}", particles_, s.weight);
+  json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g},\n  \"memory_bytes\": {}", particles_,
+                      s.weight, s.memory_bytes);
   for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
   for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
   if (wet_) {

@@ -30,6 +30,7 @@ struct RunSummary {
   std::int64_t steps = 0;
   double particle_steps_per_second = 0.0;
   int threads = 0;
+  std::size_t memory_bytes = 0;  // the particle phase (Simulation::memory_bytes) at the end
   Diagnostics final_state;
   double weight = 0.0;  // total particle weight, N
 };

@@ -34,6 +34,10 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
   fmt::print("  simulated         {:.4f} s in {} steps of {:.4g} s\n", d.time, s.steps, sc.dt);
   fmt::print("  wall time         {:.1f} s on {} threads: {:.3g} particle-steps/s\n",
              s.wall_seconds, s.threads, s.particle_steps_per_second);
+  fmt::print("  memory            {:.1f} MB for the particles, pairs and cells ({:.0f} B per particle; "
+             "the gas and the output not counted)\n",
+             static_cast<double>(s.memory_bytes) * 1e-6,
+             static_cast<double>(s.memory_bytes) / static_cast<double>(std::max<std::int64_t>(1, sc.particle_count)));
   fmt::print("  kinetic energy    {:.4g} J translational, {:.4g} J rotational\n",
              d.kinetic_energy, d.rotational_energy);
   fmt::print("  contacts          {} particle-particle, {} particle-wall; max overlap {:.3g} m "
@@ -259,6 +263,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
                 summary.wall_seconds
           : 0.0;
   summary.final_state = last;
+  summary.memory_bytes = sim->memory_bytes();
   std::optional<BedResults> results;
   if (analysis) results = analysis->results();
   output.finish(summary, results ? &*results : nullptr);

@@ -83,6 +83,11 @@ class RunOutputs(unittest.TestCase):
         self.assertEqual(s["status"], "completed")
         self.assertEqual(s["particles"], 300)
         self.assertGreater(s["particle_steps_per_second"], 0)
+        # The particle phase's memory: at least the particle arrays (20 reals, 6 wall
+        # springs, 2 ints: 216 B each), and far below 2 kB per particle (a settled bed
+        # holds ~650 B, docs/performance.md).
+        self.assertGreaterEqual(s["memory_bytes"], 216 * 300)
+        self.assertLess(s["memory_bytes"], 2000 * 300)
 
     def test_xdmf_points_at_datasets_of_the_right_shape(self):
         tree = ET.parse(os.path.join(self.out, "settle.xdmf"))
