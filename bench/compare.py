@@ -35,7 +35,12 @@ def run_suite(binary, out, repetitions, filt):
     if filt:
         cmd.append(f"--benchmark_filter={filt}")
     print("+", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True, cwd=os.path.dirname(out))
+    # The binaries run in the output's directory: a relative cache directory is the
+    # caller's, so make it absolute first.
+    env = dict(os.environ)
+    if env.get("WETBED_BENCH_CACHE"):
+        env["WETBED_BENCH_CACHE"] = os.path.abspath(env["WETBED_BENCH_CACHE"])
+    subprocess.run(cmd, check=True, cwd=os.path.dirname(out), env=env)
 
 
 def medians(path):

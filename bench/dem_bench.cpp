@@ -64,11 +64,20 @@ void BM_Rebuild(benchmark::State& state) {
 }
 
 // One whole step as advance() runs it (rebuilds included when the skin rule asks).
+// Rebuilds per step over the timed loop (the restored bed has no tangential springs and
+// creeps as they load, so it rebuilds now and then).
+void set_rebuild_rate(benchmark::State& state, const Simulation& sim, std::int64_t before) {
+  state.counters["rebuilds_per_step"] = benchmark::Counter(
+      static_cast<double>(sim.rebuilds() - before) / static_cast<double>(state.iterations()));
+}
+
 void BM_Step(benchmark::State& state) {
   auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
   set_bridges(state, *sim);
+  const std::int64_t rebuilds = sim->rebuilds();
   for (auto _ : state) sim->advance(1);
   set_rate(state, *sim);
+  set_rebuild_rate(state, *sim, rebuilds);
 }
 
 // The pair pass and the step with the scalar contact law pair by pair, the reference the
@@ -85,8 +94,10 @@ void BM_PairPassScalar(benchmark::State& state) {
 void BM_StepScalar(benchmark::State& state) {
   auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
   sim->set_vector_pair_pass(false);
+  const std::int64_t rebuilds = sim->rebuilds();
   for (auto _ : state) sim->advance(1);
   set_rate(state, *sim);
+  set_rebuild_rate(state, *sim, rebuilds);
 }
 
 // {threads, bed}: 1, 2 and all threads, dry and wet.

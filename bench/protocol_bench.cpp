@@ -118,18 +118,26 @@ const StateArchive& settled() {
   return *state;
 }
 
+// WETBED_PROTOCOL_SCALAR=1 runs the scalar contact law (the reference the vector pass
+// matches to the bit), for an A/B of the pair pass on the protocol's work.
+std::unique_ptr<Simulation> scalar_if_asked(std::unique_ptr<Simulation> sim) {
+  if (const char* v = std::getenv("WETBED_PROTOCOL_SCALAR"); v && std::string(v) == "1")
+    sim->set_vector_pair_pass(false);
+  return sim;
+}
+
 std::unique_ptr<Simulation> start(Segment seg, int threads) {
   const Scene scene = protocol_scene(seg);
   if (seg != PackedWet) {
     auto sim = std::make_unique<Simulation>(scene, settled(), threads);
     if (scene.skin != default_skin) sim->refresh_forces();  // the list for this skin
-    return sim;
+    return scalar_if_asked(std::move(sim));
   }
   // Wet: the dry settled particles with the liquid switched on (bridges form at once).
   Simulation dry(protocol_scene(Packed), settled(), 1);
   ParticleStore p = dry.particles();
   p.wall_bridge.clear();
-  return std::make_unique<Simulation>(scene, std::move(p), threads);
+  return scalar_if_asked(std::make_unique<Simulation>(scene, std::move(p), threads));
 }
 
 void BM_Protocol(benchmark::State& state, Segment seg) {

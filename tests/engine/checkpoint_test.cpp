@@ -129,5 +129,30 @@ TEST(Checkpoint, RefusesAStateOfAnotherScene) {
   EXPECT_THROW(small.restore_state(saved), StateError);
 }
 
+// Checkpoints written before the pair list dropped its slot index hold "pairs.slot" (the
+// identity) and nine wall-spring arrays: they still load and continue bit for bit; a slot
+// index that is not the identity cannot be, and is refused.
+TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
+  const Scene s = agitated(0.0, false);
+  Simulation run(s, 1);
+  run.advance(500);
+  StateArchive saved;
+  run.save_state(saved);
+  StateArchive old_layout = saved;
+  std::vector<std::int64_t> slot(run.pairs().size());
+  for (std::size_t k = 0; k < slot.size(); ++k) slot[k] = static_cast<std::int64_t>(k);
+  old_layout.put_ints("pairs.slot", slot);
+  old_layout.put_reals("particle.wall_spring_xx", std::vector<double>(run.particles().size(), 0.0));
+  Simulation resumed(s, old_layout, 1);
+  run.advance(300);
+  resumed.advance(300);
+  EXPECT_EQ(std::memcmp(run.particles().x.data(), resumed.particles().x.data(),
+                        run.particles().size() * sizeof(double)), 0);
+  ASSERT_GT(slot.size(), 2u);
+  std::swap(slot[0], slot[1]);
+  old_layout.put_ints("pairs.slot", slot);
+  EXPECT_THROW(Simulation(s, old_layout, 1), StateError);
+}
+
 }  // namespace
 }  // namespace wetbed
