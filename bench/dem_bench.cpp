@@ -30,9 +30,11 @@ void set_rate(benchmark::State& state, const Simulation& sim) {
 
 Bed bed_of(const benchmark::State& state) { return state.range(1) ? Bed::Wet : Bed::Dry; }
 
-// Contact (and, wet, bridge) forces of every listed pair (springs advanced by dt).
-void BM_PairPass(benchmark::State& state) {
+// Contact (and, wet, bridge) forces of every listed pair (springs advanced by dt); the
+// contact law as vector code, or (vector = false) the scalar reference.
+void run_pair_pass(benchmark::State& state, bool vector) {
   auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  sim->set_vector_pair_pass(vector);
   set_bridges(state, *sim);
   const double dt = sim->scene().dt;
   sim->in_arena([&] {
@@ -40,6 +42,7 @@ void BM_PairPass(benchmark::State& state) {
   });
   set_rate(state, *sim);
 }
+void BM_PairPass(benchmark::State& state) { run_pair_pass(state, true); }
 
 // Per-particle gather of the pair forces, walls and gravity (without the
 // closing half kick, so that the state does not drift between iterations).
@@ -63,42 +66,29 @@ void BM_Rebuild(benchmark::State& state) {
   set_rate(state, *sim);
 }
 
-// One whole step as advance() runs it (rebuilds included when the skin rule asks).
-// Rebuilds per step over the timed loop (the restored bed has no tangential springs and
-// creeps as they load, so it rebuilds now and then).
+// Rebuilds per step over the timed loop, so that a step figure says whether it holds
+// rebuilds (0 in the settled bed, session 7).
 void set_rebuild_rate(benchmark::State& state, const Simulation& sim, std::int64_t before) {
   state.counters["rebuilds_per_step"] = benchmark::Counter(
       static_cast<double>(sim.rebuilds() - before) / static_cast<double>(state.iterations()));
 }
 
-void BM_Step(benchmark::State& state) {
+// One whole step as advance() runs it (rebuilds included when the skin rule asks).
+void run_step(benchmark::State& state, bool vector) {
   auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
+  sim->set_vector_pair_pass(vector);
   set_bridges(state, *sim);
   const std::int64_t rebuilds = sim->rebuilds();
   for (auto _ : state) sim->advance(1);
   set_rate(state, *sim);
   set_rebuild_rate(state, *sim, rebuilds);
 }
+void BM_Step(benchmark::State& state) { run_step(state, true); }
 
 // The pair pass and the step with the scalar contact law pair by pair, the reference the
 // vector pass (the default) matches to the bit: the speed-up measured in one run.
-void BM_PairPassScalar(benchmark::State& state) {
-  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
-  sim->set_vector_pair_pass(false);
-  const double dt = sim->scene().dt;
-  sim->in_arena([&] {
-    for (auto _ : state) sim->pair_pass(dt);
-  });
-  set_rate(state, *sim);
-}
-void BM_StepScalar(benchmark::State& state) {
-  auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
-  sim->set_vector_pair_pass(false);
-  const std::int64_t rebuilds = sim->rebuilds();
-  for (auto _ : state) sim->advance(1);
-  set_rate(state, *sim);
-  set_rebuild_rate(state, *sim, rebuilds);
-}
+void BM_PairPassScalar(benchmark::State& state) { run_pair_pass(state, false); }
+void BM_StepScalar(benchmark::State& state) { run_step(state, false); }
 
 // {threads, bed}: 1, 2 and all threads, dry and wet.
 #define WETBED_THREADS                                                          \

@@ -64,8 +64,10 @@ struct ContactLanes {
 
 // Runs the contact law over pairs [begin, end): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
-// one within it, lane c, after its new spring is stored; each in increasing k.
-template <class Apart, class Epilogue>
+// one within it, lane c, after its new spring is stored; each in increasing k. Without
+// Bridges the lanes' geometry, relative motion and contact-law parts (nx .. ft_z) are not
+// stored: the epilogue may read only r_i, r_j, gap, touch, clamped and the pair force.
+template <bool Bridges, class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
                    ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
@@ -204,17 +206,19 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.s_y[c] = touch ? sd * s_y : 0.0;
       L.s_z[c] = touch ? sd * s_z : 0.0;
       L.gap[c] = gap;
-      L.nx[c] = nx;
-      L.ny[c] = ny;
-      L.nz[c] = nz;
-      L.v_rn[c] = v_rn;
-      L.vt_x[c] = vt_x;
-      L.vt_y[c] = vt_y;
-      L.vt_z[c] = vt_z;
-      L.f_n[c] = touch ? f_n : 0.0;
-      L.ft_x[c] = touch ? ft_x : 0.0;
-      L.ft_y[c] = touch ? ft_y : 0.0;
-      L.ft_z[c] = touch ? ft_z : 0.0;
+      if constexpr (Bridges) {  // what the bridge laws of the epilogue need
+        L.nx[c] = nx;
+        L.ny[c] = ny;
+        L.nz[c] = nz;
+        L.v_rn[c] = v_rn;
+        L.vt_x[c] = vt_x;
+        L.vt_y[c] = vt_y;
+        L.vt_z[c] = vt_z;
+        L.f_n[c] = touch ? f_n : 0.0;
+        L.ft_x[c] = touch ? ft_x : 0.0;
+        L.ft_y[c] = touch ? ft_y : 0.0;
+        L.ft_z[c] = touch ? ft_z : 0.0;
+      }
       L.touch[c] = touch ? 1.0 : 0.0;
       L.clamped[c] = touch & clamped ? 1.0 : 0.0;
       L.fx[c] = touch ? -f_n * nx + ft_x : 0.0;

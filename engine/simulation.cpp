@@ -435,7 +435,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
-    contact_lanes(args, begin, end, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
+    contact_lanes<Wet>(args, begin, end, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
                                                __attribute__((always_inline)) {
       clamps += L.clamped[c] != 0.0;
       const bool touch = L.touch[c] != 0.0;
