@@ -29,40 +29,32 @@ void CellGrid::configure(const Vec3& box, double min_width) {
   std::sort(by_code.begin(), by_code.end(),
             [&](std::int32_t a, std::int32_t b) { return code[a] < code[b]; });
   rank_of_linear_.assign(total, 0);
-  coords_of_rank_.resize(total);
-  for (int r = 0; r < total; ++r) {
-    const int lin = by_code[r];
-    rank_of_linear_[lin] = r;
-    coords_of_rank_[r] = {lin % n_[0], (lin / n_[0]) % n_[1], lin / (n_[0] * n_[1])};
-  }
+  for (int r = 0; r < total; ++r) rank_of_linear_[by_code[r]] = r;
   cell_start_.assign(total + 1, 0);
   sorted_ = false;
 }
 
-std::int32_t CellGrid::cell_of_point(double px, double py, double pz) const {
+std::array<int, 3> CellGrid::coords_of_point(double px, double py, double pz) const {
   const double p[3] = {px, py, pz};
-  int c[3];
+  std::array<int, 3> c;
   for (int a = 0; a < 3; ++a)
     c[a] = std::clamp(static_cast<int>(std::floor(p[a] * inv_size_[a])), 0, n_[a] - 1);
-  return rank_of_linear_[(c[2] * n_[1] + c[1]) * n_[0] + c[0]];
+  return c;
 }
 
 void CellGrid::bin(const ParticleStore& particles) {
   const std::size_t n = particles.size();
-  cell_of_particle_.resize(n);
+  // cell_start_[c] counts cell c, then (scanned) holds its end; placing the particles
+  // from the last, each at --cell_start_[c], leaves the starts, in index order within a
+  // cell, with neither a cursor nor a cell-per-particle array (the cell is recomputed).
+  auto cell = [&](std::size_t i) { return cell_of_point(particles.x[i], particles.y[i], particles.z[i]); };
   std::fill(cell_start_.begin(), cell_start_.end(), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t c = cell_of_point(particles.x[i], particles.y[i], particles.z[i]);
-    cell_of_particle_[i] = c;
-    ++cell_start_[c + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell(i)];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   cell_particles_.resize(n);
-  std::vector<std::int32_t>& cursor = cursor_;
-  cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
   sorted_ = true;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t pos = cursor[cell_of_particle_[i]]++;
+  for (std::size_t i = n; i-- > 0;) {
+    const std::int32_t pos = --cell_start_[cell(i)];
     cell_particles_[pos] = static_cast<std::int32_t>(i);
     sorted_ = sorted_ && pos == static_cast<std::int32_t>(i);
   }

@@ -15,14 +15,17 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/pair_list.hpp"
+
 namespace wetbed {
 
 struct ContactLaneArgs {
   // Particle state (structure of arrays).
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
   const std::int32_t* id;
-  // The pair list; pair k's table slot is k.
-  const std::int32_t *first, *second;
+  // The pair list's second members (the first ones come from a FirstMembers); pair k's
+  // table slot is k.
+  const std::int32_t* second;
   // The pair table's springs (kept from the lower id's side), by slot: read, and written
   // with the new spring (zero where the pair does not touch).
   double *spring_x, *spring_y, *spring_z;
@@ -62,14 +65,16 @@ struct ContactLanes {
   alignas(64) double fx[C], fy[C], fz[C], tx[C], ty[C], tz[C];
 };
 
-// Runs the contact law over pairs [begin, end): apart(k) for a pair beyond the reach
+// Runs the contact law over pairs [begin, end), their first members from `first` (made
+// for pair begin): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
 // one within it, lane c, after its new spring is stored; each in increasing k. Without
 // Bridges the lanes' geometry, relative motion and contact-law parts (nx .. ft_z) are not
 // stored: the epilogue may read only r_i, r_j, gap, touch, clamped and the pair force.
 template <bool Bridges, class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
-                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
+                   FirstMembers& first, ContactLanes& L, Apart&& apart,
+                   Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -83,7 +88,6 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   const double* __restrict radius = a.radius;
   const double* __restrict mass = a.mass;
   const std::int32_t* __restrict id = a.id;
-  const std::int32_t* __restrict first = a.first;
   const std::int32_t* __restrict second = a.second;
   double* __restrict sx = a.spring_x;
   double* __restrict sy = a.spring_y;
@@ -99,7 +103,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
     // `apart` at once and cost no lanes.
     std::size_t n = 0;
     for (; k < end && n < C; ++k) {
-      const std::int32_t i = first[k], j = second[k];
+      const std::int32_t i = first(k), j = second[k];
       const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
       const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
       const double reach = ri + rj + reach_extra;

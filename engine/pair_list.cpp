@@ -1,5 +1,6 @@
 #include "engine/pair_list.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 #include "engine/parallel.hpp"
@@ -18,14 +19,20 @@ bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double r
 }
 }  // namespace
 
+std::int32_t PairList::first_of(std::size_t k) const {
+  const auto it = std::upper_bound(offset.begin(), offset.end(), static_cast<std::int32_t>(k));
+  return static_cast<std::int32_t>(it - offset.begin()) - 1;
+}
+
 void index_second_members(std::size_t n, PairList& list) {
+  // Counts, scanned to ends, then each pair placed from the last at --end: the starts
+  // remain, pairs ascending within a particle, and no cursor array is allocated.
   list.rev_offset.assign(n + 1, 0);
-  for (const std::int32_t j : list.second) ++list.rev_offset[j + 1];
+  for (const std::int32_t j : list.second) ++list.rev_offset[j];
   std::partial_sum(list.rev_offset.begin(), list.rev_offset.end(), list.rev_offset.begin());
   list.rev_pair.resize(list.size());
-  std::vector<std::int32_t> cursor(list.rev_offset.begin(), list.rev_offset.end() - 1);
-  for (std::size_t k = 0; k < list.size(); ++k)
-    list.rev_pair[cursor[list.second[k]]++] = static_cast<std::int32_t>(k);
+  for (std::size_t k = list.size(); k-- > 0;)
+    list.rev_pair[--list.rev_offset[list.second[k]]] = static_cast<std::int32_t>(k);
 }
 
 void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach,
@@ -33,7 +40,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   const std::size_t n = particles.size();
   const std::size_t nb = block_count(n, particles_per_block);
   work.block_partners.resize(nb);
-  work.counts.assign(n, 0);
+  list.offset.assign(n + 1, 0);  // pass 1 counts particle i's partners in offset[i + 1]
   const auto& members = grid.cell_particles();
 
   // Pass 1 (parallel): each block collects its particles' partners, in a fixed order:
@@ -46,8 +53,8 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
     std::vector<std::int32_t>& out = work.block_partners[b];
     out.clear();
     for (std::size_t i = begin; i < end; ++i) {
-      const std::int32_t own = grid.cell_of_particle(i);
-      const auto& c = grid.coords(own);
+      const std::array<int, 3> c = grid.coords_of_point(particles.x[i], particles.y[i], particles.z[i]);
+      const std::int32_t own = grid.rank(c[0], c[1], c[2]);
       std::int32_t found = 0;
       for (std::int32_t m = grid.cell_start(own); m < grid.cell_start(own + 1); ++m) {
         const std::int32_t j = members[m];
@@ -67,26 +74,21 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
               ++found;
             }
           }
-      work.counts[i] = found;
+      list.offset[i + 1] = found;
     }
   });
 
   // Scan, then copy the blocks into place (parallel).
-  list.offset.resize(n + 1);
-  list.offset[0] = 0;
-  std::partial_sum(work.counts.begin(), work.counts.end(), list.offset.begin() + 1);
+  std::partial_sum(list.offset.begin(), list.offset.end(), list.offset.begin());
   const std::size_t total = static_cast<std::size_t>(list.offset[n]);
-  list.first.resize(total);
   list.second.resize(total);
   for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
                                              std::size_t b) {
     const std::vector<std::int32_t>& partners = work.block_partners[b];
     std::size_t src = 0;
     for (std::size_t i = begin; i < end; ++i)
-      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-        list.first[k] = static_cast<std::int32_t>(i);
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
         list.second[k] = partners[src++];
-      }
   });
   index_second_members(n, list);
 }
@@ -94,16 +96,14 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
 void build_pair_list_brute_force(const ParticleStore& particles, double reach,
                                  PairList& list) {
   const std::size_t n = particles.size();
-  list.first.clear();
   list.second.clear();
   list.offset.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       if (!within_reach(particles, i, j, reach)) continue;
-      list.first.push_back(static_cast<std::int32_t>(i));
       list.second.push_back(static_cast<std::int32_t>(j));
     }
-    list.offset[i + 1] = static_cast<std::int32_t>(list.first.size());
+    list.offset[i + 1] = static_cast<std::int32_t>(list.second.size());
   }
   index_second_members(n, list);
 }

@@ -1,133 +1,85 @@
 #include "engine/pair_table.hpp"
 
-#include <cassert>
+#include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace wetbed {
 
-namespace {
-std::size_t next_pow2(std::size_t n) {
-  std::size_t c = 16;
-  while (c < n) c <<= 1;
-  return c;
-}
-}  // namespace
-
-void PairTable::clear() {
-  keys_.clear();
-  spring_x.clear();
-  spring_y.clear();
-  spring_z.clear();
-  flags.clear();
-  std::fill(index_.begin(), index_.end(), empty_bucket);
-  erased_ = 0;
-  tombstones_ = 0;
-  indexed_ = true;
-}
-
-void PairTable::reserve(std::size_t n) {
-  keys_.reserve(n);
-  spring_x.reserve(n);
-  spring_y.reserve(n);
-  spring_z.reserve(n);
-  flags.reserve(n);
-}
-
-void PairTable::push_slot(Key k) {
-  keys_.push_back(k);
-  spring_x.push_back(0.0);
-  spring_y.push_back(0.0);
-  spring_z.push_back(0.0);
-  flags.push_back(0);
-}
-
-void PairTable::resize_unindexed(std::size_t n) {
-  indexed_ = false;
-  erased_ = 0;
-  keys_.resize(n);
+void PairTable::resize(std::size_t n) {
   spring_x.resize(n);
   spring_y.resize(n);
   spring_z.resize(n);
   flags.resize(n);
 }
 
-void PairTable::rebuild_index(std::size_t min_capacity) {
-  index_.assign(next_pow2(2 * min_capacity), empty_bucket);
-  tombstones_ = 0;
-  const std::size_t mask = index_.size() - 1;
-  for (std::size_t s = 0; s < keys_.size(); ++s) {
-    if (keys_[s] == erased_key) continue;
-    std::size_t b = hash(keys_[s]) & mask;
-    while (index_[b] != empty_bucket) b = (b + 1) & mask;
-    index_[b] = static_cast<std::int32_t>(s);
+// The buffer is the pair forces' storage, used as bytes (memcpy in and out) while no
+// pair force lives in it.
+std::size_t PairCarry::collect(const PairTable& table, const PairList& pairs,
+                               std::span<const std::int32_t> id, std::span<PairForce> buffer) {
+  static_assert(sizeof(Live) + sizeof(Record) <= sizeof(PairForce));
+  if (pairs.size() != table.size() || buffer.size() < table.size())
+    throw std::logic_error("PairCarry::collect: the table, pair list and buffer differ in size");
+  bytes_ = reinterpret_cast<std::byte*>(buffer.data());
+  capacity_ = buffer.size() * sizeof(PairForce);
+  live_ = 0;
+  for (std::size_t k = 0; k < table.size(); ++k) live_ += table.flags[k] != 0;
+  // Live entry q at the end: its bytes start at capacity - (live - q) * sizeof(Live).
+  std::byte* tail = bytes_ + capacity_ - live_ * sizeof(Live);
+  std::size_t q = 0;
+  pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+    if (table.flags[k] == 0) return;
+    const Live e{id[i], id[j], static_cast<std::int32_t>(k), 0};
+    std::memcpy(tail + q++ * sizeof(Live), &e, sizeof(Live));
+  });
+  return live_;
+}
+
+void PairCarry::sort(const PairTable& old_table, std::span<const std::int32_t> place_of) {
+  const std::byte* tail = bytes_ + capacity_ - live_ * sizeof(Live);
+  auto live = [&](std::size_t q) {
+    Live e;
+    std::memcpy(&e, tail + q * sizeof(Live), sizeof(Live));
+    return e;
+  };
+  // Counting sort by the lower place: group_[p] first counts, then ends, then (each
+  // record placed at --group_[p]) starts.
+  group_.assign(place_of.size() + 1, 0);
+  for (std::size_t q = 0; q < live_; ++q) {
+    const Live e = live(q);
+    ++group_[std::min(place_of[e.id_a], place_of[e.id_b])];
   }
-  indexed_ = true;
-}
-
-std::int32_t PairTable::find(Key k) const {
-  assert(indexed_);
-  if (index_.empty()) return npos;
-  const std::size_t mask = index_.size() - 1;
-  for (std::size_t b = hash(k) & mask;; b = (b + 1) & mask) {
-    const std::int32_t s = index_[b];
-    if (s == empty_bucket) return npos;
-    if (s >= 0 && keys_[s] == k) return s;
-  }
-}
-
-std::int32_t PairTable::insert(Key k) {
-  if (k == erased_key) throw std::invalid_argument("PairTable: reserved key");
-  if (!indexed_) rebuild_index(keys_.size());
-  if (const std::int32_t s = find(k); s != npos) return s;
-  // Keep the load (slots plus tombstones) at or below one half.
-  if (2 * (keys_.size() - erased_ + tombstones_ + 1) > index_.size())
-    rebuild_index(keys_.size() - erased_ + 1);
-  const std::size_t mask = index_.size() - 1;
-  std::size_t b = hash(k) & mask;
-  while (index_[b] >= 0) b = (b + 1) & mask;
-  if (index_[b] == tombstone) --tombstones_;
-  push_slot(k);
-  index_[b] = static_cast<std::int32_t>(keys_.size() - 1);
-  return index_[b];
-}
-
-bool PairTable::erase(Key k) {
-  if (!indexed_) rebuild_index(keys_.size());
-  if (index_.empty()) return false;
-  const std::size_t mask = index_.size() - 1;
-  for (std::size_t b = hash(k) & mask;; b = (b + 1) & mask) {
-    const std::int32_t s = index_[b];
-    if (s == empty_bucket) return false;
-    if (s >= 0 && keys_[s] == k) {
-      index_[b] = tombstone;
-      ++tombstones_;
-      keys_[s] = erased_key;
-      flags[s] = 0;
-      ++erased_;
-      return true;
-    }
+  std::int32_t end = 0;
+  for (std::int32_t& g : group_) g = end += g;
+  // Record r ends at (r + 1) * sizeof(Record) <= live * 32 <= capacity - live * 16 (as
+  // live <= table entries <= buffer entries of 48 bytes): writes never reach the ids.
+  for (std::size_t q = 0; q < live_; ++q) {
+    const Live e = live(q);
+    const std::int32_t pa = place_of[e.id_a], pb = place_of[e.id_b];
+    const auto k = static_cast<std::size_t>(e.entry);
+    const Record r{old_table.spring_x[k], old_table.spring_y[k], old_table.spring_z[k],
+                   pa < pb ? e.id_b : e.id_a, old_table.flags[k]};
+    const std::int32_t at = --group_[std::min(pa, pb)];
+    std::memcpy(bytes_ + static_cast<std::size_t>(at) * sizeof(Record), &r, sizeof(Record));
   }
 }
 
-void PairTable::compact(bool live_only) {
-  std::size_t out = 0;
-  for (std::size_t s = 0; s < keys_.size(); ++s) {
-    if (keys_[s] == erased_key) continue;
-    if (live_only && flags[s] == 0) continue;
-    keys_[out] = keys_[s];
-    spring_x[out] = spring_x[s];
-    spring_y[out] = spring_y[s];
-    spring_z[out] = spring_z[s];
-    flags[out] = flags[s];
-    ++out;
+bool PairCarry::carry(std::int32_t i, std::int32_t j, std::int32_t id_i, std::int32_t id_j,
+                      PairTable& table, std::size_t k) const {
+  const std::int32_t g = std::min(i, j), other = i < j ? id_j : id_i;
+  for (std::int32_t at = group_[g]; at < group_[g + 1]; ++at) {
+    Record r;
+    std::memcpy(&r, bytes_ + static_cast<std::size_t>(at) * sizeof(Record), sizeof(Record));
+    if (r.other_id != other) continue;
+    table.spring_x[k] = r.spring_x;
+    table.spring_y[k] = r.spring_y;
+    table.spring_z[k] = r.spring_z;
+    table.flags[k] = static_cast<std::uint8_t>(r.flags);
+    return true;
   }
-  keys_.resize(out);
-  spring_x.resize(out);
-  spring_y.resize(out);
-  spring_z.resize(out);
-  flags.resize(out);
-  erased_ = 0;
-  rebuild_index(out);
+  table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
+  table.flags[k] = 0;
+  return false;
 }
 
 }  // namespace wetbed

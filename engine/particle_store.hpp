@@ -55,6 +55,7 @@ class ParticleStore {
 
   // Index of the particle with stable id `pid` (ids are 0..n-1).
   std::int32_t index_of(std::int32_t pid) const { return index_of_id_[pid]; }
+  std::span<const std::int32_t> index_of_ids() const { return index_of_id_; }
   void rebuild_id_index();
 
   // Every per-particle array, so that reordering (and checkpointing) can never forget

@@ -227,12 +227,12 @@ void Simulation::relax_lubrication(double h) {
     }
     work += 0.5 * m_t * (v_rt.squaredNorm() - v_rt_new.squaredNorm());
   };
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    if (!(lub_cn_[k] > 0.0 || lub_ct_[k] > 0.0)) continue;
-    const auto i = static_cast<std::size_t>(pairs_.first[k]), j = static_cast<std::size_t>(pairs_.second[k]);
+  pairs_.for_each([&](std::size_t k, std::int32_t pi, std::int32_t pj) {
+    if (!(lub_cn_[k] > 0.0 || lub_ct_[k] > 0.0)) return;
+    const auto i = static_cast<std::size_t>(pi), j = static_cast<std::size_t>(pj);
     const Vec3 d = p.position(j) - p.position(i);
     relax(i, j, false, d / d.norm(), lub_cn_[k], lub_ct_[k]);
-  }
+  });
   if (!p.wall_bridge.empty()) {
     const BridgeConstants& bc = bridge_;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -293,7 +293,7 @@ void Simulation::check_overlaps() const {
   msg.precision(4);
   if (pw.fraction >= ww.fraction) {
     const auto k = static_cast<std::size_t>(pw.where);
-    const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+    const std::int32_t i = pairs_.first_of(k), j = pairs_.second[k];
     const double rel = (p_.velocity(i) - p_.velocity(j)).norm();
     msg << "particles " << p_.id[i] << " and " << p_.id[j] << " overlap by "
         << 100.0 * pw.fraction << " % of the smaller radius (limit " << 100.0 * limit
@@ -344,7 +344,23 @@ void Simulation::find_uniform_spheres() {
   }
 }
 
-void Simulation::rebuild() {
+void Simulation::rebuild() { rebuild_impl({}); }
+
+void Simulation::rebuild_reordered(std::span<const std::int32_t> order) {
+  if (order.size() != p_.size())
+    throw std::invalid_argument("Simulation::rebuild_reordered: the order has " +
+                                std::to_string(order.size()) + " entries for " +
+                                std::to_string(p_.size()) + " particles");
+  rebuild_impl(order);
+}
+
+void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
+  // The live pair state, by stable ids, into the pair forces (dead until the next pair
+  // pass), while the old list still names the particles by their places in memory.
+  pair_force_.resize(std::max(pair_force_.size(), table_.size()));
+  const std::size_t live = carry_.collect(table_, pairs_, p_.id, pair_force_);
+  if (!order.empty()) p_.reorder(order);
+
   find_uniform_spheres();  // radii and masses may be set between builds (tests, set-up)
   grid_.bin(p_);
   if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
@@ -354,26 +370,21 @@ void Simulation::rebuild() {
   }
   build_pair_list(p_, grid_, reach_, pairs_, workspace_);
 
-  // Carry live pair state (springs, contact and bridge flags) over by stable-id key:
-  // pair k of the new list owns slot k; the old table is only read (find is const).
-  table_.compact(/*live_only=*/true);
+  // Pair k of the new list gets the collected state of its pair of ids, or zero state.
+  carry_.sort(table_, p_.index_of_ids());
   const std::size_t n_pairs = pairs_.size();
-  spare_table_.resize_unindexed(n_pairs);
+  table_.resize(n_pairs);
   block_carried_.assign(block_count(n_pairs, pair_block), 0);
-  const PairTable& old_table = table_;
   for_each_block(n_pairs, pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     std::int64_t carried = 0;
+    FirstMembers first(pairs_, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const PairTable::Key key = PairTable::key(p_.id[pairs_.first[k]], p_.id[pairs_.second[k]]);
-      const std::int32_t old = old_table.find(key);
-      const auto slot = static_cast<std::int32_t>(k);
-      spare_table_.set_unindexed(slot, key, old_table, old);
-      carried += old != PairTable::npos;
+      const std::int32_t i = first(k), j = pairs_.second[k];
+      carried += carry_.carry(i, j, p_.id[i], p_.id[j], table_, k);
     }
     block_carried_[b] = carried;
   });
-  history_lost_ += static_cast<std::int64_t>(table_.size()) - sum_in_order(block_carried_);
-  std::swap(table_, spare_table_);
+  history_lost_ += static_cast<std::int64_t>(live) - sum_in_order(block_carried_);
 
   pair_force_.resize(pairs_.size());
   pair_clamps_total_ += sum_in_order(pair_clamps_);
@@ -409,8 +420,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   PairTable& table = table_;
   const ContactLaneArgs args{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
                              p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
-                             p.radius.data(), p.mass.data(), p.id.data(), pairs_.first.data(),
-                             pairs_.second.data(), table.spring_x.data(),
+                             p.radius.data(), p.mass.data(), p.id.data(), pairs_.second.data(), table.spring_x.data(),
                              table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
                              pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
                              Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_};
@@ -435,7 +445,8 @@ void Simulation::vector_pair_pass(double spring_dt) {
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
-    contact_lanes<Wet>(args, begin, end, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
+    FirstMembers first(pairs_, begin);
+    contact_lanes<Wet>(args, begin, end, first, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
                                                __attribute__((always_inline)) {
       clamps += L.clamped[c] != 0.0;
       const bool touch = L.touch[c] != 0.0;
@@ -525,8 +536,9 @@ void Simulation::pair_pass_impl(double spring_dt) {
     std::int64_t clamps = 0;
     BridgeTally tally;
     WorstOverlap worst;
+    FirstMembers first(pairs_, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+      const std::int32_t i = first(k), j = pairs_.second[k];
       const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
       const double r_i = p.radius[i], r_j = p.radius[j];
@@ -788,14 +800,13 @@ Diagnostics Simulation::diagnostics() {
     d.kinetic_energy += 0.5 * p.mass[i] * p.velocity(i).squaredNorm();
     d.rotational_energy += 0.5 / p.inverse_inertia(i) * p.angular_velocity(i).squaredNorm();
   }
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const std::int32_t i = pairs_.first[k], j = pairs_.second[k];
+  pairs_.for_each([&](std::size_t, std::int32_t i, std::int32_t j) {
     const double overlap = p.radius[i] + p.radius[j] - (p.position(j) - p.position(i)).norm();
     if (overlap > 0.0) {
       ++d.pair_contacts;
       d.max_overlap = std::max(d.max_overlap, overlap);
     }
-  }
+  });
   const double floor_z = scene_.floor_vibration.height(time());
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int a = 0; a < 3; ++a) {
@@ -858,11 +869,12 @@ Diagnostics Simulation::diagnostics() {
 std::vector<std::int32_t> Simulation::bridge_counts() const {
   std::vector<std::int32_t> count(p_.size(), 0);
   if (!wet_) return count;
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
+  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
     if (table_.flags[k] & pair_flag::bridge) {
-      ++count[pairs_.first[k]];
-      ++count[pairs_.second[k]];
+      ++count[i];
+      ++count[j];
     }
+  });
   if (!p_.wall_bridge.empty())
     for (std::size_t i = 0; i < p_.size(); ++i) count[i] += std::popcount(static_cast<std::uint32_t>(p_.wall_bridge[i]));
   return count;
@@ -883,19 +895,15 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   };
   const_cast<ParticleStore&>(p_).for_each_array([&](const auto& a) { add(a); });
   part("particles");
-  add(pairs_.first);
   add(pairs_.second);
   add(pairs_.offset);
   add(pairs_.rev_offset);
   add(pairs_.rev_pair);
   part("pair list");
   for (const auto& b : workspace_.block_partners) add(b);
-  add(workspace_.counts);
   part("pair list workspace");
-  bytes += table_.memory_bytes();
+  bytes += table_.memory_bytes() + carry_.memory_bytes();
   part("pair table");
-  bytes += spare_table_.memory_bytes();
-  part("spare pair table");
   add(pair_force_);
   part("pair forces");
   add(lub_cn_);

@@ -111,6 +111,9 @@ class Simulation {
   // Implicit lubrication: every bridge's viscous impulse over h, pair by pair.
   void relax_lubrication(double h);
   void rebuild();
+  // Permutes the store first (new index k holds what old index order[k] held), then
+  // rebuilds: a reordering that the pair state survives (tests scramble the store so).
+  void rebuild_reordered(std::span<const std::int32_t> order);
   void pair_pass(double spring_dt);
   // The pair pass runs the contact law as vector code (engine/contact_lanes.hpp) unless
   // this is off; off, it is the scalar law pair by pair, which the vector code matches to
@@ -130,7 +133,7 @@ class Simulation {
   // flag byte): 0 for a dry scene.
   std::size_t bridge_state_bytes() const;
   // Bytes the particle phase holds (array capacities: particles, pair list and its
-  // workspace, both pair tables, pair forces, lubrication coefficients, cell grid, per-block
+  // workspace, pair table, pair forces, lubrication coefficients, cell grid, per-block
   // partials); the gas and the outputs are not included.
   std::size_t memory_bytes() const;
   // The same by part (name, bytes), in a fixed order.
@@ -138,6 +141,7 @@ class Simulation {
 
  private:
   void initialise();
+  void rebuild_impl(std::span<const std::int32_t> order);
   void find_uniform_spheres();  // sets uniform_radius_ and uniform_mass_
   void kick_drift_impl(bool kick, bool drift);
   template <bool Wet>
@@ -156,7 +160,8 @@ class Simulation {
   CellGrid grid_;
   PairList pairs_;
   PairListWorkspace workspace_;
-  PairTable table_, spare_table_;
+  PairTable table_;
+  PairCarry carry_;
   AlignedVector<PairForce> pair_force_;
   ContactConstants pp_, pw_;
   BridgeConstants bridge_;

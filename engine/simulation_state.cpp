@@ -103,16 +103,17 @@ void Simulation::save_state(StateArchive& a) const {
     else a.put_ints(std::string("particle.") + name, array);
   });
 
-  a.put_ints("pairs.first", pairs_.first);
   a.put_ints("pairs.second", pairs_.second);
   a.put_ints("pairs.offset", pairs_.offset);
   a.put_ints("pairs.rev_offset", pairs_.rev_offset);
   a.put_ints("pairs.rev_pair", pairs_.rev_pair);
 
-  // The table between rebuilds: one unindexed slot per listed pair.
-  std::vector<std::int64_t> keys(table_.slots());
-  for (std::size_t s = 0; s < keys.size(); ++s)
-    keys[s] = static_cast<std::int64_t>(table_.key_of(static_cast<std::int32_t>(s)));
+  // The pair state, entry k for pair k, with each pair's key (of the ids; a check when
+  // it is read back).
+  std::vector<std::int64_t> keys(pairs_.size());
+  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+    keys[k] = static_cast<std::int64_t>(PairTable::key(p.id[i], p.id[j]));
+  });
   a.put_ints("table.keys", keys);
   a.put_reals("table.spring_x", table_.spring_x);
   a.put_reals("table.spring_y", table_.spring_y);
@@ -159,13 +160,25 @@ void Simulation::restore_state(const StateArchive& a) {
   next_gas_step_ = a.integer("sim.next_gas_step");
   implicit_viscous_work_ = a.real("sim.implicit_viscous_work");
 
-  a.get_ints("pairs.first", pairs_.first);
   a.get_ints("pairs.second", pairs_.second);
   a.get_ints("pairs.offset", pairs_.offset);
   a.get_ints("pairs.rev_offset", pairs_.rev_offset);
   a.get_ints("pairs.rev_pair", pairs_.rev_pair);
-  if (pairs_.second.size() != pairs_.first.size())
-    throw StateError("the checkpoint's pair list is malformed");
+  const auto n = static_cast<std::int32_t>(p_.size());
+  const std::vector<std::int32_t>& off = pairs_.offset;
+  bool offsets_ok = off.size() == p_.size() + 1 && off.front() == 0 &&
+                    off.back() == static_cast<std::int32_t>(pairs_.size());
+  for (std::size_t i = 0; offsets_ok && i + 1 < off.size(); ++i) offsets_ok = off[i] <= off[i + 1];
+  if (!offsets_ok) throw StateError("the checkpoint's pair list is malformed (pairs.offset)");
+  // Checkpoints before the list stopped storing its first members wrote them: they must
+  // be what the offsets say.
+  if (a.has("pairs.first")) {
+    std::vector<std::int32_t> first;
+    a.get_ints("pairs.first", first);
+    bool same = first.size() == pairs_.size();
+    pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t) { same = same && first[k] == i; });
+    if (!same) throw StateError("the checkpoint's pair list is malformed (pairs.first)");
+  }
   // Pair k's state is in table slot k (checkpoints before the slot index was dropped
   // wrote it, always the identity).
   if (a.has("pairs.slot")) {
@@ -178,9 +191,16 @@ void Simulation::restore_state(const StateArchive& a) {
 
   std::vector<PairTable::Key> keys;
   a.get_ints("table.keys", keys);
-  table_.resize_unindexed(keys.size());
-  for (std::size_t s = 0; s < keys.size(); ++s)
-    table_.set_unindexed(static_cast<std::int32_t>(s), keys[s], table_, PairTable::npos);
+  if (keys.size() != pairs_.size())
+    throw StateError("the checkpoint's pair table is malformed");
+  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+    if (j < 0 || j >= n || i == j)
+      throw StateError("the checkpoint's pair list names a particle that is not there");
+    if (keys[k] != PairTable::key(p_.id[i], p_.id[j]))
+      throw StateError("the checkpoint's pair table does not match its pair list (entry " +
+                       std::to_string(k) + ")");
+  });
+  table_.resize(keys.size());
   a.get_reals_sized("table.spring_x", table_.spring_x);
   a.get_reals_sized("table.spring_y", table_.spring_y);
   a.get_reals_sized("table.spring_z", table_.spring_z);

@@ -129,9 +129,10 @@ TEST(Checkpoint, RefusesAStateOfAnotherScene) {
   EXPECT_THROW(small.restore_state(saved), StateError);
 }
 
-// Checkpoints written before the pair list dropped its slot index hold "pairs.slot" (the
-// identity) and nine wall-spring arrays: they still load and continue bit for bit; a slot
-// index that is not the identity cannot be, and is refused.
+// Checkpoints written before the pair list dropped its slot index and its first members
+// hold "pairs.slot" (the identity), "pairs.first" and nine wall-spring arrays: they still
+// load and continue bit for bit; a slot index that is not the identity, or first members
+// that are not the offsets' particles, cannot be, and are refused.
 TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
   const Scene s = agitated(0.0, false);
   Simulation run(s, 1);
@@ -142,6 +143,9 @@ TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
   std::vector<std::int64_t> slot(run.pairs().size());
   for (std::size_t k = 0; k < slot.size(); ++k) slot[k] = static_cast<std::int64_t>(k);
   old_layout.put_ints("pairs.slot", slot);
+  std::vector<std::int64_t> first(run.pairs().size());
+  run.pairs().for_each([&](std::size_t k, std::int32_t i, std::int32_t) { first[k] = i; });
+  old_layout.put_ints("pairs.first", first);
   old_layout.put_reals("particle.wall_spring_xx", std::vector<double>(run.particles().size(), 0.0));
   Simulation resumed(s, old_layout, 1);
   run.advance(300);
@@ -149,9 +153,28 @@ TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
   EXPECT_EQ(std::memcmp(run.particles().x.data(), resumed.particles().x.data(),
                         run.particles().size() * sizeof(double)), 0);
   ASSERT_GT(slot.size(), 2u);
+  StateArchive wrong_first = old_layout;
   std::swap(slot[0], slot[1]);
   old_layout.put_ints("pairs.slot", slot);
   EXPECT_THROW(Simulation(s, old_layout, 1), StateError);
+  first.back() += 1;
+  wrong_first.put_ints("pairs.first", first);
+  EXPECT_THROW(Simulation(s, wrong_first, 1), StateError);
+}
+
+// The pair state is stored entry by entry with each pair's key; a key that does not name
+// the pair the list holds at that entry is a corrupt checkpoint.
+TEST(Checkpoint, RefusesPairKeysThatDoNotMatchThePairList) {
+  const Scene s = agitated(0.0, false);
+  Simulation run(s, 1);
+  run.advance(200);
+  StateArchive saved;
+  run.save_state(saved);
+  std::vector<std::int64_t> keys = saved.int_array("table.keys");
+  ASSERT_GT(keys.size(), 2u);
+  std::swap(keys[0], keys[1]);
+  saved.put_ints("table.keys", keys);
+  EXPECT_THROW(Simulation(s, saved, 1), StateError);
 }
 
 }  // namespace

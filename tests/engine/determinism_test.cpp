@@ -68,12 +68,13 @@ void expect_vector_pass_bits(const Scene& s) {
   for (int round = 0; round < 3; ++round) {
     vector.advance(2000);
     scalar.advance(2000);
-    ASSERT_EQ(vector.pairs().first, scalar.pairs().first) << "round " << round;
+    ASSERT_EQ(vector.pairs().offset, scalar.pairs().offset) << "round " << round;
+    ASSERT_EQ(vector.pairs().second, scalar.pairs().second) << "round " << round;
     const PairTable& a = vector.pair_table();
     const PairTable& b = scalar.pair_table();
-    ASSERT_EQ(a.slots(), b.slots());
+    ASSERT_EQ(a.size(), b.size());
     std::int64_t springs = 0;
-    for (std::size_t k = 0; k < a.slots(); ++k) {
+    for (std::size_t k = 0; k < a.size(); ++k) {
       springs += a.spring_x[k] != 0.0;
       ASSERT_EQ(a.flags[k], b.flags[k]) << "pair " << k;
       ASSERT_EQ(std::memcmp(&a.spring_x[k], &b.spring_x[k], sizeof(double)), 0) << "pair " << k;

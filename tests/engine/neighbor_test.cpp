@@ -32,10 +32,10 @@ ParticleStore random_particles(std::size_t n, const Vec3& box, double r_min, dou
 // The pairs as (lower, higher) index; each listed once.
 std::set<std::pair<std::int32_t, std::int32_t>> as_set(const PairList& l) {
   std::set<std::pair<std::int32_t, std::int32_t>> s;
-  for (std::size_t k = 0; k < l.size(); ++k) {
-    EXPECT_NE(l.first[k], l.second[k]);
-    s.insert({std::min(l.first[k], l.second[k]), std::max(l.first[k], l.second[k])});
-  }
+  l.for_each([&](std::size_t, std::int32_t i, std::int32_t j) {
+    EXPECT_NE(i, j);
+    s.insert({std::min(i, j), std::max(i, j)});
+  });
   EXPECT_EQ(s.size(), l.size()) << "a pair listed twice";
   return s;
 }
@@ -51,9 +51,15 @@ void check_reverse_index(const PairList& l, std::size_t n) {
       ++seen;
     }
   EXPECT_EQ(seen, l.size());
+  // The first members, by binary search and by walking, are the offsets' particles.
+  ASSERT_EQ(l.offset.size(), n + 1);
+  EXPECT_EQ(l.offset[n], static_cast<std::int32_t>(l.size()));
+  FirstMembers walk(l, 0);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t k = l.offset[i]; k < l.offset[i + 1]; ++k)
-      EXPECT_EQ(l.first[k], static_cast<std::int32_t>(i));
+    for (std::int32_t k = l.offset[i]; k < l.offset[i + 1]; ++k) {
+      EXPECT_EQ(l.first_of(static_cast<std::size_t>(k)), static_cast<std::int32_t>(i));
+      EXPECT_EQ(walk(static_cast<std::size_t>(k)), static_cast<std::int32_t>(i));
+    }
 }
 
 TEST(PairList, CellListMatchesBruteForce) {
@@ -85,7 +91,7 @@ TEST(PairList, ResultDoesNotDependOnThreadCount) {
   PairListWorkspace w1, w2;
   tbb::task_arena(1).execute([&] { build_pair_list(p, grid, 1e-4, one, w1); });
   tbb::task_arena(2).execute([&] { build_pair_list(p, grid, 1e-4, two, w2); });
-  EXPECT_TRUE(std::equal(one.first.begin(), one.first.end(), two.first.begin(), two.first.end()));
+  EXPECT_EQ(one.offset, two.offset);
   EXPECT_TRUE(std::equal(one.second.begin(), one.second.end(), two.second.begin(), two.second.end()));
 }
 
@@ -102,16 +108,22 @@ TEST(CellGrid, MortonReorderSortsParticlesByCell) {
   grid.bin(p);
   EXPECT_TRUE(grid.particles_sorted());
   for (std::size_t i = 1; i < p.size(); ++i)
-    EXPECT_LE(grid.cell_of_particle(i - 1), grid.cell_of_particle(i));
+    EXPECT_LE(grid.cell_of_point(p.x[i - 1], p.y[i - 1], p.z[i - 1]),
+              grid.cell_of_point(p.x[i], p.y[i], p.z[i]));
   // Every array moved together, and the id index follows.
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_EQ(p.tag[i], 3 * p.id[i]);
     EXPECT_EQ(p.index_of(p.id[i]), static_cast<std::int32_t>(i));
   }
   // Cells numbered in Morton order: neighbouring ranks are close in space on average.
+  std::vector<std::array<int, 3>> coords(static_cast<std::size_t>(grid.cell_count()));
+  const auto dims = grid.dims();
+  for (int iz = 0; iz < dims[2]; ++iz)
+    for (int iy = 0; iy < dims[1]; ++iy)
+      for (int ix = 0; ix < dims[0]; ++ix) coords[grid.rank(ix, iy, iz)] = {ix, iy, iz};
   double step_sum = 0.0;
   for (std::int32_t r = 1; r < grid.cell_count(); ++r) {
-    const auto a = grid.coords(r - 1), b = grid.coords(r);
+    const auto a = coords[r - 1], b = coords[r];
     step_sum += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
   }
   EXPECT_LT(step_sum / (grid.cell_count() - 1), 3.0);

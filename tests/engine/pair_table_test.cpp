@@ -1,11 +1,12 @@
-// PairTable: the hash index, growth, erase and compaction, and history that survives a
-// neighbour rebuild and a Morton reordering of the particles.
+// PairTable and PairCarry: pair state carried over by stable ids, and history that
+// survives a neighbour rebuild and a Morton reordering of the particles.
 #include "engine/pair_table.hpp"
 
 #include <gtest/gtest.h>
 
 #include <map>
-#include <set>
+#include <stdexcept>
+#include <vector>
 
 #include "engine/random.hpp"
 #include "test_support.hpp"
@@ -19,64 +20,104 @@ TEST(PairTable, KeyIsOrderFree) {
   EXPECT_EQ(PairTable::key(0, 1), 1u);
 }
 
-TEST(PairTable, InsertFindEraseAndGrowth) {
-  PairTable t;
-  EXPECT_EQ(t.find(PairTable::key(1, 2)), PairTable::npos);
-  // Enough keys to force several doublings of the index.
-  const int n = 20000;
-  for (int a = 0; a < n; ++a) {
-    const std::int32_t s = t.insert(PairTable::key(a, a + 1 + a % 7));
-    EXPECT_EQ(s, a);  // dense slots in insertion order
-    t.spring_x[s] = a;
+// A pair list of n particles from (first, second) pairs sorted by first member.
+PairList list_of(std::size_t n, const std::vector<std::pair<std::int32_t, std::int32_t>>& pairs) {
+  PairList l;
+  l.offset.assign(n + 1, 0);
+  for (const auto& [i, j] : pairs) {
+    l.second.push_back(j);
+    ++l.offset[static_cast<std::size_t>(i) + 1];
   }
-  EXPECT_EQ(t.size(), static_cast<std::size_t>(n));
-  EXPECT_GE(t.index_capacity(), 2u * n);  // load kept at or below one half
-  // Re-inserting an existing key returns its slot and keeps its state.
-  EXPECT_EQ(t.insert(PairTable::key(5 + 1 + 5 % 7, 5)), 5);
-  EXPECT_EQ(t.spring_x[5], 5.0);
-  for (int a = 0; a < n; ++a) ASSERT_EQ(t.find(PairTable::key(a + 1 + a % 7, a)), a);
-  EXPECT_EQ(t.find(PairTable::key(n + 10, n + 11)), PairTable::npos);
-
-  // Erase every third key; the rest stay reachable (probe chains cross tombstones).
-  for (int a = 0; a < n; a += 3) EXPECT_TRUE(t.erase(PairTable::key(a, a + 1 + a % 7)));
-  EXPECT_FALSE(t.erase(PairTable::key(0, 1)));
-  for (int a = 0; a < n; ++a) {
-    const std::int32_t s = t.find(PairTable::key(a, a + 1 + a % 7));
-    EXPECT_EQ(s, a % 3 == 0 ? PairTable::npos : a);
-  }
+  for (std::size_t i = 0; i < n; ++i) l.offset[i + 1] += l.offset[i];
+  index_second_members(n, l);
+  return l;
 }
 
-TEST(PairTable, CompactionKeepsOrderAndState) {
+// Four particles (ids 0..3) at places 0..3, a list of five pairs of which three are live.
+// Then the store is permuted (places of ids 0..3 become 2, 0, 3, 1) and the new list has
+// the same particles in another order, a new pair, and not one of the live ones.
+TEST(PairCarry, CarriesLiveStateByIdsAndZeroesTheRest) {
+  PairTable old_table;
+  old_table.resize(5);
+  const PairList old_list = list_of(4, {{0, 1}, {0, 2}, {1, 2}, {2, 3}, {3, 0}});
+  const std::vector<std::int32_t> id = {0, 1, 2, 3};
+  for (int k = 0; k < 5; ++k) {
+    old_table.spring_x[k] = 1.0 + k;
+    old_table.spring_y[k] = -2.0 * k;
+    old_table.spring_z[k] = 0.25 * k;
+  }
+  old_table.flags = {pair_flag::contact, 0, 0, pair_flag::bridge, pair_flag::contact | pair_flag::bridge};
+  std::vector<PairForce> buffer(5);
+  PairCarry carry;
+  EXPECT_EQ(carry.collect(old_table, old_list, id, buffer), 3u);  // pairs 0, 3, 4
+  const std::vector<std::int32_t> place_of = {2, 0, 3, 1};  // id -> place
+  const std::vector<std::int32_t> id_at = {1, 3, 0, 2};     // place -> id
+  carry.sort(old_table, place_of);
+
+  // The new list, by places: ids (0,3) = places (2,1); ids (1,2) = (0,3), not live;
+  // ids (3,2) = (1,3); ids (3,1) = (1,0), new.
+  const std::vector<std::int32_t> new_first = {2, 0, 1, 1}, new_second = {1, 3, 3, 0};
   PairTable t;
-  for (int a = 0; a < 100; ++a) {
-    const std::int32_t s = t.insert(PairTable::key(a, 1000 + a));
-    t.spring_y[s] = 0.5 * a;
-    t.flags[s] = a % 2 ? pair_flag::contact : 0;  // odd pairs live
+  t.resize(4);
+  t.flags = {7, 7, 7, 7};  // garbage that carry() must overwrite
+  std::vector<bool> carried;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::int32_t i = new_first[k], j = new_second[k];
+    carried.push_back(carry.carry(i, j, id_at[i], id_at[j], t, k));
   }
-  for (int a = 0; a < 100; a += 10) t.erase(PairTable::key(a, 1000 + a));
-  t.compact(/*live_only=*/false);
-  EXPECT_EQ(t.slots(), 90u);
-  EXPECT_EQ(t.size(), 90u);
-  t.compact(/*live_only=*/true);
-  EXPECT_EQ(t.size(), 50u);  // the 50 odd pairs; erased ones were all even
-  std::int32_t previous = -1;
-  for (int a = 1; a < 100; a += 2) {
-    const std::int32_t s = t.find(PairTable::key(1000 + a, a));
-    ASSERT_NE(s, PairTable::npos);
-    EXPECT_GT(s, previous);  // order kept
-    previous = s;
-    EXPECT_EQ(t.spring_y[s], 0.5 * a);
-    EXPECT_EQ(t.flags[s], pair_flag::contact);
+  EXPECT_EQ(carried, (std::vector<bool>{true, false, true, false}));
+  EXPECT_EQ(t.spring_x[0], 5.0);  // old pair 4
+  EXPECT_EQ(t.spring_y[0], -8.0);
+  EXPECT_EQ(t.spring_z[0], 1.0);
+  EXPECT_EQ(t.flags[0], pair_flag::contact | pair_flag::bridge);
+  EXPECT_EQ(t.spring_x[2], 4.0);  // old pair 3
+  EXPECT_EQ(t.flags[2], pair_flag::bridge);
+  for (std::size_t k : {1u, 3u}) {
+    EXPECT_EQ(t.flags[k], 0);
+    EXPECT_EQ(t.spring_x[k], 0.0);
+    EXPECT_EQ(t.spring_y[k], 0.0);
+    EXPECT_EQ(t.spring_z[k], 0.0);
   }
+  // Old pair 0 (ids 0 and 1), live, is no longer listed: the caller counts it lost as
+  // live (3) minus carried (2).
+
+  std::vector<PairForce> small(4);
+  EXPECT_THROW(carry.collect(old_table, old_list, id, small), std::logic_error);
 }
 
-TEST(PairTable, ClearKeepsWorking) {
+// Every old pair live (the buffer at its fullest: the sorted records must not overwrite
+// the packed ids still to be read), all pairs of one particle in one group, ids that are
+// not the places.
+TEST(PairCarry, FindsEveryPairOfABusyParticleInAFullBuffer) {
+  const int n = 40;
+  PairTable old_table;
+  old_table.resize(n - 1);
+  std::vector<std::int32_t> id(n), place_of(n);
+  for (int a = 0; a < n; ++a) id[a] = (7 * a + 3) % n;  // 7 and 40 are coprime
+  for (int a = 0; a < n; ++a) place_of[id[a]] = a;     // not reordered
+  // Place 0 pairs with every other: first member 0 for odd places, the other for even.
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  for (int a = 1; a < n; a += 2) pairs.emplace_back(0, a);
+  for (int a = 2; a < n; a += 2) pairs.emplace_back(a, 0);
+  const PairList old_list = list_of(n, pairs);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const int a = pairs[k].first + pairs[k].second;
+    old_table.spring_x[k] = a;
+    old_table.spring_z[k] = -a;
+    old_table.flags[k] = pair_flag::contact;
+  }
+  std::vector<PairForce> buffer(n - 1);
+  PairCarry carry;
+  ASSERT_EQ(carry.collect(old_table, old_list, id, buffer), static_cast<std::size_t>(n - 1));
+  carry.sort(old_table, place_of);
   PairTable t;
-  for (int a = 0; a < 1000; ++a) t.insert(PairTable::key(a, a + 1));
-  t.clear();
-  EXPECT_EQ(t.size(), 0u);
-  EXPECT_EQ(t.find(PairTable::key(3, 4)), PairTable::npos);
-  EXPECT_EQ(t.insert(PairTable::key(3, 4)), 0);
+  t.resize(n - 1);
+  for (int a = n - 1; a >= 1; --a) {  // any order, either member first
+    ASSERT_TRUE(carry.carry(a, 0, id[a], id[0], t, static_cast<std::size_t>(a - 1)));
+    EXPECT_EQ(t.spring_x[a - 1], a);
+    EXPECT_EQ(t.spring_z[a - 1], -a);
+  }
+  EXPECT_FALSE(carry.carry(1, 2, id[1], id[2], t, 0));
 }
 
 // A loose heap of particles squeezed by gravity: many contacts with tangential springs.
@@ -95,7 +136,7 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
   s.reorder_every = 1;  // reorder at every rebuild
   Simulation sim(s, 1);
   sim.advance(40000);  // 80 ms: the lattice collapses into a heap
-  ParticleStore& p = sim.mutable_particles();
+  const ParticleStore& p = sim.particles();
 
   // Scramble the store so that the next rebuild really moves particles around.
   std::vector<std::int32_t> order(p.size());
@@ -104,13 +145,11 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
   auto springs_by_key = [&] {
     std::map<PairTable::Key, Vec3> out;
     const PairTable& t = sim.pair_table();
-    const PairList& l = sim.pairs();
-    for (std::size_t k = 0; k < l.size(); ++k) {
-      const auto slot = static_cast<std::int32_t>(k);  // pair k's state is in slot k
-      if (!t.flags[slot]) continue;
-      out[PairTable::key(sim.particles().id[l.first[k]], sim.particles().id[l.second[k]])] =
-          Vec3(t.spring_x[slot], t.spring_y[slot], t.spring_z[slot]);
-    }
+    sim.pairs().for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+      if (!t.flags[k]) return;  // pair k's state is entry k
+      out[PairTable::key(sim.particles().id[i], sim.particles().id[j])] =
+          Vec3(t.spring_x[k], t.spring_y[k], t.spring_z[k]);
+    });
     return out;
   };
   const auto before = springs_by_key();
@@ -119,8 +158,7 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
   for (const auto& [k, v] : before) nonzero += v.norm() > 0.0;
   ASSERT_GT(nonzero, 50u);  // the check below is only worth something with real springs
 
-  p.reorder(order);
-  sim.rebuild();  // bins, reorders by Morton code (reorder_every = 1), remaps the table
+  sim.rebuild_reordered(order);  // then bins and reorders by Morton code (reorder_every = 1)
   const auto after = springs_by_key();
   EXPECT_EQ(after.size(), before.size());
   for (const auto& [k, v] : before) {
