@@ -10,6 +10,7 @@
 // Both orders are fixed by the positions alone, which makes the force gather
 // deterministic.
 #include <algorithm>
+#include <cassert>
 #include <cstdint>
 #include <vector>
 
@@ -55,6 +56,7 @@ class FirstMembers {
       : offset_(list.offset.data()), total_(list.size()), begin_(from), end_(from),
         last_(from < list.size() ? list.first_of(from) : 0) {}
   std::int32_t operator()(std::size_t k) {
+    assert(k >= begin_ && k < total_);
     if (k >= end_) [[unlikely]]
       fill(k);
     return first_[k - begin_];

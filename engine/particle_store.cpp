@@ -8,6 +8,7 @@ namespace wetbed {
 void ParticleStore::resize(std::size_t n) {
   for_each_array([n](auto& a) { a.assign(n, {}); });
   index_of_id_.assign(n, -1);
+  ++generation_;
 }
 
 void ParticleStore::rebuild_id_index() {
@@ -29,6 +30,7 @@ void ParticleStore::reorder(std::span<const std::int32_t> order) {
     a.swap(scratch);
   });
   rebuild_id_index();
+  ++generation_;
 }
 
 }  // namespace wetbed

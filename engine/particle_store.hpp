@@ -52,6 +52,8 @@ class ParticleStore {
   // Permute every array together: afterwards, new index k holds what old index
   // order[k] held. Keeps index_of_id consistent.
   void reorder(std::span<const std::int32_t> order);
+  // Counts reorders and resizes (what invalidates lists of particles by place).
+  std::uint64_t generation() const { return generation_; }
 
   // Index of the particle with stable id `pid` (ids are 0..n-1).
   std::int32_t index_of(std::int32_t pid) const { return index_of_id_[pid]; }
@@ -91,6 +93,7 @@ class ParticleStore {
 
  private:
   std::vector<std::int32_t> index_of_id_;
+  std::uint64_t generation_ = 0;
   Reals scratch_real_;
   Ints scratch_int_;
 };

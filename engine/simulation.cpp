@@ -18,8 +18,6 @@
 namespace wetbed {
 
 namespace {
-constexpr std::size_t particle_block = 512;
-constexpr std::size_t pair_block = 2048;
 
 std::unique_ptr<tbb::task_arena> make_arena(int threads) {
   return threads > 0 ? std::make_unique<tbb::task_arena>(threads)
@@ -347,14 +345,27 @@ void Simulation::find_uniform_spheres() {
 void Simulation::rebuild() { rebuild_impl({}); }
 
 void Simulation::rebuild_reordered(std::span<const std::int32_t> order) {
-  if (order.size() != p_.size())
-    throw std::invalid_argument("Simulation::rebuild_reordered: the order has " +
+  std::vector<bool> seen(p_.size(), false);
+  bool permutation = order.size() == p_.size();
+  for (std::size_t k = 0; permutation && k < order.size(); ++k) {
+    const auto q = static_cast<std::size_t>(order[k]);
+    permutation = order[k] >= 0 && q < seen.size() && !seen[q];
+    if (permutation) seen[q] = true;
+  }
+  if (!permutation)
+    throw std::invalid_argument("Simulation::rebuild_reordered: the order (" +
                                 std::to_string(order.size()) + " entries for " +
-                                std::to_string(p_.size()) + " particles");
+                                std::to_string(p_.size()) +
+                                " particles) is not a permutation of the particles");
   rebuild_impl(order);
 }
 
 void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
+  // The old list names the particles by their places: a store resized or permuted behind
+  // the simulation's back (mutable_particles) would carry spring history to wrong pairs.
+  if (!pairs_.offset.empty() && (pairs_.offset.size() != p_.size() + 1 || p_.generation() != pairs_generation_))
+    throw std::logic_error("Simulation::rebuild: the particle store was resized or reordered "
+                           "since the pair list was built (use rebuild_reordered)");
   // The live pair state, by stable ids, into the pair forces (dead until the next pair
   // pass), while the old list still names the particles by their places in memory.
   pair_force_.resize(std::max(pair_force_.size(), table_.size()));
@@ -369,6 +380,7 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
     grid_.bin(p_);
   }
   build_pair_list(p_, grid_, reach_, pairs_, workspace_);
+  pairs_generation_ = p_.generation();
 
   // Pair k of the new list gets the collected state of its pair of ids, or zero state.
   carry_.sort(table_, p_.index_of_ids());

@@ -90,6 +90,8 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const ParticleStore& particles() const { return p_; }
   // Direct access for set-up by tests and benchmarks (call refresh_forces() afterwards).
+  // Values only: permuting the store goes through rebuild_reordered() (the next rebuild
+  // refuses a store resized or reordered here).
   ParticleStore& mutable_particles() { return p_; }
   void refresh_forces();
 
@@ -110,6 +112,8 @@ class Simulation {
   void kick_drift();
   // Implicit lubrication: every bridge's viscous impulse over h, pair by pair.
   void relax_lubrication(double h);
+  // Leaves the pair forces undefined (their memory carries the pair state): pair_pass()
+  // must come before gather().
   void rebuild();
   // Permutes the store first (new index k holds what old index order[k] held), then
   // rebuilds: a reordering that the pair state survives (tests scramble the store so).
@@ -154,11 +158,15 @@ class Simulation {
   void check_overlaps() const;  // the max_overlap guard, after the force passes
   void check_gas_fields() const;
 
+  static constexpr std::size_t particle_block = 512;  // particles per parallel block
+  static constexpr std::size_t pair_block = 2048;     // pairs per parallel block
+
   Scene scene_;
   std::unique_ptr<tbb::task_arena> arena_;
   ParticleStore p_;
   CellGrid grid_;
   PairList pairs_;
+  std::uint64_t pairs_generation_ = 0;  // the store's generation when pairs_ was built
   PairListWorkspace workspace_;
   PairTable table_;
   PairCarry carry_;

@@ -5,6 +5,8 @@
 
 #include "engine/simulation.hpp"
 
+#include "engine/parallel.hpp"
+
 namespace wetbed {
 
 namespace {
@@ -76,6 +78,12 @@ ParticleStore particles_from(const StateArchive& a) {
   p.for_each_array([&](auto& array) {
     if (array.size() != n) throw StateError("the checkpoint's particle arrays differ in length");
   });
+  std::vector<bool> seen(n, false);
+  for (const std::int32_t pid : p.id) {
+    if (pid < 0 || static_cast<std::size_t>(pid) >= n || seen[static_cast<std::size_t>(pid)])
+      throw StateError("the checkpoint's particle ids are not 0..n-1, each once");
+    seen[static_cast<std::size_t>(pid)] = true;
+  }
   return p;
 }
 
@@ -200,6 +208,13 @@ void Simulation::restore_state(const StateArchive& a) {
       throw StateError("the checkpoint's pair table does not match its pair list (entry " +
                        std::to_string(k) + ")");
   });
+  // The reverse index follows from the second members: rebuilt, and the stored one must
+  // be it.
+  const std::vector<std::int32_t> rev_offset = pairs_.rev_offset, rev_pair = pairs_.rev_pair;
+  index_second_members(p_.size(), pairs_);
+  if (rev_offset != pairs_.rev_offset || rev_pair != pairs_.rev_pair)
+    throw StateError("the checkpoint's pair list is malformed (pairs.rev_offset, pairs.rev_pair)");
+  pairs_generation_ = p_.generation();
   table_.resize(keys.size());
   a.get_reals_sized("table.spring_x", table_.spring_x);
   a.get_reals_sized("table.spring_y", table_.spring_y);
@@ -229,6 +244,20 @@ void Simulation::restore_state(const StateArchive& a) {
   pair_tally_total_ = total[0];
   a.get_reals("lubrication.cn", lub_cn_);
   a.get_reals("lubrication.ct", lub_ct_);
+  // Per-block partials and per-pair coefficients are indexed without checks in the passes.
+  const std::size_t pair_blocks = block_count(pairs_.size(), pair_block);
+  const std::size_t particle_blocks = block_count(p_.size(), particle_block);
+  const bool blocks_ok =
+      pair_clamps_.size() == pair_blocks && pair_overlap_.size() == pair_blocks &&
+      (!wet_ || pair_tally_.size() == pair_blocks) && block_max_disp2_.size() == particle_blocks &&
+      block_outside_.size() == particle_blocks && wall_clamps_.size() == particle_blocks &&
+      block_floor_force_.size() == particle_blocks && block_wall_force_.size() == particle_blocks &&
+      block_wall_contacts_.size() == particle_blocks && wall_overlap_.size() == particle_blocks &&
+      (p_.wall_bridge.empty() || wall_tally_.size() == particle_blocks) &&
+      (implicit_lubrication_ ? lub_cn_.size() == pairs_.size()
+                             : lub_cn_.empty() || lub_cn_.size() == pairs_.size()) &&
+      (lub_ct_.empty() || lub_ct_.size() == pairs_.size()) && lub_cn_.size() == lub_ct_.size();
+  if (!blocks_ok) throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
   if (gas_) gas_->restore_state(a);
 }
 

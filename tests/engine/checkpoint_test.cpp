@@ -173,8 +173,36 @@ TEST(Checkpoint, RefusesPairKeysThatDoNotMatchThePairList) {
   std::vector<std::int64_t> keys = saved.int_array("table.keys");
   ASSERT_GT(keys.size(), 2u);
   std::swap(keys[0], keys[1]);
-  saved.put_ints("table.keys", keys);
-  EXPECT_THROW(Simulation(s, saved, 1), StateError);
+  StateArchive wrong_keys = saved;
+  wrong_keys.put_ints("table.keys", keys);
+  EXPECT_THROW(Simulation(s, wrong_keys, 1), StateError);
+}
+
+// A corrupt checkpoint is refused before any pass could index past an array: offsets
+// out of order, a reverse index that is not the list's, ids that are not 0..n-1, block
+// partials of the wrong count.
+TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
+  const Scene s = agitated(0.0, false);
+  Simulation run(s, 1);
+  run.advance(200);
+  StateArchive saved;
+  run.save_state(saved);
+  ASSERT_NO_THROW(Simulation(s, saved, 1));
+  auto refused = [&](const char* name, auto change) {
+    StateArchive bad = saved;
+    std::vector<std::int64_t> v = bad.int_array(name);
+    change(v);
+    bad.put_ints(name, v);
+    EXPECT_THROW(Simulation(s, bad, 1), StateError) << name;
+  };
+  refused("pairs.offset", [](std::vector<std::int64_t>& v) { std::swap(v[1], v[v.size() / 2]); });
+  refused("pairs.offset", [](std::vector<std::int64_t>& v) { v.pop_back(); });
+  refused("pairs.rev_pair", [](std::vector<std::int64_t>& v) { std::swap(v[0], v[1]); });
+  refused("pairs.rev_offset", [](std::vector<std::int64_t>& v) { v[1] += 1; });
+  refused("pairs.second", [](std::vector<std::int64_t>& v) { v[0] = 1 << 30; });
+  refused("particle.id", [](std::vector<std::int64_t>& v) { v[0] = v[1]; });
+  refused("block.pair_clamps", [](std::vector<std::int64_t>& v) { v.push_back(0); });
+  refused("block.outside", [](std::vector<std::int64_t>& v) { v.pop_back(); });
 }
 
 }  // namespace

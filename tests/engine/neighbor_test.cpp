@@ -81,6 +81,41 @@ TEST(PairList, CellListMatchesBruteForce) {
   }
 }
 
+// First members walked in windows of 256 pairs, from any pair on, over runs of particles
+// without pairs at the start, the end and in between (against the binary search and the
+// offsets' definition).
+TEST(PairList, FirstMembersWalkAnyStartAcrossWindows) {
+  const std::size_t n = 700;
+  PairList l;
+  l.offset.assign(n + 1, 0);
+  Random rng(5);
+  for (std::size_t i = 0; i < n; ++i) {
+    int count = 0;
+    if (i >= 40 && i < 650 && !(i >= 300 && i < 420)) count = static_cast<int>(rng.uniform(0.0, 6.0));
+    l.offset[i + 1] = l.offset[i] + count;
+  }
+  const auto total = static_cast<std::size_t>(l.offset[n]);
+  l.second.assign(total, 0);
+  ASSERT_GT(total, 3 * FirstMembers::window);
+  auto truth = [&](std::size_t k) {
+    std::size_t i = 0;
+    while (static_cast<std::size_t>(l.offset[i + 1]) <= k) ++i;
+    return static_cast<std::int32_t>(i);
+  };
+  for (const std::size_t from : {std::size_t{0}, std::size_t{1}, FirstMembers::window - 1,
+                                 FirstMembers::window, FirstMembers::window + 1, total / 2,
+                                 total - FirstMembers::window, total - 1}) {
+    FirstMembers walk(l, from);
+    for (std::size_t k = from; k < total; ++k) {
+      ASSERT_EQ(walk(k), truth(k)) << "from " << from << ", pair " << k;
+      ASSERT_EQ(l.first_of(k), truth(k)) << "pair " << k;
+    }
+  }
+  // Skipping ahead (a caller that asks for some pairs only) gives the same.
+  FirstMembers sparse(l, 3);
+  for (std::size_t k = 3; k < total; k += 97) EXPECT_EQ(sparse(k), truth(k)) << "pair " << k;
+}
+
 TEST(PairList, ResultDoesNotDependOnThreadCount) {
   const Vec3 box(0.02, 0.008, 0.015);
   ParticleStore p = random_particles(5000, box, 0.6e-3, 0.6e-3, 3);
@@ -103,6 +138,10 @@ TEST(CellGrid, MortonReorderSortsParticlesByCell) {
   grid.configure(box, 1.3e-3);
   grid.bin(p);
   EXPECT_FALSE(grid.particles_sorted());
+  // Binning is stable: within a cell, particles in index order.
+  for (std::int32_t c = 0; c < grid.cell_count(); ++c)
+    for (std::int32_t m = grid.cell_start(c) + 1; m < grid.cell_start(c + 1); ++m)
+      ASSERT_LT(grid.cell_particles()[m - 1], grid.cell_particles()[m]) << "cell " << c;
   const std::vector<std::int32_t> order = grid.cell_particles();
   p.reorder(order);
   grid.bin(p);

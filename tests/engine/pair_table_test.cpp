@@ -167,6 +167,13 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
     EXPECT_EQ(it->second, v);  // bit for bit
   }
   EXPECT_EQ(sim.diagnostics().history_lost, 0);
+
+  // Permuting the store behind the simulation's back would carry history to wrong pairs:
+  // the next rebuild refuses it, and a non-permutation is refused up front.
+  sim.mutable_particles().reorder(order);
+  EXPECT_THROW(sim.rebuild(), std::logic_error);
+  std::vector<std::int32_t> twice(order.size(), 0);
+  EXPECT_THROW(sim.rebuild_reordered(twice), std::invalid_argument);
 }
 
 }  // namespace
