@@ -402,6 +402,10 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
                       s.particle_steps_per_second, s.threads);
   json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g},\n  \"memory_bytes\": {}", particles_,
                       s.weight, s.memory_bytes);
+  json += ",\n  \"memory_parts\": {";
+  for (std::size_t i = 0; i < s.memory_parts.size(); ++i)
+    json += fmt::format("{}\n    {}: {}", i ? "," : "", json_string(s.memory_parts[i].first), s.memory_parts[i].second);
+  json += s.memory_parts.empty() ? "}" : "\n  }";
   for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
   for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
   if (wet_) {

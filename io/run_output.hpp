@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/bed_analysis.hpp"
@@ -31,6 +32,7 @@ struct RunSummary {
   double particle_steps_per_second = 0.0;
   int threads = 0;
   std::size_t memory_bytes = 0;  // the particle phase (Simulation::memory_bytes) at the end
+  std::vector<std::pair<std::string, std::size_t>> memory_parts;  // its parts (memory_breakdown)
   Diagnostics final_state;
   double weight = 0.0;  // total particle weight, N
 };

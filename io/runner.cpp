@@ -38,6 +38,14 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
              "the gas and the output not counted)\n",
              static_cast<double>(s.memory_bytes) * 1e-6,
              static_cast<double>(s.memory_bytes) / static_cast<double>(std::max<std::int64_t>(1, sc.particle_count)));
+  if (!s.memory_parts.empty()) {
+    std::string parts;
+    for (const auto& [name, bytes] : s.memory_parts)
+      if (bytes > 0)
+        parts += fmt::format("{}{} {:.0f}", parts.empty() ? "" : ", ", name,
+                             static_cast<double>(bytes) / static_cast<double>(std::max<std::int64_t>(1, sc.particle_count)));
+    fmt::print("                    of which (B per particle): {}\n", parts);
+  }
   fmt::print("  kinetic energy    {:.4g} J translational, {:.4g} J rotational\n",
              d.kinetic_energy, d.rotational_energy);
   fmt::print("  contacts          {} particle-particle, {} particle-wall; max overlap {:.3g} m "
@@ -264,6 +272,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
           : 0.0;
   summary.final_state = last;
   summary.memory_bytes = sim->memory_bytes();
+  summary.memory_parts = sim->memory_breakdown();
   std::optional<BedResults> results;
   if (analysis) results = analysis->results();
   output.finish(summary, results ? &*results : nullptr);

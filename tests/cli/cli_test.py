@@ -88,6 +88,11 @@ class RunOutputs(unittest.TestCase):
         # holds ~650 B, docs/performance.md).
         self.assertGreaterEqual(s["memory_bytes"], 216 * 300)
         self.assertLess(s["memory_bytes"], 2000 * 300)
+        # Its parts add up to it, byte for byte, and the particle arrays are exactly
+        # 216 B per particle.
+        parts = s["memory_parts"]
+        self.assertEqual(sum(parts.values()), s["memory_bytes"])
+        self.assertEqual(parts["particles"], 216 * 300)
 
     def test_xdmf_points_at_datasets_of_the_right_shape(self):
         tree = ET.parse(os.path.join(self.out, "settle.xdmf"))

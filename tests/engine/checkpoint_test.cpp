@@ -162,25 +162,10 @@ TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
   EXPECT_THROW(Simulation(s, wrong_first, 1), StateError);
 }
 
-// The pair state is stored entry by entry with each pair's key; a key that does not name
-// the pair the list holds at that entry is a corrupt checkpoint.
-TEST(Checkpoint, RefusesPairKeysThatDoNotMatchThePairList) {
-  const Scene s = agitated(0.0, false);
-  Simulation run(s, 1);
-  run.advance(200);
-  StateArchive saved;
-  run.save_state(saved);
-  std::vector<std::int64_t> keys = saved.int_array("table.keys");
-  ASSERT_GT(keys.size(), 2u);
-  std::swap(keys[0], keys[1]);
-  StateArchive wrong_keys = saved;
-  wrong_keys.put_ints("table.keys", keys);
-  EXPECT_THROW(Simulation(s, wrong_keys, 1), StateError);
-}
-
 // A corrupt checkpoint is refused before any pass could index past an array: offsets
 // out of order, a reverse index that is not the list's, ids that are not 0..n-1, block
-// partials of the wrong count.
+// partials of the wrong count. The pair state is stored entry by entry with each pair's
+// key; a key that does not name the pair the list holds at that entry is refused too.
 TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
   const Scene s = agitated(0.0, false);
   Simulation run(s, 1);
@@ -203,6 +188,8 @@ TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
   refused("particle.id", [](std::vector<std::int64_t>& v) { v[0] = v[1]; });
   refused("block.pair_clamps", [](std::vector<std::int64_t>& v) { v.push_back(0); });
   refused("block.outside", [](std::vector<std::int64_t>& v) { v.pop_back(); });
+  ASSERT_GT(saved.int_array("table.keys").size(), 2u);
+  refused("table.keys", [](std::vector<std::int64_t>& v) { std::swap(v[0], v[1]); });
 }
 
 }  // namespace
