@@ -144,44 +144,115 @@ void Simulation::advance(std::int64_t steps) {
 
 void Simulation::kick_drift() { kick_drift_impl(true, true); }
 
-void Simulation::kick_drift_impl(bool kick, bool drift) {
-  const double dt = scene_.dt;
+namespace {
+
+// One block of kick_drift, written so that the compiler turns it into vector code: no
+// branch in the loop (the cases are template arguments), the arrays through restrict
+// pointers, and the largest displacement and the outside flag kept per lane of a chunk
+// and reduced at the end. Lane by lane these are the scalar loop's operations, and a
+// maximum does not depend on the order it is taken in (a NaN is ignored by both, and is
+// caught as outside), so the results are the same bits.
+template <bool Kick, bool Drift, bool Rotation>
+void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, double dt,
+                      const Vec3& box, double& max_d2, bool& outside) {
+  constexpr std::size_t C = 64;
   const double h = 0.5 * dt;
-  const bool rotation = scene_.rotation;
-  const double lx = scene_.box.x(), ly = scene_.box.y(), lz = scene_.box.z();
-  ParticleStore& p = p_;
-  for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
-                                               std::size_t b) {
-    double max_d2 = 0.0;
-    bool outside = false;
-    for (std::size_t i = begin; i < end; ++i) {
-      if (kick) {
-        const double a = h * p.inverse_mass(i);
-        p.vx[i] += a * p.fx[i];
-        p.vy[i] += a * p.fy[i];
-        p.vz[i] += a * p.fz[i];
-        if (rotation) {
-          const double c = h * p.inverse_inertia(i);
-          p.wx[i] += c * p.tx[i];
-          p.wy[i] += c * p.ty[i];
-          p.wz[i] += c * p.tz[i];
+  const double lx = box.x(), ly = box.y(), lz = box.z();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict z = p.z.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const double* __restrict x_ref = p.x_ref.data();
+  const double* __restrict y_ref = p.y_ref.data();
+  const double* __restrict z_ref = p.z_ref.data();
+  alignas(64) double lane_d2[C] = {};
+  alignas(64) std::int64_t lane_out[C] = {};  // as wide as a double: one vector shape
+  for (std::size_t s = begin; s < end; s += C) {
+    const std::size_t n = std::min(C, end - s);
+    // The arrays are distinct (GCC honours restrict on parameters, not on these locals).
+#pragma GCC ivdep
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::size_t i = s + c;
+      if constexpr (Kick) {
+        const double a = h * (1.0 / mass[i]);  // ParticleStore::inverse_mass
+        vx[i] += a * fx[i];
+        vy[i] += a * fy[i];
+        vz[i] += a * fz[i];
+        if constexpr (Rotation) {
+          const double b = h * (1.0 / (0.4 * mass[i] * radius[i] * radius[i]));  // inverse_inertia
+          wx[i] += b * tx[i];
+          wy[i] += b * ty[i];
+          wz[i] += b * tz[i];
         }
       }
-      if (!drift) continue;
-      p.x[i] += dt * p.vx[i];
-      p.y[i] += dt * p.vy[i];
-      p.z[i] += dt * p.vz[i];
-      const double dx = p.x[i] - p.x_ref[i], dy = p.y[i] - p.y_ref[i],
-                   dz = p.z[i] - p.z_ref[i];
-      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-      // Written so that NaN counts as outside.
-      outside |= !(p.x[i] >= 0.0 && p.x[i] <= lx && p.y[i] >= 0.0 && p.y[i] <= ly &&
-                   p.z[i] >= 0.0 && p.z[i] <= lz);
+      if constexpr (Drift) {
+        const double xi = x[i] + dt * vx[i], yi = y[i] + dt * vy[i], zi = z[i] + dt * vz[i];
+        x[i] = xi;
+        y[i] = yi;
+        z[i] = zi;
+        const double dx = xi - x_ref[i], dy = yi - y_ref[i], dz = zi - z_ref[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        lane_d2[c] = d2 > lane_d2[c] ? d2 : lane_d2[c];
+        // Written so that NaN counts as outside.
+        const bool inside = (xi >= 0.0) & (xi <= lx) & (yi >= 0.0) & (yi <= ly) & (zi >= 0.0) &
+                            (zi <= lz);
+        lane_out[c] |= static_cast<std::int64_t>(!inside);
+      }
     }
-    if (!drift) return;
-    block_max_disp2_[b] = max_d2;
-    block_outside_[b] = outside;
-  });
+  }
+  if constexpr (Drift) {
+    double m = 0.0;
+    std::int64_t o = 0;
+    for (std::size_t c = 0; c < C; ++c) {
+      m = std::max(m, lane_d2[c]);
+      o |= lane_out[c];
+    }
+    max_d2 = m;
+    outside = o != 0;
+  }
+}
+
+}  // namespace
+
+void Simulation::kick_drift_impl(bool kick, bool drift) {
+  const double dt = scene_.dt;
+  const Vec3 box = scene_.box;
+  ParticleStore& p = p_;
+  auto run = [&]<bool Kick, bool Drift, bool Rotation>() {
+    for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+                                                 std::size_t b) {
+      double max_d2 = 0.0;
+      bool outside = false;
+      kick_drift_block<Kick, Drift, Rotation>(p, begin, end, dt, box, max_d2, outside);
+      if constexpr (Drift) {
+        block_max_disp2_[b] = max_d2;
+        block_outside_[b] = outside;
+      }
+    });
+  };
+  const bool rotation = scene_.rotation;
+  if (kick && drift) {
+    if (rotation) run.template operator()<true, true, true>();
+    else run.template operator()<true, true, false>();
+  } else if (kick) {
+    if (rotation) run.template operator()<true, false, true>();
+    else run.template operator()<true, false, false>();
+  } else if (drift) {
+    run.template operator()<false, true, false>();
+  }
 }
 
 void Simulation::relax_lubrication(double h) {
@@ -399,8 +470,10 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   history_lost_ += static_cast<std::int64_t>(live) - sum_in_order(block_carried_);
 
   pair_force_.resize(pairs_.size());
+  pair_forces_current_ = false;
   pair_clamps_total_ += sum_in_order(pair_clamps_);
   pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
+  pair_live_.assign(block_count(pairs_.size(), pair_block), 0);
   pair_overlap_.assign(block_count(pairs_.size(), pair_block), WorstOverlap{});
   if (wet_) {
     for (const BridgeTally& t : pair_tally_) pair_tally_total_ += t;
@@ -422,6 +495,7 @@ void Simulation::pair_pass(double spring_dt) {
     if (wet_) vector_pair_pass<true>(spring_dt);
     else vector_pair_pass<false>(spring_dt);
   }
+  pair_forces_current_ = true;
 }
 
 // The contact law as vector code (engine/contact_lanes.hpp); the per-pair epilogue stores
@@ -444,15 +518,21 @@ void Simulation::vector_pair_pass(double spring_dt) {
   }
   std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_force_.data();
+  const bool forces_current = pair_forces_current_;
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
-    std::int64_t clamps = 0;
+    std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
     WorstOverlap worst;
     ContactLanes lanes;
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
+      // A pair neither touching nor bridged has zero state already, and since the last
+      // pass a zero force too (most of a loose bed's list: the stores are its traffic).
+      if (flags[k] == 0) {
+        if (!forces_current) force[k] = PairForce{0, 0, 0, 0, 0, 0};
+        return;
+      }
       force[k] = PairForce{0, 0, 0, 0, 0, 0};
-      if (flags[k] == 0) return;  // zero state already (a pair neither touching nor bridged)
       if constexpr (Wet) tally.ruptured += (flags[k] & pair_flag::bridge) != 0;
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
@@ -504,8 +584,10 @@ void Simulation::vector_pair_pass(double spring_dt) {
       }
       flags[k] = fl;
       force[k] = f;
+      live += fl != 0;
     });
     pair_clamps_[b] += clamps;
+    pair_live_[b] = live;
     pair_overlap_[b] = worst;
     if constexpr (Wet) pair_tally_[b].add_step(tally);
   });
@@ -513,13 +595,28 @@ void Simulation::vector_pair_pass(double spring_dt) {
 
 void Simulation::gather(bool kick) {
   const bool walls = wet_ && bridge_.wall_bridges;
-  if (gas_) {
-    if (walls) gather_impl<true, true>(kick);
-    else gather_impl<false, true>(kick);
-  } else {
-    if (walls) gather_impl<true, false>(kick);
-    else gather_impl<false, false>(kick);
-  }
+  // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
+  // each pair's flags and skips the zero forces; in a dense bed that branch would be
+  // unpredictable and every force is read. The two give the same bits: a skipped force
+  // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
+  // are made +0 or nonzero below, and sums of them never reach -0).
+  const bool counted = pair_forces_current_ && pair_live_.size() == block_count(pairs_.size(), pair_block);
+  const bool sparse =
+      gather_mode_ == GatherMode::sparse ||
+      (gather_mode_ == GatherMode::automatic && counted &&
+       4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size()));
+  last_gather_sparse_ = sparse;
+  auto run = [&]<bool Sparse>() {
+    if (gas_) {
+      if (walls) gather_impl<true, true, Sparse>(kick);
+      else gather_impl<false, true, Sparse>(kick);
+    } else {
+      if (walls) gather_impl<true, false, Sparse>(kick);
+      else gather_impl<false, false, Sparse>(kick);
+    }
+  };
+  if (sparse) run.template operator()<true>();
+  else run.template operator()<false>();
 }
 
 // Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
@@ -545,7 +642,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   };
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
-    std::int64_t clamps = 0;
+    std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
     WorstOverlap worst;
     FirstMembers first(pairs_, begin);
@@ -633,21 +730,23 @@ void Simulation::pair_pass_impl(double spring_dt) {
         }
       }
       table.flags[s] = flags;
+      live += flags != 0;
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
     }
     pair_clamps_[b] += clamps;
+    pair_live_[b] = live;
     pair_overlap_[b] = worst;
     if constexpr (Wet) pair_tally_[b].add_step(tally);
   });
 }
 
-template <bool WallBridges, bool WithGas>
+template <bool WallBridges, bool WithGas, bool Sparse>
 void Simulation::gather_impl(bool kick) {
   const double h = 0.5 * scene_.dt;
   const bool rotation = scene_.rotation;
-  const Vec3 g = scene_.gravity;
+  const Vec3 g = scene_.gravity + Vec3::Zero();  // a -0 component made +0 (see gather())
   const Vec3 box = scene_.box;
   const ContactConstants c = pw_;
   const BridgeConstants bc = bridge_;
@@ -665,6 +764,7 @@ void Simulation::gather_impl(bool kick) {
   const double zero_band = full_wall_sweep_ ? std::numeric_limits<double>::infinity()
                                             : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
+  [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -682,11 +782,15 @@ void Simulation::gather_impl(bool kick) {
       // Every listed pair, touching or not (a branch on whether it touches costs more in
       // a dense bed, where it is unpredictable, than the loads it saves in a loose one).
       for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+        if constexpr (Sparse)
+          if (pair_flags[k] == 0) continue;
         const PairForce& pf = pair_force_[k];
         f += Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
       }
       for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+        if constexpr (Sparse)
+          if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
         const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
         f -= Vec3(pf.fx, pf.fy, pf.fz);
         t += r * Vec3(pf.tx, pf.ty, pf.tz);
@@ -923,6 +1027,7 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   part("lubrication");
   bytes += grid_.memory_bytes();
   add(pair_clamps_);
+  add(pair_live_);
   add(pair_overlap_);
   add(pair_tally_);
   add(block_carried_);

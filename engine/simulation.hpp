@@ -123,6 +123,13 @@ class Simulation {
   // this is off; off, it is the scalar law pair by pair, which the vector code matches to
   // the bit (a reference for tests and for A/B benchmarks in one binary).
   void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }
+  // How the gather reads the pair forces: skipping the pairs that neither touch nor are
+  // bridged (sparse), reading every one (dense), or sparse when under a quarter of the
+  // listed pairs are live (automatic, the default). The same bits in every mode.
+  enum class GatherMode { automatic, sparse, dense };
+  void set_gather_mode(GatherMode m) { gather_mode_ = m; }
+  // Whether the last gather skipped the dead pairs.
+  bool last_gather_sparse() const { return last_gather_sparse_; }
   void gather(bool kick);
 
   bool wet() const { return wet_; }
@@ -152,7 +159,7 @@ class Simulation {
   void pair_pass_impl(double spring_dt);
   template <bool Wet>
   void vector_pair_pass(double spring_dt);
-  template <bool WallBridges, bool WithGas>
+  template <bool WallBridges, bool WithGas, bool Sparse>
   void gather_impl(bool kick);
   void check_box_and_rebuild_rule();
   void check_overlaps() const;  // the max_overlap guard, after the force passes
@@ -171,10 +178,15 @@ class Simulation {
   PairTable table_;
   PairCarry carry_;
   AlignedVector<PairForce> pair_force_;
+  // Whether pair_force_ holds the last pair pass's forces for the current list (a rebuild
+  // or a restore leaves it undefined): a pair then zero-flagged has a zero force stored.
+  bool pair_forces_current_ = false;
   ContactConstants pp_, pw_;
   BridgeConstants bridge_;
   bool wet_ = false;
   bool vector_pair_pass_ = true;
+  GatherMode gather_mode_ = GatherMode::automatic;
+  bool last_gather_sparse_ = false;
   double uniform_radius_ = -1.0, uniform_mass_ = -1.0;  // equal spheres, or -1
   double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
   double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
@@ -187,6 +199,7 @@ class Simulation {
   std::vector<double> block_max_disp2_;
   std::vector<std::uint8_t> block_outside_;
   std::vector<std::int64_t> pair_clamps_, wall_clamps_;
+  std::vector<std::int64_t> pair_live_;  // pairs touching or bridged, per block, last pair pass
   std::vector<double> block_floor_force_;
   std::vector<Vec3> block_wall_force_;
   std::vector<std::int32_t> block_wall_contacts_;

@@ -224,6 +224,7 @@ void Simulation::restore_state(const StateArchive& a) {
     throw StateError("the checkpoint's pair table is malformed");
   for (std::size_t s = 0; s < keys.size(); ++s) table_.flags[s] = static_cast<std::uint8_t>(flags[s]);
   pair_force_.resize(pairs_.size());
+  pair_forces_current_ = false;
 
   a.get_reals("block.max_disp2", block_max_disp2_);
   a.get_ints("block.outside", block_outside_);

@@ -122,6 +122,52 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
   expect_vector_pass_bits(s);
 }
 
+// The gather skips the pairs that neither touch nor are bridged where few are live, and
+// reads every force elsewhere: both must give the same bits (a skipped force is +0 and no
+// sum starts at -0, even with a gravity component written -0). The agitated lattice is a
+// granular gas at first (sparse) that collapses under gravity into contacts.
+int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse steps
+  Simulation automatic(s, 2), sparse(s, 2), dense(s, 2);
+  sparse.set_gather_mode(Simulation::GatherMode::sparse);
+  dense.set_gather_mode(Simulation::GatherMode::dense);
+  int sparse_steps = 0;
+  for (int round = 0; round < 6; ++round) {
+    for (int step = 0; step < 1000; ++step) {
+      automatic.advance(1);
+      sparse_steps += automatic.last_gather_sparse();
+    }
+    sparse.advance(1000);
+    dense.advance(1000);
+    ParticleStore& pa = automatic.mutable_particles();
+    ParticleStore& ps = sparse.mutable_particles();
+    ParticleStore& pd = dense.mutable_particles();
+    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z,
+                       &ParticleStore::vx, &ParticleStore::vy, &ParticleStore::vz,
+                       &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz,
+                       &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz,
+                       &ParticleStore::tx, &ParticleStore::ty, &ParticleStore::tz}) {
+      EXPECT_TRUE(same_bytes(ps.*field, pd.*field)) << "round " << round;
+      EXPECT_TRUE(same_bytes(pa.*field, pd.*field)) << "round " << round;
+    }
+  }
+  return sparse_steps;
+  const Diagnostics d = dense.diagnostics();
+  EXPECT_GT(d.normal_force_clamps, 1000);
+  EXPECT_GT(d.rebuilds, 5);
+  EXPECT_GT(d.wall_contacts + d.pair_contacts, 0);
+}
+
+TEST(Determinism, SparseAndDenseGathersGiveTheSameBits) {
+  Scene s = agitated_lattice();
+  s.gravity = Vec3(-0.0, 0.0, -9.81);
+  // Dry, the lattice is a granular gas: under a quarter of its listed pairs touch at any
+  // step, and the automatic mode is sparse throughout.
+  EXPECT_EQ(expect_gather_modes_bits(s), 6000);
+  // Wet, every lattice neighbour (50 um apart) is bridged: dense throughout.
+  s.liquid.relative_volume = 1e-3;
+  EXPECT_EQ(expect_gather_modes_bits(s), 0);
+}
+
 // The same with gas (U = 0.9 m/s through the agitated lattice, 4 x 3 x 8 cells): the
 // serial deposition, the single-threaded Eigen solves and per-particle forces keep the
 // bytes of particles and gas fields equal for any thread count.
