@@ -52,28 +52,50 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
                                              std::size_t b) {
     std::vector<std::int32_t>& out = work.block_partners[b];
     out.clear();
+    // Raw pointers: the writes to `out` would otherwise make the compiler reload every
+    // array's address at each candidate.
+    const double* __restrict x = particles.x.data();
+    const double* __restrict y = particles.y.data();
+    const double* __restrict z = particles.z.data();
+    const double* __restrict radius = particles.radius.data();
+    const std::int32_t* __restrict member = members.data();
     for (std::size_t i = begin; i < end; ++i) {
-      const std::array<int, 3> c = grid.coords_of_point(particles.x[i], particles.y[i], particles.z[i]);
+      const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
+      const std::array<int, 3> c = grid.coords_of_point(xi, yi, zi);
+      // The cells to search, in order (own first), and room for every candidate in them.
+      std::int32_t cells[27];
+      int cell_n = 0;
       const std::int32_t own = grid.rank(c[0], c[1], c[2]);
-      std::int32_t found = 0;
-      for (std::int32_t m = grid.cell_start(own); m < grid.cell_start(own + 1); ++m) {
-        const std::int32_t j = members[m];
-        if (static_cast<std::size_t>(j) <= i || !within_reach(particles, i, j, reach)) continue;
-        out.push_back(j);
-        ++found;
-      }
+      cells[cell_n++] = own;
+      std::size_t candidates = static_cast<std::size_t>(grid.cell_start(own + 1) - grid.cell_start(own));
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
             if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
-            for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
-              const std::int32_t j = members[m];
-              if (!within_reach(particles, i, j, reach)) continue;
-              out.push_back(j);
-              ++found;
-            }
+            cells[cell_n++] = cell;
+            candidates += static_cast<std::size_t>(grid.cell_start(cell + 1) - grid.cell_start(cell));
           }
+      const std::size_t base = out.size();
+      out.resize(base + candidates);
+      std::int32_t* const found_at = out.data() + base;
+      std::int32_t found = 0;
+      // Each candidate is written at the next place and kept only when within reach (no
+      // branch on the test; the same test, in the same operations, as within_reach).
+      auto scan = [&](std::int32_t cell, bool own_cell) __attribute__((always_inline)) {
+        for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
+          const std::int32_t j = member[m];
+          const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+          const double cut = ri + radius[j] + reach;
+          const bool keep = (dx * dx + dy * dy + dz * dz < cut * cut) &
+                            (!own_cell | (static_cast<std::size_t>(j) > i));
+          found_at[found] = j;
+          found += keep;
+        }
+      };
+      scan(own, true);
+      for (int q = 1; q < cell_n; ++q) scan(cells[q], false);
+      out.resize(base + static_cast<std::size_t>(found));
       list.offset[i + 1] = found;
     }
   });
