@@ -765,6 +765,12 @@ void Simulation::gather_impl(bool kick) {
                                             : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
   [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
+  // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
+  // per particle.
+  const bool uniform = uniform_radius_ > 0.0 && uniform_mass_ > 0.0;
+  const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
+  const double inverse_inertia_u =
+      uniform ? 1.0 / (0.4 * uniform_mass_ * uniform_radius_ * uniform_radius_) : 0.0;
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -880,12 +886,12 @@ void Simulation::gather_impl(bool kick) {
       p.ty[i] = t.y();
       p.tz[i] = t.z();
       if (kick) {
-        const double a = h * p.inverse_mass(i);
+        const double a = h * (uniform ? inverse_mass_u : p.inverse_mass(i));
         p.vx[i] += a * f.x();
         p.vy[i] += a * f.y();
         p.vz[i] += a * f.z();
         if (rotation) {
-          const double cc = h * p.inverse_inertia(i);
+          const double cc = h * (uniform ? inverse_inertia_u : p.inverse_inertia(i));
           p.wx[i] += cc * t.x();
           p.wy[i] += cc * t.y();
           p.wz[i] += cc * t.z();
