@@ -9,6 +9,7 @@ target_compile_definitions(wetbed_gas_bench PRIVATE WETBED_SOURCE_DIR="${PROJECT
 target_include_directories(wetbed_gas_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetbed_gas_bench PRIVATE wetbed_io benchmark::benchmark)
 add_executable(wetbed_protocol_bench protocol_bench.cpp)
+target_include_directories(wetbed_protocol_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetbed_protocol_bench PRIVATE wetbed_io benchmark::benchmark)
 
 # Smoke run in the test suite (label "bench"): every benchmark for one short measurement on

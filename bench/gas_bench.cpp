@@ -66,8 +66,10 @@ void BM_CoupledStep(benchmark::State& state) {
       static_cast<double>(sim->particles().size()) * sub, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["substeps"] = sub;
 }
+// A fixed count of gas steps: the bed evolves from the settled state (the gas lifts it),
+// so a count chosen by the timer would make faster code run different work.
 BENCHMARK(BM_CoupledStep)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+    ->Iterations(16)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -29,6 +29,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_options.hpp"
 #include "engine/random.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
@@ -123,6 +124,7 @@ const StateArchive& settled() {
 std::unique_ptr<Simulation> scalar_if_asked(std::unique_ptr<Simulation> sim) {
   if (const char* v = std::getenv("WETBED_PROTOCOL_SCALAR"); v && std::string(v) == "1")
     sim->set_vector_pair_pass(false);
+  apply_gather_mode(*sim);
   return sim;
 }
 

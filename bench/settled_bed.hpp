@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_options.hpp"
 #include "engine/simulation.hpp"
 
 namespace wetbed::bench {

@@ -1,0 +1,26 @@
+#pragma once
+// Options every benchmark binary reads from the environment.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "engine/simulation.hpp"
+
+namespace wetbed::bench {
+
+// $WETBED_BENCH_GATHER=sparse|dense forces the gather's mode (Simulation::GatherMode;
+// auto or unset: automatic), for an A/B of the two on the same work in one binary.
+// Applied by settled_muller and the protocol benchmarks.
+inline void apply_gather_mode(Simulation& sim) {
+  const char* v = std::getenv("WETBED_BENCH_GATHER");
+  if (!v) return;
+  const std::string mode(v);
+  if (mode == "sparse") sim.set_gather_mode(Simulation::GatherMode::sparse);
+  else if (mode == "dense") sim.set_gather_mode(Simulation::GatherMode::dense);
+  else if (mode != "auto") {
+    std::fprintf(stderr, "WETBED_BENCH_GATHER: expected sparse, dense or auto (got %s)\n", v);
+    std::exit(2);
+  }
+}
+
+}  // namespace wetbed::bench
