@@ -76,9 +76,15 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
             cells[cell_n++] = cell;
             candidates += static_cast<std::size_t>(grid.cell_start(cell + 1) - grid.cell_start(cell));
           }
+      // The partners are found into a buffer with room for every candidate: on the stack
+      // (the usual case; then appended, so that `out` grows by what is found, as the
+      // memory budget counts it) or, for a crowd of small spheres, at the end of `out`.
+      constexpr std::size_t stack_room = 512;
+      std::int32_t on_stack[stack_room];
+      const bool crowded = candidates > stack_room;
       const std::size_t base = out.size();
-      out.resize(base + candidates);
-      std::int32_t* const found_at = out.data() + base;
+      if (crowded) out.resize(base + candidates);
+      std::int32_t* const found_at = crowded ? out.data() + base : on_stack;
       std::int32_t found = 0;
       // Each candidate is written at the next place and kept only when within reach (no
       // branch on the test; the same test, in the same operations, as within_reach).
@@ -95,7 +101,8 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
       };
       scan(own, true);
       for (int q = 1; q < cell_n; ++q) scan(cells[q], false);
-      out.resize(base + static_cast<std::size_t>(found));
+      if (crowded) out.resize(base + static_cast<std::size_t>(found));
+      else out.insert(out.end(), on_stack, on_stack + found);
       list.offset[i + 1] = found;
     }
   });

@@ -81,6 +81,25 @@ TEST(PairList, CellListMatchesBruteForce) {
   }
 }
 
+// Cells much wider than the spheres (a few large ones set the width): a particle's 27
+// cells hold thousands of candidates, more than the search's stack buffer (512), so the
+// partners are found in place at the end of the block's vector instead.
+TEST(PairList, CrowdedCellsMatchBruteForce) {
+  const Vec3 box(0.006, 0.003, 0.003);
+  ParticleStore p = random_particles(4000, box, 0.04e-3, 0.06e-3, 5);
+  CellGrid grid;
+  grid.configure(box, 3e-3);  // 2 x 1 x 1 cells: 2000 spheres in each
+  grid.bin(p);
+  PairList cells, brute;
+  PairListWorkspace work;
+  const double reach = 0.05e-3;
+  build_pair_list(p, grid, reach, cells, work);
+  build_pair_list_brute_force(p, reach, brute);
+  ASSERT_GT(brute.size(), 500u);
+  EXPECT_EQ(as_set(cells), as_set(brute));
+  check_reverse_index(cells, p.size());
+}
+
 // First members walked in windows of 256 pairs, from any pair on, over runs of particles
 // without pairs at the start, the end and in between (against the binary search and the
 // offsets' definition).

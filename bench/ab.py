@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Interleaved A/B of the benchmarks: an earlier commit against the working build.
+
+    bench/ab.py --base d593077 --suite dem --filter 'BM_(Step|Gather)/threads:2'
+    bench/ab.py --base HEAD~3 --suite protocol --filter 'BM_Protocol/vib' --rounds 5
+
+This machine has slow phases that last minutes (the same binary runs up to 1.35 x slower,
+docs/performance.md), so a run compared with a baseline taken on another day can show a
+change that is only the machine's. Here the two binaries run in turn, round after round,
+on the same cached beds, and the medians over the rounds are compared: a slow phase hits
+both. Claim a ratio only when every round agrees on its direction, or with enough rounds
+that the medians are apart by more than the rounds' spread.
+
+The base commit is checked out as a git worktree in build/ab/<commit> and built there with
+the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
+current build (build/release: build it first). Beds are cached in $WETBED_BENCH_CACHE
+(default build/bench_cache), shared by both. Results go to build/ab/<commit>-results/.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SUITES = {"dem": "wetbed_bench", "gas": "wetbed_gas_bench", "protocol": "wetbed_protocol_bench"}
+UNIT_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+
+
+def git(*args):
+    return subprocess.run(["git", "-C", ROOT, *args], check=True, capture_output=True, text=True).stdout.strip()
+
+
+def build_base(commit, targets):
+    """Build the benchmark targets of `commit` in its own worktree; the bench directory."""
+    sha = git("rev-parse", "--short=12", commit)
+    tree = os.path.join(ROOT, "build", "ab", sha)
+    build = tree + "-build"
+    if not os.path.isdir(tree):
+        git("worktree", "add", "--detach", "-f", tree, sha)
+    if not os.path.isfile(os.path.join(build, "build.ninja")):
+        subprocess.run(["cmake", "-S", tree, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
+                        "-DWETBED_NATIVE=ON"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", build, "--target", *targets], check=True)
+    return sha, os.path.join(build, "bench")
+
+
+def run(binary, filt, out, env):
+    cmd = [binary, "--benchmark_format=json", f"--benchmark_out={out}", "--benchmark_out_format=json"]
+    if filt:
+        cmd.append(f"--benchmark_filter={filt}")
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
+    with open(out) as f:
+        data = json.load(f)
+    times = {}
+    for b in data["benchmarks"]:
+        if b.get("run_type") == "aggregate":
+            continue
+        times[b["name"]] = b["real_time"] * UNIT_US[b.get("time_unit", "ns")]
+    return times
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--base", required=True, help="the commit to compare against (e.g. HEAD~2, a tag)")
+    ap.add_argument("--suite", action="append", choices=sorted(SUITES),
+                    help="dem, gas or protocol (repeatable; default dem)")
+    ap.add_argument("--filter", default="", help="Google Benchmark --benchmark_filter regex")
+    ap.add_argument("--rounds", type=int, default=3, help="alternations of base and new (default 3)")
+    ap.add_argument("--new", default=os.path.join(ROOT, "build", "release", "bench"),
+                    help="the new binaries' directory (default build/release/bench)")
+    args = ap.parse_args()
+    if args.rounds < 1:
+        sys.exit("bench/ab.py: --rounds must be >= 1")
+    suites = args.suite or ["dem"]
+    binaries = [SUITES[s] for s in suites]
+    for b in binaries:
+        if not os.access(os.path.join(args.new, b), os.X_OK):
+            sys.exit(f"bench/ab.py: {os.path.join(args.new, b)} is missing: build the release preset first")
+    sha, base_dir = build_base(args.base, binaries)
+    results = os.path.join(ROOT, "build", "ab", sha + "-results")
+    os.makedirs(results, exist_ok=True)
+    env = dict(os.environ)
+    env["WETBED_BENCH_CACHE"] = os.path.abspath(env.get("WETBED_BENCH_CACHE", os.path.join(ROOT, "build", "bench_cache")))
+    os.makedirs(env["WETBED_BENCH_CACHE"], exist_ok=True)
+
+    times = {"base": {}, "new": {}}
+    for r in range(args.rounds):
+        for side, directory in (("base", base_dir), ("new", args.new)):
+            for b in binaries:
+                out = os.path.join(results, f"{side}.{b}.{r + 1}.json")
+                print(f"round {r + 1}/{args.rounds}: {side} {b}", flush=True)
+                for name, t in run(os.path.join(directory, b), args.filter, out, env).items():
+                    times[side].setdefault(name, []).append(t)
+
+    print(f"\nbase {sha} against new ({args.new}); medians of {args.rounds} rounds, us")
+    print(f"{'benchmark':64s} {'base':>11s} {'new':>11s} {'new/base':>8s}  rounds agree")
+    for name in times["new"]:
+        a, b = times["base"].get(name), times["new"][name]
+        if not a:
+            print(f"{name:64s} {'':>11s} {statistics.median(b):11.1f}   (only new)")
+            continue
+        ratio = statistics.median(b) / statistics.median(a)
+        pairs = list(zip(a, b))
+        faster = sum(n < o for o, n in pairs)
+        agree = "yes" if faster in (0, len(pairs)) else f"{faster}/{len(pairs)} faster"
+        print(f"{name:64s} {statistics.median(a):11.1f} {statistics.median(b):11.1f} {ratio:8.3f}  {agree}")
+    for name in times["base"]:
+        if name not in times["new"]:
+            print(f"{name:64s} {statistics.median(times['base'][name]):11.1f}   (only base)")
+
+
+if __name__ == "__main__":
+    main()
