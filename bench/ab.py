@@ -7,14 +7,15 @@
 This machine has slow phases that last minutes (the same binary runs up to 1.35 x slower,
 docs/performance.md), so a run compared with a baseline taken on another day can show a
 change that is only the machine's. Here the two binaries run in turn, round after round,
-on the same cached beds, and the medians over the rounds are compared: a slow phase hits
+on the same beds, and the medians over the rounds are compared: a slow phase hits
 both. Claim a ratio only when every round agrees on its direction, or with enough rounds
 that the medians are apart by more than the rounds' spread.
 
 The base commit is checked out as a git worktree in build/ab/<commit> and built there with
 the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
 current build (build/release: build it first). Beds are cached in $WETBED_BENCH_CACHE
-(default build/bench_cache), shared by both. Results go to build/ab/<commit>-results/.
+(default build/bench_cache) for new and in its ab-<commit>/ for the base (a cached bed
+names its case as resolved from its own tree). Results go to build/ab/<commit>-results/.
 """
 import argparse
 import json
@@ -81,9 +82,13 @@ def main():
     sha, base_dir = build_base(args.base, binaries)
     results = os.path.join(ROOT, "build", "ab", sha + "-results")
     os.makedirs(results, exist_ok=True)
-    env = dict(os.environ)
-    env["WETBED_BENCH_CACHE"] = os.path.abspath(env.get("WETBED_BENCH_CACHE", os.path.join(ROOT, "build", "bench_cache")))
-    os.makedirs(env["WETBED_BENCH_CACHE"], exist_ok=True)
+    # Each side keeps its own cache: a cached bed carries its case as resolved from the
+    # binary's own source tree, so one shared cache would be settled again at every turn.
+    cache = os.path.abspath(os.environ.get("WETBED_BENCH_CACHE", os.path.join(ROOT, "build", "bench_cache")))
+    envs = {}
+    for side, directory in (("base", os.path.join(cache, "ab-" + sha)), ("new", cache)):
+        os.makedirs(directory, exist_ok=True)
+        envs[side] = dict(os.environ, WETBED_BENCH_CACHE=directory)
 
     times = {"base": {}, "new": {}}
     for r in range(args.rounds):
@@ -91,7 +96,7 @@ def main():
             for b in binaries:
                 out = os.path.join(results, f"{side}.{b}.{r + 1}.json")
                 print(f"round {r + 1}/{args.rounds}: {side} {b}", flush=True)
-                for name, t in run(os.path.join(directory, b), args.filter, out, env).items():
+                for name, t in run(os.path.join(directory, b), args.filter, out, envs[side]).items():
                     times[side].setdefault(name, []).append(t)
 
     print(f"\nbase {sha} against new ({args.new}); medians of {args.rounds} rounds, us")
