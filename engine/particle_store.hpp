@@ -42,7 +42,9 @@ class ParticleStore {
   Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
   // 1/m and 1/I of a solid sphere, I = 0.4 m R^2.
   double inverse_mass(std::size_t i) const { return 1.0 / mass[i]; }
-  double inverse_inertia(std::size_t i) const { return 1.0 / (0.4 * mass[i] * radius[i] * radius[i]); }
+  double inverse_inertia(std::size_t i) const { return inverse_inertia_of(mass[i], radius[i]); }
+  // 1/I of a solid sphere: the one expression every pass uses, so that all give the same bits.
+  static double inverse_inertia_of(double m, double r) { return 1.0 / (0.4 * m * r * r); }
   void set_position(std::size_t i, const Vec3& p) { x[i] = p.x(); y[i] = p.y(); z[i] = p.z(); }
   void set_velocity(std::size_t i, const Vec3& v) { vx[i] = v.x(); vy[i] = v.y(); vz[i] = v.z(); }
   void set_angular_velocity(std::size_t i, const Vec3& w) {

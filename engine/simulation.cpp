@@ -192,7 +192,7 @@ void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, doub
         vy[i] += a * fy[i];
         vz[i] += a * fz[i];
         if constexpr (Rotation) {
-          const double b = h * (1.0 / (0.4 * mass[i] * radius[i] * radius[i]));  // inverse_inertia
+          const double b = h * ParticleStore::inverse_inertia_of(mass[i], radius[i]);
           wx[i] += b * tx[i];
           wy[i] += b * ty[i];
           wz[i] += b * tz[i];
@@ -770,7 +770,7 @@ void Simulation::gather_impl(bool kick) {
   const bool uniform = uniform_radius_ > 0.0 && uniform_mass_ > 0.0;
   const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
   const double inverse_inertia_u =
-      uniform ? 1.0 / (0.4 * uniform_mass_ * uniform_radius_ * uniform_radius_) : 0.0;
+      uniform ? ParticleStore::inverse_inertia_of(uniform_mass_, uniform_radius_) : 0.0;
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -785,8 +785,9 @@ void Simulation::gather_impl(bool kick) {
       Vec3 f = p.mass[i] * g;
       if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
       Vec3 t = Vec3::Zero();
-      // Every listed pair, touching or not (a branch on whether it touches costs more in
-      // a dense bed, where it is unpredictable, than the loads it saves in a loose one).
+      // Dense: every listed pair, touching or not (a branch on whether it touches costs
+      // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
+      // (few live pairs, see gather()): only the pairs with flags.
       for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
         if constexpr (Sparse)
           if (pair_flags[k] == 0) continue;

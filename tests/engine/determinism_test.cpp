@@ -29,6 +29,12 @@ Scene agitated_lattice() {
   return s;
 }
 
+// The arrays a step writes: positions, velocities, angular velocities, forces, torques.
+constexpr ParticleStore::Reals ParticleStore::*motion_and_forces[] = {
+    &ParticleStore::x,  &ParticleStore::y,  &ParticleStore::z,  &ParticleStore::vx, &ParticleStore::vy,
+    &ParticleStore::vz, &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz, &ParticleStore::fx,
+    &ParticleStore::fy, &ParticleStore::fz, &ParticleStore::tx, &ParticleStore::ty, &ParticleStore::tz};
+
 bool same_bytes(const ParticleStore::Reals& a, const ParticleStore::Reals& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
@@ -86,11 +92,7 @@ void expect_vector_pass_bits(const Scene& s) {
     EXPECT_GT(springs, 20) << "round " << round;
     ParticleStore& pa = vector.mutable_particles();
     ParticleStore& pb = scalar.mutable_particles();
-    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z,
-                       &ParticleStore::vx, &ParticleStore::vy, &ParticleStore::vz,
-                       &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz,
-                       &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz,
-                       &ParticleStore::tx, &ParticleStore::ty, &ParticleStore::tz})
+    for (auto field : motion_and_forces)
       EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
   }
   const Diagnostics dv = vector.diagnostics(), ds = scalar.diagnostics();
@@ -141,11 +143,7 @@ int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse st
     ParticleStore& pa = automatic.mutable_particles();
     ParticleStore& ps = sparse.mutable_particles();
     ParticleStore& pd = dense.mutable_particles();
-    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z,
-                       &ParticleStore::vx, &ParticleStore::vy, &ParticleStore::vz,
-                       &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz,
-                       &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz,
-                       &ParticleStore::tx, &ParticleStore::ty, &ParticleStore::tz}) {
+    for (auto field : motion_and_forces) {
       EXPECT_TRUE(same_bytes(ps.*field, pd.*field)) << "round " << round;
       EXPECT_TRUE(same_bytes(pa.*field, pd.*field)) << "round " << round;
     }
