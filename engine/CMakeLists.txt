@@ -10,6 +10,7 @@ add_library(wetbed_engine STATIC
   pair_table.cpp
   particle_store.cpp
   simulation.cpp
+  simulation_forces.cpp
   simulation_state.cpp
   sparse_spd.cpp)
 target_include_directories(wetbed_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,437 @@
+// The force passes of a step: the pair pass (contact and liquid-bridge laws on every
+// listed pair, scalar or as vector code) and the gather (each particle's sum of its pair
+// forces, gravity, gas and the six walls, with the second half-kick folded in).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/contact_lanes.hpp"
+#include "engine/parallel.hpp"
+#include "engine/simulation.hpp"
+#include "kernels/bridge.hpp"
+#include "kernels/contact.hpp"
+
+namespace wetbed {
+
+void Simulation::pair_pass(double spring_dt) {
+  if (!vector_pair_pass_) {
+    if (wet_) pair_pass_impl<true>(spring_dt);
+    else pair_pass_impl<false>(spring_dt);
+  } else {
+    if (wet_) vector_pair_pass<true>(spring_dt);
+    else vector_pair_pass<false>(spring_dt);
+  }
+  pair_forces_current_ = true;
+}
+
+// The contact law as vector code (engine/contact_lanes.hpp); the per-pair epilogue stores
+// it, and wet adds the liquid bridge in the scalar pass's order of operations.
+template <bool Wet>
+void Simulation::vector_pair_pass(double spring_dt) {
+  const ParticleStore& p = p_;
+  PairTable& table = table_;
+  const ContactLaneArgs args{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                             p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
+                             p.radius.data(), p.mass.data(), p.id.data(), pairs_.second.data(), table.spring_x.data(),
+                             table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
+                             pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
+                             Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_};
+  const BridgeConstants bc = bridge_;
+  const bool implicit = Wet && implicit_lubrication_;
+  if (implicit) {
+    lub_cn_.assign(pairs_.size(), 0.0);
+    lub_ct_.assign(pairs_.size(), 0.0);
+  }
+  std::uint8_t* const flags = table.flags.data();
+  PairForce* const force = pair_force_.data();
+  const bool forces_current = pair_forces_current_;
+  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+                                                std::size_t b) {
+    std::int64_t clamps = 0, live = 0;
+    BridgeTally tally;
+    WorstOverlap worst;
+    ContactLanes lanes;
+    const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
+      // A pair neither touching nor bridged has zero state already, and since the last
+      // pass a zero force too (most of a loose bed's list: the stores are its traffic).
+      if (flags[k] == 0) {
+        if (!forces_current) force[k] = PairForce{0, 0, 0, 0, 0, 0};
+        return;
+      }
+      force[k] = PairForce{0, 0, 0, 0, 0, 0};
+      if constexpr (Wet) tally.ruptured += (flags[k] & pair_flag::bridge) != 0;
+      flags[k] = 0;
+      table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
+    };
+    FirstMembers first(pairs_, begin);
+    contact_lanes<Wet>(args, begin, end, first, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
+                                               __attribute__((always_inline)) {
+      clamps += L.clamped[c] != 0.0;
+      const bool touch = L.touch[c] != 0.0;
+      if (touch) {
+        // The overlap guard keeps the first pair of the largest overlap / smaller radius.
+        const double r_small = std::min(L.r_i[c], L.r_j[c]);
+        if (-L.gap[c] > worst.fraction * r_small)
+          worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
+      }
+      PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
+      std::uint8_t fl = touch ? pair_flag::contact : 0;
+      if constexpr (Wet) {
+        const bool before = flags[k] & pair_flag::bridge;
+        // Within reach (contact_lanes' apart() takes the others).
+        double volume = 0.0, h_cr = 0.0;
+        bc.pair_geometry(L.r_i[c], L.r_j[c], volume, h_cr);
+        const bool bridged = bc.exists(L.gap[c], h_cr, before);
+        tally.formed += bridged && !before;
+        tally.alive += bridged;
+        tally.ruptured += before && !bridged;
+        if (bridged) {
+          const double r_i = L.r_i[c], r_j = L.r_j[c], gap = L.gap[c];
+          const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
+          const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
+          const double r_b = kernels::bridge_radius(r_i, r_j);
+          const double r_lub = bc.reduced_lubrication ? r_i * r_j / (r_i + r_j) : r_b;
+          const BridgeForce bf =
+              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt)
+                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt);
+          if (implicit) {
+            lub_cn_[k] = bf.c_n;
+            lub_ct_[k] = bf.c_t;
+          }
+          const double f_n = L.f_n[c] + bf.f_n;
+          const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
+          tally.add(bf, spring_dt);
+          tally.h_min_clamps += gap < bc.h_min;
+          fl |= pair_flag::bridge;
+          const Vec3 fv = -f_n * n + f_t;
+          const Vec3 t = n.cross(f_t);
+          f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
+        }
+      }
+      flags[k] = fl;
+      force[k] = f;
+      live += fl != 0;
+    });
+    pair_clamps_[b] += clamps;
+    pair_live_[b] = live;
+    pair_overlap_[b] = worst;
+    if constexpr (Wet) pair_tally_[b].add_step(tally);
+  });
+}
+
+void Simulation::gather(bool kick) {
+  const bool walls = wet_ && bridge_.wall_bridges;
+  // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
+  // each pair's flags and skips the zero forces; in a dense bed that branch would be
+  // unpredictable and every force is read. The two give the same bits: a skipped force
+  // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
+  // are made +0 or nonzero below, and sums of them never reach -0).
+  const bool counted = pair_forces_current_ && pair_live_.size() == block_count(pairs_.size(), pair_block);
+  const bool sparse =
+      gather_mode_ == GatherMode::sparse ||
+      (gather_mode_ == GatherMode::automatic && counted &&
+       4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size()));
+  last_gather_sparse_ = sparse;
+  auto run = [&]<bool Sparse>() {
+    if (gas_) {
+      if (walls) gather_impl<true, true, Sparse>(kick);
+      else gather_impl<false, true, Sparse>(kick);
+    } else {
+      if (walls) gather_impl<true, false, Sparse>(kick);
+      else gather_impl<false, false, Sparse>(kick);
+    }
+  };
+  if (sparse) run.template operator()<true>();
+  else run.template operator()<false>();
+}
+
+// Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
+template <bool Wet>
+void Simulation::pair_pass_impl(double spring_dt) {
+  const ParticleStore& p = p_;
+  PairTable& table = table_;
+  const ContactConstants c = pp_;
+  const BridgeConstants bc = bridge_;
+  const double h_cr_max = h_cr_max_;
+  const bool implicit = Wet && implicit_lubrication_;
+  if (implicit) {
+    lub_cn_.assign(pairs_.size(), 0.0);
+    lub_ct_.assign(pairs_.size(), 0.0);
+  }
+  // A pair that neither touches nor is bridged has zero state: its flags are zero exactly
+  // when its spring is (set together below, zero in a new slot), so only a pair that was
+  // live is written when it lets go. Most pairs of a fluidised bed are neither.
+  auto release = [&table](std::int32_t s) {
+    if (table.flags[s] == 0) return;
+    table.flags[s] = 0;
+    table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+  };
+  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+                                                std::size_t b) {
+    std::int64_t clamps = 0, live = 0;
+    BridgeTally tally;
+    WorstOverlap worst;
+    FirstMembers first(pairs_, begin);
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::int32_t i = first(k), j = pairs_.second[k];
+      const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
+      const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
+      const double r_i = p.radius[i], r_j = p.radius[j];
+      const double l2 = d.squaredNorm();
+      const double r_sum = r_i + r_j;
+      const double reach = Wet ? r_sum + h_cr_max : r_sum;
+      const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
+      if (l2 >= reach * reach) {
+        if constexpr (Wet) tally.ruptured += bridged_before;
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        release(s);
+        continue;
+      }
+      const double l = std::sqrt(l2);
+      const double gap = l - r_sum;
+      bool bridged = false;
+      double volume = 0.0;
+      if constexpr (Wet) {
+        double h_cr = 0.0;
+        bc.pair_geometry(r_i, r_j, volume, h_cr);
+        bridged = bc.exists(gap, h_cr, bridged_before);
+        tally.formed += bridged && !bridged_before;
+        tally.ruptured += bridged_before && !bridged;
+        tally.alive += bridged;
+      }
+      if (gap >= 0.0 && !bridged) {
+        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        release(s);
+        continue;
+      }
+      const Vec3 n = d / l;
+      const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) +
+                         r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
+      const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
+                       w_sum.cross(n);
+      const double v_rn = v_r.dot(n);
+      const Vec3 v_rt = v_r - v_rn * n;
+      double f_n = 0.0;
+      Vec3 f_t = Vec3::Zero();
+      std::uint8_t flags = 0;
+      if (gap < 0.0) {
+        const double r_small = std::min(r_i, r_j);
+        if (-gap > worst.fraction * r_small) worst = {-gap / r_small, static_cast<std::int64_t>(k)};
+        const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
+        bool clamped = false;
+        f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
+                                            clamped);
+        clamps += clamped;
+        // The table keeps the spring of the lower id's side: a reorder may make either
+        // member first, and the pass works from the first's side (negation is exact).
+        const double side = p.id[i] < p.id[j] ? 1.0 : -1.0;
+        Vec3 spring = side * Vec3(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
+        bool sliding = false;
+        f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t,
+                                                c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                                spring_dt, sliding);
+        table.spring_x[s] = side * spring.x();
+        table.spring_y[s] = side * spring.y();
+        table.spring_z[s] = side * spring.z();
+        flags = pair_flag::contact;
+      } else {
+        table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+      }
+      if constexpr (Wet) {
+        if (bridged) {
+          const double r_b = kernels::bridge_radius(r_i, r_j);
+          const double r_lub = bc.reduced_lubrication ? r_i * r_j / r_sum : r_b;
+          const BridgeForce bf =
+              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt)
+                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
+          if (implicit) {
+            lub_cn_[k] = bf.c_n;
+            lub_ct_[k] = bf.c_t;
+          }
+          f_n += bf.f_n;
+          f_t += bf.f_t;
+          tally.add(bf, spring_dt);
+          tally.h_min_clamps += gap < bc.h_min;
+          flags |= pair_flag::bridge;
+        }
+      }
+      table.flags[s] = flags;
+      live += flags != 0;
+      const Vec3 f = -f_n * n + f_t;
+      const Vec3 t = n.cross(f_t);
+      pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
+    }
+    pair_clamps_[b] += clamps;
+    pair_live_[b] = live;
+    pair_overlap_[b] = worst;
+    if constexpr (Wet) pair_tally_[b].add_step(tally);
+  });
+}
+
+template <bool WallBridges, bool WithGas, bool Sparse>
+void Simulation::gather_impl(bool kick) {
+  const double h = 0.5 * scene_.dt;
+  const bool rotation = scene_.rotation;
+  const Vec3 g = scene_.gravity + Vec3::Zero();  // a -0 component made +0 (see gather())
+  const Vec3 box = scene_.box;
+  const ContactConstants c = pw_;
+  const BridgeConstants bc = bridge_;
+  const double spring_dt = kick ? scene_.dt : 0.0;
+  [[maybe_unused]] const bool implicit = implicit_lubrication_;
+  // The floor at the time of these positions (after the drift when kicking).
+  const double t_walls = time() + (kick ? scene_.dt : 0.0);
+  const double floor_z = scene_.floor_vibration.height(t_walls);
+  const double floor_vz = scene_.floor_vibration.velocity(t_walls);
+  // A spring is live only in contact and zeroed on the first step off the wall. Between
+  // rebuilds no particle moves a skin/2 (the rebuild rule), so that step finds it within
+  // the skin (plus the floor's whole stroke); the full sweep after a rebuild catches any
+  // that left faster. Off the band the springs are already zero: no stores (this pass is
+  // memory-bound, and nine spring arrays are most of its traffic).
+  const double zero_band = full_wall_sweep_ ? std::numeric_limits<double>::infinity()
+                                            : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
+  full_wall_sweep_ = false;
+  [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
+  // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
+  // per particle.
+  const bool uniform = uniform_radius_ > 0.0 && uniform_mass_ > 0.0;
+  const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
+  const double inverse_inertia_u =
+      uniform ? ParticleStore::inverse_inertia_of(uniform_mass_, uniform_radius_) : 0.0;
+  ParticleStore& p = p_;
+  for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+                                               std::size_t b) {
+    double floor_force = 0.0;
+    Vec3 wall_force = Vec3::Zero();
+    std::int32_t wall_contacts = 0;
+    std::int64_t clamps = 0;
+    BridgeTally tally;
+    WorstOverlap worst;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double r = p.radius[i];
+      Vec3 f = p.mass[i] * g;
+      if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
+      Vec3 t = Vec3::Zero();
+      // Dense: every listed pair, touching or not (a branch on whether it touches costs
+      // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
+      // (few live pairs, see gather()): only the pairs with flags.
+      for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+        if constexpr (Sparse)
+          if (pair_flags[k] == 0) continue;
+        const PairForce& pf = pair_force_[k];
+        f += Vec3(pf.fx, pf.fy, pf.fz);
+        t += r * Vec3(pf.tx, pf.ty, pf.tz);
+      }
+      for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+        if constexpr (Sparse)
+          if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
+        const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+        f -= Vec3(pf.fx, pf.fy, pf.fz);
+        t += r * Vec3(pf.tx, pf.ty, pf.tz);
+      }
+      // The six walls: on each axis the particle can touch only the nearer wall.
+      const Vec3 pos = p.position(i);
+      const Vec3 v = p.velocity(i);
+      const Vec3 w = p.angular_velocity(i);
+      [[maybe_unused]] double wall_volume = 0.0, wall_h_cr = 0.0;
+      if constexpr (WallBridges) {
+        bc.wall_geometry(r, wall_volume, wall_h_cr);
+      }
+      // Each axis with its number known at compile time (the spring's in-plane axes).
+      auto wall = [&]<int a>() __attribute__((always_inline)) {
+        const bool low = pos[a] < 0.5 * box[a];
+        const bool floor = a == 2 && low;
+        const double gap = (low ? pos[a] - (floor ? floor_z : 0.0) : box[a] - pos[a]) - r;
+        // The spring's in-plane components, axes (a+1)%3 and (a+2)%3.
+        constexpr int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+        double& spring_1 = p.wall_spring[a][0][i];
+        double& spring_2 = p.wall_spring[a][1][i];
+        bool bridged = false;
+        if constexpr (WallBridges) {
+          const std::int32_t bit = 1 << a;
+          const bool before = p.wall_bridge[i] & bit;
+          bridged = bc.exists(gap, wall_h_cr, before);
+          tally.formed += bridged && !before;
+          tally.ruptured += before && !bridged;
+          tally.alive += bridged;
+          p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
+        }
+        if (gap >= 0.0) {
+          if (gap < zero_band) spring_1 = spring_2 = 0.0;
+          if (!bridged) return;
+        }
+        Vec3 n = Vec3::Zero();
+        n[a] = low ? -1.0 : 1.0;
+        Vec3 v_r = v + r * w.cross(n);
+        if (floor) v_r.z() -= floor_vz;
+        const double v_rn = v_r.dot(n);
+        const Vec3 v_rt = v_r - v_rn * n;
+        double f_n = 0.0;
+        Vec3 f_t = Vec3::Zero();
+        if (gap < 0.0) {
+          if (-gap > worst.fraction * r)
+            worst = {-gap / r, static_cast<std::int64_t>(3 * i) + a};
+          bool clamped = false;
+          const double sqrt_m = std::sqrt(p.mass[i]);  // here only: most particles touch no wall
+          f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
+                                              clamped);
+          clamps += clamped;
+          Vec3 s = Vec3::Zero();
+          s[a1] = spring_1;
+          s[a2] = spring_2;
+          bool sliding = false;
+          f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t,
+                                                  c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                                  spring_dt, sliding);
+          spring_1 = s[a1];
+          spring_2 = s[a2];
+          ++wall_contacts;
+        }
+        if constexpr (WallBridges) {
+          if (bridged) {
+            const BridgeForce bf = implicit
+                                       ? bridge_force<true, false>(bc, gap, r, r, wall_volume, v_rn, v_rt)
+                                       : bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
+            f_n += bf.f_n;
+            f_t += bf.f_t;
+            tally.add(bf, spring_dt);
+            tally.h_min_clamps += gap < bc.h_min;
+          }
+        }
+        if (floor) floor_force += f_n;
+        const Vec3 f_wall = -f_n * n + f_t;
+        f += f_wall;
+        wall_force += f_wall;
+        t += r * n.cross(f_t);
+      };
+      wall.template operator()<0>();
+      wall.template operator()<1>();
+      wall.template operator()<2>();
+      p.fx[i] = f.x();
+      p.fy[i] = f.y();
+      p.fz[i] = f.z();
+      p.tx[i] = t.x();
+      p.ty[i] = t.y();
+      p.tz[i] = t.z();
+      if (kick) {
+        const double a = h * (uniform ? inverse_mass_u : p.inverse_mass(i));
+        p.vx[i] += a * f.x();
+        p.vy[i] += a * f.y();
+        p.vz[i] += a * f.z();
+        if (rotation) {
+          const double cc = h * (uniform ? inverse_inertia_u : p.inverse_inertia(i));
+          p.wx[i] += cc * t.x();
+          p.wy[i] += cc * t.y();
+          p.wz[i] += cc * t.z();
+        }
+      }
+    }
+    block_floor_force_[b] = floor_force;
+    block_wall_force_[b] = wall_force;
+    block_wall_contacts_[b] = wall_contacts;
+    wall_overlap_[b] = worst;
+    wall_clamps_[b] += clamps;
+    if constexpr (WallBridges) wall_tally_[b].add_step(tally);
+  });
+}
+
+}  // namespace wetbed
