@@ -268,6 +268,115 @@ void Simulation::pair_pass_impl(double spring_dt) {
   });
 }
 
+namespace {
+
+// The forces and torques a chunk of the gather summed, for particles [begin, begin + n).
+struct GatherChunk {
+  std::size_t begin, n;
+  double *f_x, *f_y, *f_z, *t_x, *t_y, *t_z;
+};
+
+// What the gather's first part needs: gravity, the box and the floor, and the distance
+// from the walls beyond which a particle has nothing to do there.
+struct ChunkStart {
+  Vec3 g, box;
+  double floor_z, reach;
+};
+
+// The gather's first part, as vector code: each particle's force starts as its weight
+// (plus the gas force), its torque as +0, and near[l] says whether it is within reach of
+// a wall (written so that a NaN counts as near: the walls then see it as before).
+template <bool WithGas>
+void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w,
+                 std::int64_t* near) {
+  const std::size_t s = c.begin;
+  const double* const mass = p.mass.data() + s;
+  const double* const radius = p.radius.data() + s;
+  const double* const x = p.x.data() + s;
+  const double* const y = p.y.data() + s;
+  const double* const z = p.z.data() + s;
+  [[maybe_unused]] const double* const gas_x = p.gas_fx.data() + s;
+  [[maybe_unused]] const double* const gas_y = p.gas_fy.data() + s;
+  [[maybe_unused]] const double* const gas_z = p.gas_fz.data() + s;
+  const double gx = w.g.x(), gy = w.g.y(), gz = w.g.z();
+  const double lx = w.box.x(), ly = w.box.y(), lz = w.box.z();
+  const double half_x = 0.5 * lx, half_y = 0.5 * ly, half_z = 0.5 * lz;
+  const double floor_z = w.floor_z, reach = w.reach;
+  double* const f_x = c.f_x;
+  double* const f_y = c.f_y;
+  double* const f_z = c.f_z;
+  double* const t_x = c.t_x;
+  double* const t_y = c.t_y;
+  double* const t_z = c.t_z;
+  const std::size_t n = c.n;
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < n; ++l) {
+    const double m = mass[l], r = radius[l];
+    double fx = m * gx, fy = m * gy, fz = m * gz;
+    if constexpr (WithGas) {
+      fx += gas_x[l];
+      fy += gas_y[l];
+      fz += gas_z[l];
+    }
+    f_x[l] = fx;
+    f_y[l] = fy;
+    f_z[l] = fz;
+    t_x[l] = t_y[l] = t_z[l] = 0.0;
+    const double gap_x = (x[l] < half_x ? x[l] : lx - x[l]) - r;
+    const double gap_y = (y[l] < half_y ? y[l] : ly - y[l]) - r;
+    const double gap_z = (z[l] < half_z ? z[l] - floor_z : lz - z[l]) - r;
+    near[l] = !((gap_x > reach) & (gap_y > reach) & (gap_z > reach));
+  }
+}
+
+// The gather's last part: a chunk's forces and torques stored and, when kicking, its
+// half-kick, as vector code (the arrays are distinct; GCC ignores restrict on local
+// pointers, hence the ivdep). Equal spheres use 1/m and 1/I computed once: the same
+// values as the division, so the same bits.
+template <bool Kick, bool Rotation, bool Uniform>
+void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double inverse_mass_u,
+                 double inverse_inertia_u) {
+  const std::size_t s = c.begin;
+  double* const fx = p.fx.data() + s;
+  double* const fy = p.fy.data() + s;
+  double* const fz = p.fz.data() + s;
+  double* const tx = p.tx.data() + s;
+  double* const ty = p.ty.data() + s;
+  double* const tz = p.tz.data() + s;
+  double* const vx = p.vx.data() + s;
+  double* const vy = p.vy.data() + s;
+  double* const vz = p.vz.data() + s;
+  double* const wx = p.wx.data() + s;
+  double* const wy = p.wy.data() + s;
+  double* const wz = p.wz.data() + s;
+  const double* const mass = p.mass.data() + s;
+  const double* const radius = p.radius.data() + s;
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < c.n; ++l) {
+    fx[l] = c.f_x[l];
+    fy[l] = c.f_y[l];
+    fz[l] = c.f_z[l];
+    tx[l] = c.t_x[l];
+    ty[l] = c.t_y[l];
+    tz[l] = c.t_z[l];
+    if constexpr (Kick) {
+      const double a = h * (Uniform ? inverse_mass_u : 1.0 / mass[l]);  // ParticleStore::inverse_mass
+      vx[l] += a * c.f_x[l];
+      vy[l] += a * c.f_y[l];
+      vz[l] += a * c.f_z[l];
+      if constexpr (Rotation) {
+        const double b =
+            h * (Uniform ? inverse_inertia_u : ParticleStore::inverse_inertia_of(mass[l], radius[l]));
+        wx[l] += b * c.t_x[l];
+        wy[l] += b * c.t_y[l];
+        wz[l] += b * c.t_z[l];
+      }
+    }
+  }
+}
+
+}  // namespace
+
 template <bool WallBridges, bool WithGas, bool Sparse>
 void Simulation::gather_impl(bool kick) {
   const double h = 0.5 * scene_.dt;
@@ -297,6 +406,14 @@ void Simulation::gather_impl(bool kick) {
   const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
   const double inverse_inertia_u =
       uniform ? ParticleStore::inverse_inertia_of(uniform_mass_, uniform_radius_) : 0.0;
+  // A particle farther than `reach` from every wall has nothing to do there: no force, no
+  // spring to zero (beyond the zero band), and no wall bridge to form (beyond the uniform
+  // spheres' rupture distance; unequal spheres are all treated as near). Such particles,
+  // most of a bed, skip the walls, and the test runs as vector code.
+  double reach = std::max(zero_band, 0.0);
+  if constexpr (WallBridges)
+    reach = uniform_radius_ > 0.0 ? std::max(reach, bc.uniform_wall_h_cr)
+                                  : std::numeric_limits<double>::infinity();
   ParticleStore& p = p_;
   for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
@@ -306,29 +423,10 @@ void Simulation::gather_impl(bool kick) {
     std::int64_t clamps = 0;
     BridgeTally tally;
     WorstOverlap worst;
-    for (std::size_t i = begin; i < end; ++i) {
+    // The six walls of particle i, adding to its force f and torque t. On each axis the
+    // particle can touch only the nearer wall.
+    auto walls = [&](std::size_t i, Vec3& f, Vec3& t) {
       const double r = p.radius[i];
-      Vec3 f = p.mass[i] * g;
-      if constexpr (WithGas) f += Vec3(p.gas_fx[i], p.gas_fy[i], p.gas_fz[i]);
-      Vec3 t = Vec3::Zero();
-      // Dense: every listed pair, touching or not (a branch on whether it touches costs
-      // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
-      // (few live pairs, see gather()): only the pairs with flags.
-      for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
-        if constexpr (Sparse)
-          if (pair_flags[k] == 0) continue;
-        const PairForce& pf = pair_force_[k];
-        f += Vec3(pf.fx, pf.fy, pf.fz);
-        t += r * Vec3(pf.tx, pf.ty, pf.tz);
-      }
-      for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
-        if constexpr (Sparse)
-          if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
-        const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
-        f -= Vec3(pf.fx, pf.fy, pf.fz);
-        t += r * Vec3(pf.tx, pf.ty, pf.tz);
-      }
-      // The six walls: on each axis the particle can touch only the nearer wall.
       const Vec3 pos = p.position(i);
       const Vec3 v = p.velocity(i);
       const Vec3 w = p.angular_velocity(i);
@@ -406,24 +504,57 @@ void Simulation::gather_impl(bool kick) {
       wall.template operator()<0>();
       wall.template operator()<1>();
       wall.template operator()<2>();
-      p.fx[i] = f.x();
-      p.fy[i] = f.y();
-      p.fz[i] = f.z();
-      p.tx[i] = t.x();
-      p.ty[i] = t.y();
-      p.tz[i] = t.z();
-      if (kick) {
-        const double a = h * (uniform ? inverse_mass_u : p.inverse_mass(i));
-        p.vx[i] += a * f.x();
-        p.vy[i] += a * f.y();
-        p.vz[i] += a * f.z();
-        if (rotation) {
-          const double cc = h * (uniform ? inverse_inertia_u : p.inverse_inertia(i));
-          p.wx[i] += cc * t.x();
-          p.wy[i] += cc * t.y();
-          p.wz[i] += cc * t.z();
+    };
+    // Chunks of C particles in three parts: the start (gravity, gas, the wall test) and the
+    // end (the stores and the kick) as vector code, the pair sums and the near particles'
+    // walls between them, scalar. Each particle's sum is taken in the order of one loop:
+    // gravity, gas, the pairs, the walls x, y, z.
+    constexpr std::size_t C = 64;
+    alignas(64) double f_x[C], f_y[C], f_z[C], t_x[C], t_y[C], t_z[C];
+    alignas(64) std::int64_t near[C];  // as wide as a double: one vector shape
+    const double* const radius = p.radius.data();
+    const ChunkStart start{g, box, floor_z, reach};
+    for (std::size_t s = begin; s < end; s += C) {
+      const std::size_t n = std::min(C, end - s);
+      start_chunk<WithGas>(p, GatherChunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z}, start, near);
+      for (std::size_t l = 0; l < n; ++l) {
+        const std::size_t i = s + l;
+        const double r = radius[i];
+        Vec3 f(f_x[l], f_y[l], f_z[l]);
+        Vec3 t(t_x[l], t_y[l], t_z[l]);
+        // Dense: every listed pair, touching or not (a branch on whether it touches costs
+        // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
+        // (few live pairs, see gather()): only the pairs with flags.
+        for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+          if constexpr (Sparse)
+            if (pair_flags[k] == 0) continue;
+          const PairForce& pf = pair_force_[k];
+          f += Vec3(pf.fx, pf.fy, pf.fz);
+          t += r * Vec3(pf.tx, pf.ty, pf.tz);
         }
+        for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+          if constexpr (Sparse)
+            if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
+          const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+          f -= Vec3(pf.fx, pf.fy, pf.fz);
+          t += r * Vec3(pf.tx, pf.ty, pf.tz);
+        }
+        bool at_wall = near[l] != 0;
+        if constexpr (WallBridges) at_wall = at_wall || p.wall_bridge[i] != 0;
+        if (at_wall) walls(i, f, t);
+        f_x[l] = f.x();
+        f_y[l] = f.y();
+        f_z[l] = f.z();
+        t_x[l] = t.x();
+        t_y[l] = t.y();
+        t_z[l] = t.z();
       }
+      const GatherChunk chunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z};
+      if (!kick) store_chunk<false, false, false>(p, chunk, h, 0.0, 0.0);
+      else if (uniform && rotation) store_chunk<true, true, true>(p, chunk, h, inverse_mass_u, inverse_inertia_u);
+      else if (uniform) store_chunk<true, false, true>(p, chunk, h, inverse_mass_u, 0.0);
+      else if (rotation) store_chunk<true, true, false>(p, chunk, h, 0.0, 0.0);
+      else store_chunk<true, false, false>(p, chunk, h, 0.0, 0.0);
     }
     block_floor_force_[b] = floor_force;
     block_wall_force_[b] = wall_force;
