@@ -10,6 +10,7 @@
 //                then v += dt/2 F/m, w += dt/2 T/I
 // Every pass is blocked deterministically (engine/parallel.hpp), so the same scene gives
 // the same bytes for any thread count.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -161,6 +162,13 @@ class Simulation {
   void vector_pair_pass(double spring_dt);
   template <bool WallBridges, bool WithGas, bool Sparse>
   void gather_impl(bool kick);
+  struct MarkLive {
+    std::uint8_t* live;
+    void operator()(std::int32_t i) const {
+      std::atomic_ref<std::uint8_t>(live[i]).store(1, std::memory_order_relaxed);
+    }
+  };
+  MarkLive start_marking_live_particles();
   void check_box_and_rebuild_rule();
   void check_overlaps() const;  // the max_overlap guard, after the force passes
   void check_gas_fields() const;
@@ -200,6 +208,7 @@ class Simulation {
   std::vector<std::uint8_t> block_outside_;
   std::vector<std::int64_t> pair_clamps_, wall_clamps_;
   std::vector<std::int64_t> pair_live_;  // pairs touching or bridged, per block, last pair pass
+  std::vector<std::uint8_t> live_particle_;  // 1: a member of such a pair (last pair pass)
   std::vector<double> block_floor_force_;
   std::vector<Vec3> block_wall_force_;
   std::vector<std::int32_t> block_wall_contacts_;

@@ -2,6 +2,7 @@
 // listed pair, scalar or as vector code) and the gather (each particle's sum of its pair
 // forces, gravity, gas and the six walls, with the second half-kick folded in).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -12,6 +13,15 @@
 #include "kernels/contact.hpp"
 
 namespace wetbed {
+
+// Clears the live-particle marks and returns the function that sets one: a particle with
+// a pair that touches or is bridged, for the sparse gather. Both members of a pair are
+// marked, from whichever thread takes the pair, so the store is atomic (a plain byte
+// store on x86).
+auto Simulation::start_marking_live_particles() -> MarkLive {
+  live_particle_.assign(p_.size(), 0);
+  return MarkLive{live_particle_.data()};
+}
 
 void Simulation::pair_pass(double spring_dt) {
   if (!vector_pair_pass_) {
@@ -45,6 +55,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_force_.data();
   const bool forces_current = pair_forces_current_;
+  const auto mark = start_marking_live_particles();
   for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0, live = 0;
@@ -111,6 +122,10 @@ void Simulation::vector_pair_pass(double spring_dt) {
       flags[k] = fl;
       force[k] = f;
       live += fl != 0;
+      if (fl != 0) {
+        mark(L.i[c]);
+        mark(L.j[c]);
+      }
     });
     pair_clamps_[b] += clamps;
     pair_live_[b] = live;
@@ -127,10 +142,12 @@ void Simulation::gather(bool kick) {
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
   const bool counted = pair_forces_current_ && pair_live_.size() == block_count(pairs_.size(), pair_block);
+  // (The sparse form also needs the pair pass's live-particle marks.)
   const bool sparse =
-      gather_mode_ == GatherMode::sparse ||
-      (gather_mode_ == GatherMode::automatic && counted &&
-       4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size()));
+      live_particle_.size() == p_.size() &&
+      (gather_mode_ == GatherMode::sparse ||
+       (gather_mode_ == GatherMode::automatic && counted &&
+        4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size())));
   last_gather_sparse_ = sparse;
   auto run = [&]<bool Sparse>() {
     if (gas_) {
@@ -154,6 +171,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   const BridgeConstants bc = bridge_;
   const double h_cr_max = h_cr_max_;
   const bool implicit = Wet && implicit_lubrication_;
+  const auto mark = start_marking_live_particles();
   if (implicit) {
     lub_cn_.assign(pairs_.size(), 0.0);
     lub_ct_.assign(pairs_.size(), 0.0);
@@ -257,6 +275,10 @@ void Simulation::pair_pass_impl(double spring_dt) {
       }
       table.flags[s] = flags;
       live += flags != 0;
+      if (flags != 0) {
+        mark(i);
+        mark(j);
+      }
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
       pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
@@ -400,6 +422,7 @@ void Simulation::gather_impl(bool kick) {
                                             : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
   [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
+  [[maybe_unused]] const std::uint8_t* const live_particle = live_particle_.data();
   // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
   // per particle.
   const bool uniform = uniform_radius_ > 0.0 && uniform_mass_ > 0.0;
@@ -524,20 +547,23 @@ void Simulation::gather_impl(bool kick) {
         Vec3 t(t_x[l], t_y[l], t_z[l]);
         // Dense: every listed pair, touching or not (a branch on whether it touches costs
         // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
-        // (few live pairs, see gather()): only the pairs with flags.
-        for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
-          if constexpr (Sparse)
-            if (pair_flags[k] == 0) continue;
-          const PairForce& pf = pair_force_[k];
-          f += Vec3(pf.fx, pf.fy, pf.fz);
-          t += r * Vec3(pf.tx, pf.ty, pf.tz);
-        }
-        for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
-          if constexpr (Sparse)
-            if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
-          const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
-          f -= Vec3(pf.fx, pf.fy, pf.fz);
-          t += r * Vec3(pf.tx, pf.ty, pf.tz);
+        // (few live pairs, see gather()): only the pairs with flags, and none at all for a
+        // particle the pair pass marked as having no live pair (most of a loose bed).
+        if (!Sparse || live_particle[i] != 0) {
+          for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+            if constexpr (Sparse)
+              if (pair_flags[k] == 0) continue;
+            const PairForce& pf = pair_force_[k];
+            f += Vec3(pf.fx, pf.fy, pf.fz);
+            t += r * Vec3(pf.tx, pf.ty, pf.tz);
+          }
+          for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+            if constexpr (Sparse)
+              if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
+            const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+            f -= Vec3(pf.fx, pf.fy, pf.fz);
+            t += r * Vec3(pf.tx, pf.ty, pf.tz);
+          }
         }
         bool at_wall = near[l] != 0;
         if constexpr (WallBridges) at_wall = at_wall || p.wall_bridge[i] != 0;

@@ -1,6 +1,7 @@
 #pragma once
 // Scenes and helpers shared by the tests.
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -23,6 +24,24 @@ inline Scene paper_particle_scene(Vec3 box = Vec3(0.02, 0.02, 0.02)) {
   s.skin = 0.1 * s.diameter;
   s.duration = 1.0;
   s.dt = 1e-6;
+  return s;
+}
+
+// A lattice of 12 x 7 x 12 paper particles given random velocities of 0.5 m/s per
+// component, under gravity: collisions start at once, so a short run covers contacts,
+// sliding, walls, rebuilds and (every second rebuild) Morton reorderings.
+inline Scene agitated_lattice(std::uint64_t seed) {
+  Scene s = paper_particle_scene(Vec3(0.016, 0.010, 0.030));
+  s.gravity = Vec3(0, 0, -9.81);
+  s.particle_count = 12 * 7 * 12;
+  s.packing.method = PackingMethod::Lattice;
+  s.packing.lattice_spacing = 1.25e-3;
+  s.packing.region_min = Vec3::Constant(0.0006);
+  s.packing.region_max = Vec3(0.0154, 0.0094, 0.0294);
+  s.packing.initial_speed = 0.5;
+  s.packing.seed = seed;
+  s.dt = 3.7e-6;
+  s.reorder_every = 2;
   return s;
 }
 

@@ -16,18 +16,8 @@ namespace wetbed {
 namespace {
 
 Scene agitated(double v_star, bool gas) {
-  Scene s = test::paper_particle_scene(Vec3(0.016, 0.010, 0.030));
-  s.gravity = Vec3(0, 0, -9.81);
-  s.particle_count = 12 * 7 * 12;
-  s.packing.method = PackingMethod::Lattice;
-  s.packing.lattice_spacing = 1.25e-3;
-  s.packing.region_min = Vec3::Constant(0.0006);
-  s.packing.region_max = Vec3(0.0154, 0.0094, 0.0294);
-  s.packing.initial_speed = 0.5;
-  s.packing.seed = 7;
+  Scene s = test::agitated_lattice(7);
   s.packing.tag_by_median_height = true;
-  s.dt = 3.7e-6;
-  s.reorder_every = 2;
   s.liquid.relative_volume = v_star;
   s.liquid.implicit_lubrication = v_star > 0.0;
   s.analysis.enabled = true;  // the observer's accumulators are part of a checkpoint

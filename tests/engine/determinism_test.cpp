@@ -11,24 +11,6 @@
 namespace wetbed {
 namespace {
 
-// A lattice of particles given random velocities of 0.5 m/s per component: collisions
-// start at once, so a short run covers contacts, sliding, walls, rebuilds and Morton
-// reorderings.
-Scene agitated_lattice() {
-  Scene s = test::paper_particle_scene(Vec3(0.016, 0.010, 0.030));
-  s.gravity = Vec3(0, 0, -9.81);
-  s.particle_count = 12 * 7 * 12;
-  s.packing.method = PackingMethod::Lattice;
-  s.packing.lattice_spacing = 1.25e-3;
-  s.packing.region_min = Vec3::Constant(0.0006);
-  s.packing.region_max = Vec3(0.0154, 0.0094, 0.0294);
-  s.packing.initial_speed = 0.5;
-  s.packing.seed = 99;
-  s.dt = 3.7e-6;
-  s.reorder_every = 2;
-  return s;
-}
-
 // The arrays a step writes: positions, velocities, angular velocities, forces, torques.
 constexpr ParticleStore::Reals ParticleStore::*motion_and_forces[] = {
     &ParticleStore::x,  &ParticleStore::y,  &ParticleStore::z,  &ParticleStore::vx, &ParticleStore::vy,
@@ -41,7 +23,7 @@ bool same_bytes(const ParticleStore::Reals& a, const ParticleStore::Reals& b) {
 
 TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
-  const Scene s = agitated_lattice();
+  const Scene s = test::agitated_lattice(99);
   std::vector<std::unique_ptr<Simulation>> runs;
   for (const int threads : {1, 2, 8}) {
     runs.push_back(std::make_unique<Simulation>(s, threads));
@@ -113,11 +95,11 @@ void expect_vector_pass_bits(const Scene& s) {
 }
 
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
-  expect_vector_pass_bits(agitated_lattice());
+  expect_vector_pass_bits(test::agitated_lattice(99));
 }
 
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
-  Scene s = agitated_lattice();
+  Scene s = test::agitated_lattice(99);
   s.liquid.relative_volume = 1e-3;
   expect_vector_pass_bits(s);
   s.liquid.implicit_lubrication = true;
@@ -156,7 +138,7 @@ int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse st
 }
 
 TEST(Determinism, SparseAndDenseGathersGiveTheSameBits) {
-  Scene s = agitated_lattice();
+  Scene s = test::agitated_lattice(99);
   s.gravity = Vec3(-0.0, 0.0, -9.81);
   // Dry, the lattice is a granular gas: under a quarter of its listed pairs touch at any
   // step, and the automatic mode is sparse throughout.
@@ -171,7 +153,7 @@ TEST(Determinism, SparseAndDenseGathersGiveTheSameBits) {
 // bytes of particles and gas fields equal for any thread count.
 TEST(Determinism, IdenticalBytesWithGas) {
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
-  Scene s = agitated_lattice();
+  Scene s = test::agitated_lattice(99);
   s.gas.enabled = true;
   s.gas.cells[0] = 4;
   s.gas.cells[1] = 3;
