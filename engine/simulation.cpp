@@ -605,6 +605,7 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   bytes += table_.memory_bytes() + carry_.memory_bytes();
   part("pair table");
   add(pair_force_);
+  add(live_particle_);
   part("pair forces");
   add(lub_cn_);
   add(lub_ct_);
