@@ -7,9 +7,10 @@
 This machine has slow phases that last minutes (the same binary runs up to 1.35 x slower,
 docs/performance.md), so a run compared with a baseline taken on another day can show a
 change that is only the machine's. Here the two binaries run in turn, round after round,
-on the same beds, and the medians over the rounds are compared: a slow phase hits
-both. Claim a ratio only when every round agrees on its direction, or with enough rounds
-that the medians are apart by more than the rounds' spread.
+on the same beds, the order swapping each round, and the medians over the rounds are
+compared: a slow phase hits both. Claim a ratio only when every round agrees on its
+direction, or with enough rounds that the medians are apart by more than the rounds'
+spread.
 
 The base commit is checked out as a git worktree in build/ab/<commit> and built there with
 the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
@@ -92,7 +93,10 @@ def main():
 
     times = {"base": {}, "new": {}}
     for r in range(args.rounds):
-        for side, directory in (("base", base_dir), ("new", args.new)):
+        # The order swaps each round (base first, then new first): a machine that speeds up
+        # or slows down over the run then favours neither side.
+        sides = (("base", base_dir), ("new", args.new))
+        for side, directory in (sides if r % 2 == 0 else sides[::-1]):
             for b in binaries:
                 out = os.path.join(results, f"{side}.{b}.{r + 1}.json")
                 print(f"round {r + 1}/{args.rounds}: {side} {b}", flush=True)
