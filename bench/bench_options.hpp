@@ -8,7 +8,7 @@
 
 namespace wetbed::bench {
 
-// $WETBED_BENCH_GATHER=sparse|dense forces the gather's mode (Simulation::GatherMode;
+// $WETBED_BENCH_GATHER=sparse|dense|reference forces the gather's mode (Simulation::GatherMode;
 // auto or unset: automatic), for an A/B of the two on the same work in one binary.
 // Applied by settled_muller and the protocol benchmarks.
 inline void apply_gather_mode(Simulation& sim) {
@@ -17,8 +17,9 @@ inline void apply_gather_mode(Simulation& sim) {
   const std::string mode(v);
   if (mode == "sparse") sim.set_gather_mode(Simulation::GatherMode::sparse);
   else if (mode == "dense") sim.set_gather_mode(Simulation::GatherMode::dense);
+  else if (mode == "reference") sim.set_gather_mode(Simulation::GatherMode::reference);
   else if (mode != "auto") {
-    std::fprintf(stderr, "WETBED_BENCH_GATHER: expected sparse, dense or auto (got %s)\n", v);
+    std::fprintf(stderr, "WETBED_BENCH_GATHER: expected sparse, dense, reference or auto (got %s)\n", v);
     std::exit(2);
   }
 }

@@ -124,10 +124,12 @@ class Simulation {
   // this is off; off, it is the scalar law pair by pair, which the vector code matches to
   // the bit (a reference for tests and for A/B benchmarks in one binary).
   void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }
-  // How the gather reads the pair forces: skipping the pairs that neither touch nor are
-  // bridged (sparse), reading every one (dense), or sparse when under a quarter of the
-  // listed pairs are live (automatic, the default). The same bits in every mode.
-  enum class GatherMode { automatic, sparse, dense };
+  // How the gather reads the pair forces. A particle the pair pass found without a live
+  // pair (touching or bridged) skips its pair loops in every mode but the reference; the
+  // others read only their live pairs (sparse), every listed pair (dense), or sparse when
+  // under a quarter of the listed pairs are live, else dense (automatic, the default).
+  // reference reads every pair of every particle (for tests). The same bits in every mode.
+  enum class GatherMode { automatic, sparse, dense, reference };
   void set_gather_mode(GatherMode m) { gather_mode_ = m; }
   // Whether the last gather skipped the dead pairs.
   bool last_gather_sparse() const { return last_gather_sparse_; }
@@ -161,7 +163,7 @@ class Simulation {
   template <bool Wet>
   void vector_pair_pass(double spring_dt);
   template <bool WallBridges, bool WithGas, bool Sparse>
-  void gather_impl(bool kick);
+  void gather_impl(bool kick, bool marked);
   struct MarkLive {
     std::uint8_t* live;
     void operator()(std::int32_t i) const {

@@ -142,20 +142,23 @@ void Simulation::gather(bool kick) {
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
   const bool counted = pair_forces_current_ && pair_live_.size() == block_count(pairs_.size(), pair_block);
-  // (The sparse form also needs the pair pass's live-particle marks.)
+  // The pair pass marks the particles with a live pair; but for the reference mode the
+  // gather skips the others' pair loops (all their terms are +0), and the sparse form
+  // needs the marks.
+  const bool marked = gather_mode_ != GatherMode::reference && pair_forces_current_ &&
+                      live_particle_.size() == p_.size();
   const bool sparse =
-      live_particle_.size() == p_.size() &&
-      (gather_mode_ == GatherMode::sparse ||
-       (gather_mode_ == GatherMode::automatic && counted &&
-        4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size())));
+      marked && (gather_mode_ == GatherMode::sparse ||
+                 (gather_mode_ == GatherMode::automatic && counted &&
+                  4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size())));
   last_gather_sparse_ = sparse;
   auto run = [&]<bool Sparse>() {
     if (gas_) {
-      if (walls) gather_impl<true, true, Sparse>(kick);
-      else gather_impl<false, true, Sparse>(kick);
+      if (walls) gather_impl<true, true, Sparse>(kick, marked);
+      else gather_impl<false, true, Sparse>(kick, marked);
     } else {
-      if (walls) gather_impl<true, false, Sparse>(kick);
-      else gather_impl<false, false, Sparse>(kick);
+      if (walls) gather_impl<true, false, Sparse>(kick, marked);
+      else gather_impl<false, false, Sparse>(kick, marked);
     }
   };
   if (sparse) run.template operator()<true>();
@@ -400,7 +403,7 @@ void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double invers
 }  // namespace
 
 template <bool WallBridges, bool WithGas, bool Sparse>
-void Simulation::gather_impl(bool kick) {
+void Simulation::gather_impl(bool kick, bool marked) {
   const double h = 0.5 * scene_.dt;
   const bool rotation = scene_.rotation;
   const Vec3 g = scene_.gravity + Vec3::Zero();  // a -0 component made +0 (see gather())
@@ -545,11 +548,12 @@ void Simulation::gather_impl(bool kick) {
         const double r = radius[i];
         Vec3 f(f_x[l], f_y[l], f_z[l]);
         Vec3 t(t_x[l], t_y[l], t_z[l]);
-        // Dense: every listed pair, touching or not (a branch on whether it touches costs
-        // more in a dense bed, where it is unpredictable, than the loads it saves). Sparse
-        // (few live pairs, see gather()): only the pairs with flags, and none at all for a
-        // particle the pair pass marked as having no live pair (most of a loose bed).
-        if (!Sparse || live_particle[i] != 0) {
+        // No pair loops for a particle the pair pass found without a live pair (most of a
+        // loose bed; in a packed one this branch is always taken). Dense: every listed
+        // pair, touching or not (a branch on whether it touches costs more in a dense bed,
+        // where it is unpredictable, than the loads it saves). Sparse (few live pairs, see
+        // gather()): only the pairs with flags.
+        if (!marked || live_particle[i] != 0) {
           for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
             if constexpr (Sparse)
               if (pair_flags[k] == 0) continue;

@@ -106,14 +106,17 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
   expect_vector_pass_bits(s);
 }
 
-// The gather skips the pairs that neither touch nor are bridged where few are live, and
-// reads every force elsewhere: both must give the same bits (a skipped force is +0 and no
-// sum starts at -0, even with a gravity component written -0). The agitated lattice is a
-// granular gas at first (sparse) that collapses under gravity into contacts.
+// The gather skips the pair loops of the particles the pair pass found without a live
+// pair, and of the others reads only the live pairs where few are live (sparse) or every
+// pair (dense). Each must give the reference's bits (every pair of every particle read):
+// a skipped force is +0 and no sum starts at -0, even with a gravity component written
+// -0. The agitated lattice is a granular gas at first (sparse) that collapses under
+// gravity into contacts.
 int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse steps
-  Simulation automatic(s, 2), sparse(s, 2), dense(s, 2);
+  Simulation automatic(s, 2), sparse(s, 2), dense(s, 2), reference(s, 2);
   sparse.set_gather_mode(Simulation::GatherMode::sparse);
   dense.set_gather_mode(Simulation::GatherMode::dense);
+  reference.set_gather_mode(Simulation::GatherMode::reference);
   int sparse_steps = 0;
   for (int round = 0; round < 6; ++round) {
     for (int step = 0; step < 1000; ++step) {
@@ -122,22 +125,21 @@ int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse st
     }
     sparse.advance(1000);
     dense.advance(1000);
-    ParticleStore& pa = automatic.mutable_particles();
-    ParticleStore& ps = sparse.mutable_particles();
-    ParticleStore& pd = dense.mutable_particles();
-    for (auto field : motion_and_forces) {
-      EXPECT_TRUE(same_bytes(ps.*field, pd.*field)) << "round " << round;
-      EXPECT_TRUE(same_bytes(pa.*field, pd.*field)) << "round " << round;
+    reference.advance(1000);
+    const ParticleStore& pr = reference.particles();
+    for (const Simulation* sim : {&automatic, &sparse, &dense}) {
+      const ParticleStore& p = sim->particles();
+      for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(p.*field, pr.*field)) << "round " << round;
     }
   }
-  return sparse_steps;
-  const Diagnostics d = dense.diagnostics();
+  const Diagnostics d = reference.diagnostics();
   EXPECT_GT(d.normal_force_clamps, 1000);
   EXPECT_GT(d.rebuilds, 5);
   EXPECT_GT(d.wall_contacts + d.pair_contacts, 0);
+  return sparse_steps;
 }
 
-TEST(Determinism, SparseAndDenseGathersGiveTheSameBits) {
+TEST(Determinism, GatherModesGiveTheReferenceBits) {
   Scene s = test::agitated_lattice(99);
   s.gravity = Vec3(-0.0, 0.0, -9.81);
   // Dry, the lattice is a granular gas: under a quarter of its listed pairs touch at any
