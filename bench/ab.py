@@ -7,10 +7,15 @@
 This machine has slow phases that last minutes (the same binary runs up to 1.35 x slower,
 docs/performance.md), so a run compared with a baseline taken on another day can show a
 change that is only the machine's. Here the two binaries run in turn, round after round,
-on the same beds, the order swapping each round, and the medians over the rounds are
-compared: a slow phase hits both. Claim a ratio only when every round agrees on its
-direction, or with enough rounds that the medians are apart by more than the rounds'
-spread.
+on the same beds, one benchmark at a time (base and new of a benchmark back to back, the
+order swapping each round), and the medians over the rounds are compared: a slow phase
+hits both. Each round also gives a ratio of its own pair; the table shows their median
+and range. Claim a ratio only when every round agrees on its direction and the range
+clears 1, or with enough rounds that the medians are apart by more than the rounds'
+spread. A null run, the base against itself (--new build/ab/<commit>-build/bench), shows
+the noise floor of the moment: on 2026-12-16 a null run of 4 rounds in the older
+form (every benchmark of one side, then every one of the other) read packed 2T 1.20,
+with every round agreeing.
 
 The base commit is checked out as a git worktree in build/ab/<commit> and built there with
 the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
@@ -21,6 +26,7 @@ names its case as resolved from its own tree). Results go to build/ab/<commit>-r
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -91,34 +97,50 @@ def main():
         os.makedirs(directory, exist_ok=True)
         envs[side] = dict(os.environ, WETBED_BENCH_CACHE=directory)
 
+    # The benchmarks to run, one process each, so that base and new of one benchmark run
+    # seconds apart rather than a whole suite apart.
+    names = []
+    for b in binaries:
+        cmd = [os.path.join(args.new, b), "--benchmark_list_tests"]
+        if args.filter:
+            cmd.append(f"--benchmark_filter={args.filter}")
+        listed = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
+        names += [(b, n) for n in listed]
+    if not names:
+        sys.exit(f"bench/ab.py: no benchmark matches --filter {args.filter!r}")
+
     times = {"base": {}, "new": {}}
     for r in range(args.rounds):
         # The order swaps each round (base first, then new first): a machine that speeds up
         # or slows down over the run then favours neither side.
         sides = (("base", base_dir), ("new", args.new))
-        for side, directory in (sides if r % 2 == 0 else sides[::-1]):
-            for b in binaries:
-                out = os.path.join(results, f"{side}.{b}.{r + 1}.json")
-                print(f"round {r + 1}/{args.rounds}: {side} {b}", flush=True)
-                for name, t in run(os.path.join(directory, b), args.filter, out, envs[side]).items():
-                    times[side].setdefault(name, []).append(t)
+        for q, (b, name) in enumerate(names):
+            for side, directory in (sides if r % 2 == 0 else sides[::-1]):
+                out = os.path.join(results, f"{side}.{b}.{q + 1}.{r + 1}.json")
+                print(f"round {r + 1}/{args.rounds}: {side} {name}", flush=True)
+                exact = "^" + re.escape(name) + "$"
+                for got, t in run(os.path.join(directory, b), exact, out, envs[side]).items():
+                    times[side].setdefault(got, []).append(t)
 
-    print(f"\nbase {sha} against new ({args.new}); medians of {args.rounds} rounds, us")
-    print(f"{'benchmark':64s} {'base':>11s} {'new':>11s} {'new/base':>8s}  rounds agree")
+    print(f"\nbase {sha} against new ({args.new}); medians of {args.rounds} rounds, us;"
+          " per round: the median and range of each round's new/base")
+    print(f"{'benchmark':60s} {'base':>11s} {'new':>11s} {'new/base':>8s} {'per round':>17s}  rounds agree")
     for name in times["new"]:
         a, b = times["base"].get(name), times["new"][name]
         if not a:
-            print(f"{name:64s} {'':>11s} {statistics.median(b):11.1f}   (only new)")
+            print(f"{name:60s} {'':>11s} {statistics.median(b):11.1f}   (only new)")
             continue
         ratio = statistics.median(b) / statistics.median(a)
         pairs = list(zip(a, b))
+        per_round = [n / o for o, n in pairs]
+        spread = f"{statistics.median(per_round):.3f} {min(per_round):.2f}-{max(per_round):.2f}"
         faster = sum(n < o for o, n in pairs)
         agree = "yes" if faster in (0, len(pairs)) else f"{faster}/{len(pairs)} faster"
-        print(f"{name:64s} {statistics.median(a):11.1f} {statistics.median(b):11.1f} {ratio:8.3f}  {agree}")
+        print(f"{name:60s} {statistics.median(a):11.1f} {statistics.median(b):11.1f} {ratio:8.3f}"
+              f" {spread:>17s}  {agree}")
     for name in times["base"]:
         if name not in times["new"]:
-            print(f"{name:64s} {statistics.median(times['base'][name]):11.1f}   (only base)")
-
+            print(f"{name:60s} {statistics.median(times['base'][name]):11.1f}   (only base)")
 
 if __name__ == "__main__":
     main()

@@ -65,6 +65,109 @@ struct ContactLanes {
   alignas(64) double fx[C], fy[C], fz[C], tx[C], ty[C], tz[C];
 };
 
+namespace detail {
+
+// The contact law over all C lanes of L (ContactLanes's fields): what
+// kernels::normal_contact_force and kernels::tangential_contact_force give, lane by lane.
+template <bool Bridges, bool Uniform>
+inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
+  constexpr std::size_t C = ContactLanes::C;
+  const double k_n = a.k_n, k_t = a.k_t, mu = a.mu, reach_extra = a.reach_extra;
+  const double eta_n1 = a.eta_n_per_sqrt_m, eta_t1 = a.eta_t_per_sqrt_m, dt = a.spring_dt;
+  const double m_u = a.uniform_mass;
+  const double sqrt_m_u = Uniform ? std::sqrt(m_u * m_u / (m_u + m_u)) : 0.0;
+  for (std::size_t c = 0; c < C; ++c) {
+    const double dx = L.dx[c], dy = L.dy[c], dz = L.dz[c];
+    const double l2 = dx * dx + dy * dy + dz * dz;
+    const double r_sum = L.r_i[c] + L.r_j[c];
+    const double reach = r_sum + reach_extra;
+    const double l = std::sqrt(l2);
+    const double gap = l - r_sum;
+    const bool touch = (l2 < reach * reach) & (gap < 0.0);
+    const double nx = dx / l, ny = dy / l, nz = dz / l;
+    const double vr_x = L.dvx[c] + (L.sw_y[c] * nz - L.sw_z[c] * ny);
+    const double vr_y = L.dvy[c] + (L.sw_z[c] * nx - L.sw_x[c] * nz);
+    const double vr_z = L.dvz[c] + (L.sw_x[c] * ny - L.sw_y[c] * nx);
+    const double v_rn = vr_x * nx + vr_y * ny + vr_z * nz;
+    const double vt_x = vr_x - v_rn * nx, vt_y = vr_y - v_rn * ny, vt_z = vr_z - v_rn * nz;
+    // Equal spheres: the same operations on the same masses, once.
+  const double sqrt_m =
+      Uniform ? sqrt_m_u : std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
+
+    // Normal force, clamped at zero.
+    const double f_trial = k_n * -gap + eta_n1 * sqrt_m * v_rn;
+    const bool clamped = f_trial < 0.0;
+    const double f_n = clamped ? 0.0 : f_trial;
+
+    // The spring rotated into the tangent plane (length kept), then advanced.
+    double s_x = L.s_x[c], s_y = L.s_y[c], s_z = L.s_z[c];
+    const double len2 = s_x * s_x + s_y * s_y + s_z * s_z;
+    const double s_n = s_x * nx + s_y * ny + s_z * nz;
+    const double p_x = s_x - s_n * nx, p_y = s_y - s_n * ny, p_z = s_z - s_n * nz;
+    const double p2 = p_x * p_x + p_y * p_y + p_z * p_z;
+    const double scale = std::sqrt(len2 / p2);
+    const bool rotate = len2 > 0.0, keep = p2 > 0.0;
+    s_x = rotate ? (keep ? p_x * scale : 0.0) : s_x;
+    s_y = rotate ? (keep ? p_y * scale : 0.0) : s_y;
+    s_z = rotate ? (keep ? p_z * scale : 0.0) : s_z;
+    s_x += vt_x * dt;
+    s_y += vt_y * dt;
+    s_z += vt_z * dt;
+    const double eta_t = eta_t1 * sqrt_m;
+    double ft_x = -k_t * s_x - eta_t * vt_x;
+    double ft_y = -k_t * s_y - eta_t * vt_y;
+    double ft_z = -k_t * s_z - eta_t * vt_z;
+    // Coulomb's limit: slide opposite to the slip velocity (or along the trial force
+    // where there is none), the spring reset to match.
+    const double limit = mu * f_n;
+    const double f2 = ft_x * ft_x + ft_y * ft_y + ft_z * ft_z;
+    const bool sliding = f2 > limit * limit;
+    const double v2 = vt_x * vt_x + vt_y * vt_y + vt_z * vt_z;
+    // One root and one quotient per component: each lane's selected operands give the
+    // scalar law's -v_t / |v_t| or F_t / |F_t| exactly.
+    const bool slip = v2 > 0.0;
+    const double norm = std::sqrt(slip ? v2 : f2);
+    const double d_x = (slip ? -vt_x : ft_x) / norm;
+    const double d_y = (slip ? -vt_y : ft_y) / norm;
+    const double d_z = (slip ? -vt_z : ft_z) / norm;
+    ft_x = sliding ? limit * d_x : ft_x;
+    ft_y = sliding ? limit * d_y : ft_y;
+    ft_z = sliding ? limit * d_z : ft_z;
+    s_x = sliding ? -(ft_x + eta_t * vt_x) / k_t : s_x;
+    s_y = sliding ? -(ft_y + eta_t * vt_y) / k_t : s_y;
+    s_z = sliding ? -(ft_z + eta_t * vt_z) / k_t : s_z;
+
+    const double sd = L.side[c];
+    L.s_x[c] = touch ? sd * s_x : 0.0;
+    L.s_y[c] = touch ? sd * s_y : 0.0;
+    L.s_z[c] = touch ? sd * s_z : 0.0;
+    L.gap[c] = gap;
+    if constexpr (Bridges) {  // what the bridge laws of the epilogue need
+      L.nx[c] = nx;
+      L.ny[c] = ny;
+      L.nz[c] = nz;
+      L.v_rn[c] = v_rn;
+      L.vt_x[c] = vt_x;
+      L.vt_y[c] = vt_y;
+      L.vt_z[c] = vt_z;
+      L.f_n[c] = touch ? f_n : 0.0;
+      L.ft_x[c] = touch ? ft_x : 0.0;
+      L.ft_y[c] = touch ? ft_y : 0.0;
+      L.ft_z[c] = touch ? ft_z : 0.0;
+    }
+    L.touch[c] = touch ? 1.0 : 0.0;
+    L.clamped[c] = touch & clamped ? 1.0 : 0.0;
+    L.fx[c] = touch ? -f_n * nx + ft_x : 0.0;
+    L.fy[c] = touch ? -f_n * ny + ft_y : 0.0;
+    L.fz[c] = touch ? -f_n * nz + ft_z : 0.0;
+    L.tx[c] = touch ? ny * ft_z - nz * ft_y : 0.0;
+    L.ty[c] = touch ? nz * ft_x - nx * ft_z : 0.0;
+    L.tz[c] = touch ? nx * ft_y - ny * ft_x : 0.0;
+  }
+}
+
+}  // namespace detail
+
 // Runs the contact law over pairs [begin, end), their first members from `first` (made
 // for pair begin): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
@@ -92,8 +195,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   double* __restrict sx = a.spring_x;
   double* __restrict sy = a.spring_y;
   double* __restrict sz = a.spring_z;
-  const double k_n = a.k_n, k_t = a.k_t, mu = a.mu, reach_extra = a.reach_extra;
-  const double eta_n1 = a.eta_n_per_sqrt_m, eta_t1 = a.eta_t_per_sqrt_m, dt = a.spring_dt;
+  const double reach_extra = a.reach_extra;
   const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
   const double r_u = a.uniform_radius, m_u = a.uniform_mass;
 
@@ -148,90 +250,8 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.m_i[c] = L.m_j[c] = L.side[c] = 1.0;
       L.s_x[c] = L.s_y[c] = L.s_z[c] = 0.0;
     }
-    for (std::size_t c = 0; c < C; ++c) {
-      const double dx = L.dx[c], dy = L.dy[c], dz = L.dz[c];
-      const double l2 = dx * dx + dy * dy + dz * dz;
-      const double r_sum = L.r_i[c] + L.r_j[c];
-      const double reach = r_sum + reach_extra;
-      const double l = std::sqrt(l2);
-      const double gap = l - r_sum;
-      const bool touch = (l2 < reach * reach) & (gap < 0.0);
-      const double nx = dx / l, ny = dy / l, nz = dz / l;
-      const double vr_x = L.dvx[c] + (L.sw_y[c] * nz - L.sw_z[c] * ny);
-      const double vr_y = L.dvy[c] + (L.sw_z[c] * nx - L.sw_x[c] * nz);
-      const double vr_z = L.dvz[c] + (L.sw_x[c] * ny - L.sw_y[c] * nx);
-      const double v_rn = vr_x * nx + vr_y * ny + vr_z * nz;
-      const double vt_x = vr_x - v_rn * nx, vt_y = vr_y - v_rn * ny, vt_z = vr_z - v_rn * nz;
-      const double sqrt_m = std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
-
-      // Normal force, clamped at zero.
-      const double f_trial = k_n * -gap + eta_n1 * sqrt_m * v_rn;
-      const bool clamped = f_trial < 0.0;
-      const double f_n = clamped ? 0.0 : f_trial;
-
-      // The spring rotated into the tangent plane (length kept), then advanced.
-      double s_x = L.s_x[c], s_y = L.s_y[c], s_z = L.s_z[c];
-      const double len2 = s_x * s_x + s_y * s_y + s_z * s_z;
-      const double s_n = s_x * nx + s_y * ny + s_z * nz;
-      const double p_x = s_x - s_n * nx, p_y = s_y - s_n * ny, p_z = s_z - s_n * nz;
-      const double p2 = p_x * p_x + p_y * p_y + p_z * p_z;
-      const double scale = std::sqrt(len2 / p2);
-      const bool rotate = len2 > 0.0, keep = p2 > 0.0;
-      s_x = rotate ? (keep ? p_x * scale : 0.0) : s_x;
-      s_y = rotate ? (keep ? p_y * scale : 0.0) : s_y;
-      s_z = rotate ? (keep ? p_z * scale : 0.0) : s_z;
-      s_x += vt_x * dt;
-      s_y += vt_y * dt;
-      s_z += vt_z * dt;
-      const double eta_t = eta_t1 * sqrt_m;
-      double ft_x = -k_t * s_x - eta_t * vt_x;
-      double ft_y = -k_t * s_y - eta_t * vt_y;
-      double ft_z = -k_t * s_z - eta_t * vt_z;
-      // Coulomb's limit: slide opposite to the slip velocity (or along the trial force
-      // where there is none), the spring reset to match.
-      const double limit = mu * f_n;
-      const double f2 = ft_x * ft_x + ft_y * ft_y + ft_z * ft_z;
-      const bool sliding = f2 > limit * limit;
-      const double v2 = vt_x * vt_x + vt_y * vt_y + vt_z * vt_z;
-      const double norm_v = std::sqrt(v2), norm_f = std::sqrt(f2);
-      const bool slip = v2 > 0.0;
-      const double d_x = slip ? -vt_x / norm_v : ft_x / norm_f;
-      const double d_y = slip ? -vt_y / norm_v : ft_y / norm_f;
-      const double d_z = slip ? -vt_z / norm_v : ft_z / norm_f;
-      ft_x = sliding ? limit * d_x : ft_x;
-      ft_y = sliding ? limit * d_y : ft_y;
-      ft_z = sliding ? limit * d_z : ft_z;
-      s_x = sliding ? -(ft_x + eta_t * vt_x) / k_t : s_x;
-      s_y = sliding ? -(ft_y + eta_t * vt_y) / k_t : s_y;
-      s_z = sliding ? -(ft_z + eta_t * vt_z) / k_t : s_z;
-
-      const double sd = L.side[c];
-      L.s_x[c] = touch ? sd * s_x : 0.0;
-      L.s_y[c] = touch ? sd * s_y : 0.0;
-      L.s_z[c] = touch ? sd * s_z : 0.0;
-      L.gap[c] = gap;
-      if constexpr (Bridges) {  // what the bridge laws of the epilogue need
-        L.nx[c] = nx;
-        L.ny[c] = ny;
-        L.nz[c] = nz;
-        L.v_rn[c] = v_rn;
-        L.vt_x[c] = vt_x;
-        L.vt_y[c] = vt_y;
-        L.vt_z[c] = vt_z;
-        L.f_n[c] = touch ? f_n : 0.0;
-        L.ft_x[c] = touch ? ft_x : 0.0;
-        L.ft_y[c] = touch ? ft_y : 0.0;
-        L.ft_z[c] = touch ? ft_z : 0.0;
-      }
-      L.touch[c] = touch ? 1.0 : 0.0;
-      L.clamped[c] = touch & clamped ? 1.0 : 0.0;
-      L.fx[c] = touch ? -f_n * nx + ft_x : 0.0;
-      L.fy[c] = touch ? -f_n * ny + ft_y : 0.0;
-      L.fz[c] = touch ? -f_n * nz + ft_z : 0.0;
-      L.tx[c] = touch ? ny * ft_z - nz * ft_y : 0.0;
-      L.ty[c] = touch ? nz * ft_x - nx * ft_z : 0.0;
-      L.tz[c] = touch ? nx * ft_y - ny * ft_x : 0.0;
-    }
+    if (uniform) detail::law_lanes<Bridges, true>(a, L);
+    else detail::law_lanes<Bridges, false>(a, L);
     for (std::size_t c = 0; c < n; ++c) {
       sx[L.k[c]] = L.s_x[c];
       sy[L.k[c]] = L.s_y[c];

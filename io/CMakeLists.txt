@@ -2,6 +2,7 @@
 add_library(wetbed_io STATIC
   analysis_output.cpp
   case_file.cpp
+  case_reader.cpp
   checkpoint.cpp
   convergence.cpp
   hdf5.cpp
