@@ -82,7 +82,8 @@ class Simulation {
   // order, the pair list and pair table, counters and tallies, lubrication coefficients,
   // the gas. A run restored from it gives the same bytes as one never stopped.
   void save_state(StateArchive& a) const;
-  // Replaces the state with a saved one; throws StateError when it does not fit the scene.
+  // Replaces the state with a saved one; throws StateError when it does not fit the scene,
+  // and then leaves the state as it was (the steps to come give the same bytes).
   void restore_state(const StateArchive& a);
 
   void advance(std::int64_t steps);
@@ -171,6 +172,7 @@ class Simulation {
     }
   };
   MarkLive start_marking_live_particles();
+  void restore_from(const StateArchive& a);  // restore_state without the rollback
   void check_box_and_rebuild_rule();
   void check_overlaps() const;  // the max_overlap guard, after the force passes
   void check_gas_fields() const;

@@ -91,7 +91,21 @@ ParticleStore particles_from(const StateArchive& a) {
 
 Simulation::Simulation(const Scene& scene, const StateArchive& state, int threads)
     : Simulation(scene, particles_from(state), threads) {
-  restore_state(state);
+  restore_from(state);  // a refused state discards the new simulation anyway
+}
+
+void Simulation::restore_state(const StateArchive& a) {
+  // The strong guarantee: a checkpoint refused part-way (its particles already read, its
+  // pair list not) leaves this simulation as it was: its steps to come give the same bytes.
+  // The snapshot is this simulation's own state, so restoring it cannot be refused.
+  StateArchive before;
+  save_state(before);
+  try {
+    restore_from(a);
+  } catch (...) {
+    restore_from(before);
+    throw;
+  }
 }
 
 void Simulation::save_state(StateArchive& a) const {
@@ -147,7 +161,7 @@ void Simulation::save_state(StateArchive& a) const {
   if (gas_) gas_->save_state(a);
 }
 
-void Simulation::restore_state(const StateArchive& a) {
+void Simulation::restore_from(const StateArchive& a) {
   if (a.integer("sim.particles") != static_cast<std::int64_t>(p_.size()))
     throw StateError("the checkpoint holds " + std::to_string(a.integer("sim.particles")) +
                      " particles where the case has " + std::to_string(p_.size()));

@@ -182,5 +182,30 @@ TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
   refused("table.keys", [](std::vector<std::int64_t>& v) { std::swap(v[0], v[1]); });
 }
 
+// A refused checkpoint leaves the simulation it was restored into as it was (the strong
+// guarantee): the bad key is found after the particles were read, and the run then
+// continues with the bytes of a twin that never saw it.
+TEST(Checkpoint, ARefusedStateLeavesTheSimulationAsItWas) {
+  const Scene s = agitated(1e-3, false);
+  Simulation other(s, 1);
+  other.advance(300);
+  StateArchive bad;
+  other.save_state(bad);
+  std::vector<std::int64_t> keys = bad.int_array("table.keys");
+  ASSERT_GT(keys.size(), 2u);
+  std::swap(keys[0], keys[1]);  // checked after the particles and the pair list are read
+  bad.put_ints("table.keys", keys);
+
+  Simulation run(s, 1), twin(s, 1);
+  run.advance(700);
+  twin.advance(700);
+  EXPECT_THROW(run.restore_state(bad), StateError);
+  expect_same_state(run, twin);
+  run.advance(400);
+  twin.advance(400);
+  expect_same_state(run, twin);
+  ASSERT_GT(run.diagnostics().rebuilds, 0);
+}
+
 }  // namespace
 }  // namespace wetbed
