@@ -138,9 +138,7 @@ def main():
         agree = "yes" if faster in (0, len(pairs)) else f"{faster}/{len(pairs)} faster"
         print(f"{name:60s} {statistics.median(a):11.1f} {statistics.median(b):11.1f} {ratio:8.3f}"
               f" {spread:>17s}  {agree}")
-    for name in times["base"]:
-        if name not in times["new"]:
-            print(f"{name:60s} {statistics.median(times['base'][name]):11.1f}   (only base)")
+
 
 if __name__ == "__main__":
     main()

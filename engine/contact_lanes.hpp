@@ -91,8 +91,8 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
     const double v_rn = vr_x * nx + vr_y * ny + vr_z * nz;
     const double vt_x = vr_x - v_rn * nx, vt_y = vr_y - v_rn * ny, vt_z = vr_z - v_rn * nz;
     // Equal spheres: the same operations on the same masses, once.
-  const double sqrt_m =
-      Uniform ? sqrt_m_u : std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
+    const double sqrt_m =
+        Uniform ? sqrt_m_u : std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
 
     // Normal force, clamped at zero.
     const double f_trial = k_n * -gap + eta_n1 * sqrt_m * v_rn;
