@@ -2,7 +2,8 @@
 // The particle-particle contact law written for the vector units. Pairs go in chunks of
 // 64: a scalar loop gathers both members' state into contiguous lanes, the linear
 // spring-dashpot law of kernels/contact.hpp runs over the lanes without a branch (every
-// lane evaluates every case and a select keeps what the scalar law's branches would), and
+// lane evaluates every case and a select keeps what the scalar law's branches would; only
+// Coulomb's limit is applied afterwards, lane by lane, to the lanes that slide), and
 // a per-pair epilogue, the caller's, stores the results (the dry pass) or adds the liquid
 // bridge first (the wet pass, whose transcendental laws stay scalar).
 //
@@ -59,7 +60,9 @@ struct ContactLanes {
   alignas(64) double vt_x[C], vt_y[C], vt_z[C];
   // The contact law (zero unless touching): normal magnitude, tangential force, and
   // whether the pair touches / the normal force was clamped (1 or 0).
-  alignas(64) double f_n[C], ft_x[C], ft_y[C], ft_z[C], touch[C], clamped[C];
+  alignas(64) double f_n[C], ft_x[C], ft_y[C], ft_z[C], touch[C], clamped[C], eta_t[C];
+  // 1 where the pair touches and slides (Coulomb's limit applies), else 0.
+  alignas(64) std::int64_t slide[C];
   // The pair force on the first member and n x F_t (engine/pair_list.hpp PairForce),
   // zero unless touching.
   alignas(64) double fx[C], fy[C], fz[C], tx[C], ty[C], tz[C];
@@ -117,52 +120,81 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
     double ft_x = -k_t * s_x - eta_t * vt_x;
     double ft_y = -k_t * s_y - eta_t * vt_y;
     double ft_z = -k_t * s_z - eta_t * vt_z;
-    // Coulomb's limit: slide opposite to the slip velocity (or along the trial force
-    // where there is none), the spring reset to match.
+    // Coulomb's limit (the trial force beyond mu f_n) is applied below, lane by lane, to
+    // the sliding lanes only: most lanes of a bed stick, and the sliding correction is
+    // six of the law's ten divisions and one of its three roots.
     const double limit = mu * f_n;
     const double f2 = ft_x * ft_x + ft_y * ft_y + ft_z * ft_z;
     const bool sliding = f2 > limit * limit;
-    const double v2 = vt_x * vt_x + vt_y * vt_y + vt_z * vt_z;
-    // One root and one quotient per component: each lane's selected operands give the
-    // scalar law's -v_t / |v_t| or F_t / |F_t| exactly.
-    const bool slip = v2 > 0.0;
-    const double norm = std::sqrt(slip ? v2 : f2);
-    const double d_x = (slip ? -vt_x : ft_x) / norm;
-    const double d_y = (slip ? -vt_y : ft_y) / norm;
-    const double d_z = (slip ? -vt_z : ft_z) / norm;
-    ft_x = sliding ? limit * d_x : ft_x;
-    ft_y = sliding ? limit * d_y : ft_y;
-    ft_z = sliding ? limit * d_z : ft_z;
-    s_x = sliding ? -(ft_x + eta_t * vt_x) / k_t : s_x;
-    s_y = sliding ? -(ft_y + eta_t * vt_y) / k_t : s_y;
-    s_z = sliding ? -(ft_z + eta_t * vt_z) / k_t : s_z;
 
     const double sd = L.side[c];
     L.s_x[c] = touch ? sd * s_x : 0.0;
     L.s_y[c] = touch ? sd * s_y : 0.0;
     L.s_z[c] = touch ? sd * s_z : 0.0;
     L.gap[c] = gap;
-    if constexpr (Bridges) {  // what the bridge laws of the epilogue need
-      L.nx[c] = nx;
-      L.ny[c] = ny;
-      L.nz[c] = nz;
-      L.v_rn[c] = v_rn;
-      L.vt_x[c] = vt_x;
-      L.vt_y[c] = vt_y;
-      L.vt_z[c] = vt_z;
-      L.f_n[c] = touch ? f_n : 0.0;
-      L.ft_x[c] = touch ? ft_x : 0.0;
-      L.ft_y[c] = touch ? ft_y : 0.0;
-      L.ft_z[c] = touch ? ft_z : 0.0;
-    }
+    // What the sliding correction and the bridge laws of the epilogue need.
+    L.nx[c] = nx;
+    L.ny[c] = ny;
+    L.nz[c] = nz;
+    if constexpr (Bridges) L.v_rn[c] = v_rn;  // the bridge laws' only extra input
+    L.vt_x[c] = vt_x;
+    L.vt_y[c] = vt_y;
+    L.vt_z[c] = vt_z;
+    L.eta_t[c] = eta_t;
+    L.f_n[c] = touch ? f_n : 0.0;
+    L.ft_x[c] = touch ? ft_x : 0.0;
+    L.ft_y[c] = touch ? ft_y : 0.0;
+    L.ft_z[c] = touch ? ft_z : 0.0;
     L.touch[c] = touch ? 1.0 : 0.0;
     L.clamped[c] = touch & clamped ? 1.0 : 0.0;
+    L.slide[c] = touch & sliding ? 1 : 0;
     L.fx[c] = touch ? -f_n * nx + ft_x : 0.0;
     L.fy[c] = touch ? -f_n * ny + ft_y : 0.0;
     L.fz[c] = touch ? -f_n * nz + ft_z : 0.0;
     L.tx[c] = touch ? ny * ft_z - nz * ft_y : 0.0;
     L.ty[c] = touch ? nz * ft_x - nx * ft_z : 0.0;
     L.tz[c] = touch ? nx * ft_y - ny * ft_x : 0.0;
+  }
+  // The touching lanes that slide, listed without a branch, then corrected one by one:
+  // slide opposite to the slip velocity (or along the trial force where there is none),
+  // the spring reset to match, and the outputs recomputed from the limited force. These
+  // are the scalar law's operations in its order, so the same bits.
+  alignas(64) std::int32_t sliding_lane[C];
+  std::size_t n_sliding = 0;
+  for (std::size_t c = 0; c < C; ++c) {
+    sliding_lane[n_sliding] = static_cast<std::int32_t>(c);
+    n_sliding += static_cast<std::size_t>(L.slide[c]);
+  }
+  for (std::size_t q = 0; q < n_sliding; ++q) {
+    const auto c = static_cast<std::size_t>(sliding_lane[q]);
+    const double nx = L.nx[c], ny = L.ny[c], nz = L.nz[c];
+    const double vt_x = L.vt_x[c], vt_y = L.vt_y[c], vt_z = L.vt_z[c];
+    const double f_n = L.f_n[c], eta_t = L.eta_t[c];
+    double ft_x = L.ft_x[c], ft_y = L.ft_y[c], ft_z = L.ft_z[c];
+    const double limit = mu * f_n;
+    const double f2 = ft_x * ft_x + ft_y * ft_y + ft_z * ft_z;
+    const double v2 = vt_x * vt_x + vt_y * vt_y + vt_z * vt_z;
+    const bool slip = v2 > 0.0;
+    const double norm = std::sqrt(slip ? v2 : f2);
+    ft_x = limit * ((slip ? -vt_x : ft_x) / norm);
+    ft_y = limit * ((slip ? -vt_y : ft_y) / norm);
+    ft_z = limit * ((slip ? -vt_z : ft_z) / norm);
+    const double s_x = -(ft_x + eta_t * vt_x) / k_t;
+    const double s_y = -(ft_y + eta_t * vt_y) / k_t;
+    const double s_z = -(ft_z + eta_t * vt_z) / k_t;
+    const double sd = L.side[c];
+    L.s_x[c] = sd * s_x;
+    L.s_y[c] = sd * s_y;
+    L.s_z[c] = sd * s_z;
+    L.ft_x[c] = ft_x;
+    L.ft_y[c] = ft_y;
+    L.ft_z[c] = ft_z;
+    L.fx[c] = -f_n * nx + ft_x;
+    L.fy[c] = -f_n * ny + ft_y;
+    L.fz[c] = -f_n * nz + ft_z;
+    L.tx[c] = ny * ft_z - nz * ft_y;
+    L.ty[c] = nz * ft_x - nx * ft_z;
+    L.tz[c] = nx * ft_y - ny * ft_x;
   }
 }
 
@@ -172,8 +204,7 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
 // for pair begin): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
 // one within it, lane c, after its new spring is stored; each in increasing k. Without
-// Bridges the lanes' geometry, relative motion and contact-law parts (nx .. ft_z) are not
-// stored: the epilogue may read only r_i, r_j, gap, touch, clamped and the pair force.
+// Bridges v_rn is not stored.
 template <bool Bridges, class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
                    FirstMembers& first, ContactLanes& L, Apart&& apart,
