@@ -48,6 +48,9 @@ struct ContactLanes {
   static constexpr std::size_t C = contact_lanes_chunk;
   // The lanes' pairs and members.
   std::size_t k[C];
+  // Pairs beyond the reach, waiting for the caller's apart().
+  static constexpr std::size_t A = 256;
+  std::size_t apart[A];
   std::int32_t i[C], j[C];
   // Inputs gathered from the members.
   alignas(64) double dx[C], dy[C], dz[C], r_i[C], r_j[C], sw_x[C], sw_y[C], sw_z[C];
@@ -233,27 +236,33 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   std::size_t k = begin;
   while (k < end) {
     // The next C pairs within reach; those beyond it (most of a loose bed's list) go to
-    // `apart` at once and cost no lanes.
-    std::size_t n = 0;
+    // `apart` and cost no lanes. Without a branch on reach (in a packed bed a third of
+    // the listed pairs are apart, unpredictably): every pair is written to the next lane
+    // and to the next apart slot, and only the count of its kind moves on.
+    std::size_t n = 0, m = 0;
     for (; k < end && n < C; ++k) {
+      if (m == ContactLanes::A) [[unlikely]] {
+        for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
+        m = 0;
+      }
       const std::int32_t i = first(k), j = second[k];
       const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
       const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
       const double reach = ri + rj + reach_extra;
-      if (dx * dx + dy * dy + dz * dz < reach * reach) {
-        L.k[n] = k;
-        L.i[n] = i;
-        L.j[n] = j;
-        L.dx[n] = dx;
-        L.dy[n] = dy;
-        L.dz[n] = dz;
-        L.r_i[n] = ri;
-        L.r_j[n] = rj;
-        ++n;
-      } else {
-        apart(k);
-      }
+      const bool within = dx * dx + dy * dy + dz * dz < reach * reach;
+      L.k[n] = k;
+      L.i[n] = i;
+      L.j[n] = j;
+      L.dx[n] = dx;
+      L.dy[n] = dy;
+      L.dz[n] = dz;
+      L.r_i[n] = ri;
+      L.r_j[n] = rj;
+      n += within;
+      L.apart[m] = k;
+      m += !within;
     }
+    for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
     for (std::size_t c = 0; c < n; ++c) {
       const std::int32_t i = L.i[c], j = L.j[c];
       const double ri = L.r_i[c], rj = L.r_j[c];
