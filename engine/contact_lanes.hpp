@@ -43,7 +43,7 @@ struct ContactLaneArgs {
 
 inline constexpr std::size_t contact_lanes_chunk = 64;
 
-// The results of one chunk, lane c for pair begin + c.
+// The results of one chunk, lane c for pair k[c].
 struct ContactLanes {
   static constexpr std::size_t C = contact_lanes_chunk;
   // The lanes' pairs and members.
@@ -63,7 +63,9 @@ struct ContactLanes {
   alignas(64) double vt_x[C], vt_y[C], vt_z[C];
   // The contact law (zero unless touching): normal magnitude, tangential force, and
   // whether the pair touches / the normal force was clamped (1 or 0).
-  alignas(64) double f_n[C], ft_x[C], ft_y[C], ft_z[C], touch[C], clamped[C], eta_t[C];
+  alignas(64) double f_n[C], ft_x[C], ft_y[C], ft_z[C], touch[C], clamped[C];
+  // The tangential dashpot coefficient, every lane.
+  alignas(64) double eta_t[C];
   // 1 where the pair touches and slides (Coulomb's limit applies), else 0.
   alignas(64) std::int64_t slide[C];
   // The pair force on the first member and n x F_t (engine/pair_list.hpp PairForce),
@@ -125,7 +127,8 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
     double ft_z = -k_t * s_z - eta_t * vt_z;
     // Coulomb's limit (the trial force beyond mu f_n) is applied below, lane by lane, to
     // the sliding lanes only: most lanes of a bed stick, and the sliding correction is
-    // six of the law's ten divisions and one of its three roots.
+    // six of the law's ten divisions and one of its three roots (equal spheres; eleven
+    // and four otherwise, for sqrt(m*)).
     const double limit = mu * f_n;
     const double f2 = ft_x * ft_x + ft_y * ft_y + ft_z * ft_z;
     const bool sliding = f2 > limit * limit;
@@ -206,8 +209,10 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
 // Runs the contact law over pairs [begin, end), their first members from `first` (made
 // for pair begin): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
-// one within it, lane c, after its new spring is stored; each in increasing k. Without
-// Bridges v_rn is not stored.
+// one within it, lane c, after its new spring is stored; each in increasing k. A chunk's
+// apart() calls come after its screen (or in batches of ContactLanes::A during it) and
+// before its epilogues; apart(k) may touch only pair k's own state (not what the screen
+// reads: positions, radii, the list). Without Bridges v_rn is not stored.
 template <bool Bridges, class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
                    FirstMembers& first, ContactLanes& L, Apart&& apart,
@@ -236,7 +241,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   std::size_t k = begin;
   while (k < end) {
     // The next C pairs within reach; those beyond it (most of a loose bed's list) go to
-    // `apart` and cost no lanes. Without a branch on reach (in a packed bed a third of
+    // `apart` and take no lane. Without a branch on reach (in a packed bed a third of
     // the listed pairs are apart, unpredictably): every pair is written to the next lane
     // and to the next apart slot, and only the count of its kind moves on.
     std::size_t n = 0, m = 0;
