@@ -5,6 +5,7 @@ add_library(wetbed_io STATIC
   case_reader.cpp
   checkpoint.cpp
   convergence.cpp
+  engine_identity.cpp
   hdf5.cpp
   initial_state.cpp
   interrupt.cpp

@@ -146,7 +146,8 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
       e.overrides = o;
       e.out_dir = settings[k].out_dir = (fs::path(out) / e.name).string();
       settings[k].h5 = (fs::path(e.out_dir) / (e.name + ".h5")).string();
-      e.done = completed_before(e);
+      e.done = completed_before(e, false);
+      if (!e.note.empty()) fmt::print(stderr, "[convergence] {}: {}\n", e.name, e.note);
       entries.push_back(std::move(e));
     } catch (const CaseError& e) {
       for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, key, settings[k].text));

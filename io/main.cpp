@@ -3,6 +3,7 @@
 //   wetbed run --resume RUN.checkpoint.h5 [--threads N] [--quiet]
 //   wetbed check CASE.toml [--set key=value ...]      validate and print the resolved case
 //   wetbed sweep SWEEP.toml [--jobs J] [--threads N] [--set key=value ...] [--quiet]
+//                [--keep-other-builds]
 //   mpirun -np P wetbed sweep SWEEP.toml [--threads N]   runs spread over MPI ranks
 //   wetbed report RUN.h5 [RUN.h5 ...] [--json]
 //   wetbed convergence CASE.toml --vary KEY=V1,V2,... [--set ...] [--out DIR] [--threads N]
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   sweep->add_option("--set", overrides, "override a key of every case")->take_all()->expected(1);
   sweep->add_flag("--quiet", quiet, "no progress line and no summary");
+  bool other_builds = false;
+  sweep->add_flag("--keep-other-builds", other_builds,
+                  "take runs completed by another build of wetbed as done (default: run them again)");
 
   std::vector<std::string> report_files;
   bool json = false;
@@ -105,7 +109,7 @@ int main(int argc, char** argv) {
   if (sweep->parsed()) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(threads > 0 ? threads : hw));
-    SweepOptions so{jobs, threads, overrides, quiet, command_line};
+    SweepOptions so{jobs, threads, overrides, quiet, other_builds, command_line};
     try {
       if (launched_by_mpi()) {
 #ifdef WETBED_HAVE_MPI

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "io/analysis_output.hpp"
+#include "io/engine_identity.hpp"
 #include "io/json.hpp"
 #include "io/xdmf.hpp"
 
@@ -182,6 +183,7 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
     file_ = h5::File::create(h5_path_);
     const hid_t root = file_.group("/");
     h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
+    h5::write_attribute(root, "wetbed_build", engine_identity());
     h5::write_attribute(root, "command_line", command_line);
     const hid_t c = file_.group("/case");
     h5::write_attribute(c, "toml", rc.resolved_toml);
@@ -397,6 +399,7 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   std::string json = "{\n";
   json += fmt::format("  \"status\": {},\n  \"message\": {},\n", json_string(s.status), json_string(s.message));
   json += fmt::format("  \"h5\": {},\n", json_string(h5_path_));
+  json += fmt::format("  \"engine\": {},\n", json_string(engine_identity()));
   json += fmt::format("  \"wall_seconds\": {:.6g},\n  \"steps\": {},\n", s.wall_seconds, s.steps);
   json += fmt::format("  \"particle_steps_per_second\": {:.6g},\n  \"threads\": {},\n",
                       s.particle_steps_per_second, s.threads);

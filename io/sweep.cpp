@@ -18,6 +18,7 @@
 #include "engine/errors.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/engine_identity.hpp"
 #include "io/hdf5.hpp"
 #include "io/interrupt.hpp"
 #include "io/json.hpp"
@@ -60,12 +61,24 @@ std::string safe_word(std::string s) {
 
 }  // namespace
 
-bool completed_before(const Entry& e) {
+bool completed_before(Entry& e, bool other_builds) {
   const fs::path dir(e.out_dir);
   const fs::path json = dir / (e.name + ".summary.json"), toml_file = dir / (e.name + ".resolved.toml");
   if (!fs::exists(json) || !fs::exists(toml_file)) return false;
-  if (read_text(json).find("\"status\": \"completed\"") == std::string::npos) return false;
-  return read_text(toml_file) == e.rc.resolved_toml;
+  const std::string summary = read_text(json);
+  if (summary.find("\"status\": \"completed\"") == std::string::npos) return false;
+  if (read_text(toml_file) != e.rc.resolved_toml) return false;
+  if (other_builds) return true;
+  // The build that finished it (summaries before session 13 do not say).
+  const std::string key = "\"engine\": \"";
+  const std::size_t at = summary.find(key);
+  const std::string earlier =
+      at == std::string::npos ? std::string("an unrecorded build")
+                              : summary.substr(at + key.size(), summary.find('"', at + key.size()) - at - key.size());
+  if (earlier == engine_identity()) return true;
+  e.note = fmt::format("completed earlier by another build of wetbed ({}; this is {}): run again", earlier,
+                       engine_identity());
+  return false;
 }
 
 namespace {
@@ -178,7 +191,7 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
       e.rc = load_case(e.case_path, e.overrides);
       e.rc.name = e.name;
       e.out_dir = (fs::path(plan.out_dir) / e.name).string();
-      e.done = completed_before(e);
+      e.done = completed_before(e, options.other_builds);
     } catch (const CaseError& err) {
       for (const auto& p : err.problems()) problems.push_back(fmt::format("{} (run {})", p, e.name));
     }
@@ -190,6 +203,8 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
     }
     return false;
   }
+  for (const Entry& e : plan.entries)
+    if (print && !e.note.empty()) fmt::print("wetbed sweep: {}: {}\n", e.name, e.note);
   for (std::size_t k = 0; k < plan.entries.size(); ++k)
     if (plan.entries[k].done) plan.entries[k].status = "done earlier";
     else {

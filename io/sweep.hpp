@@ -24,6 +24,8 @@ struct SweepOptions {
   int threads = 0;                     // threads in all; 0: every core
   std::vector<std::string> overrides;  // --set, applied after the sweep's own `set`
   bool quiet = false;
+  // Take runs completed by another build of wetbed as done (default: run them again).
+  bool other_builds = false;
   std::string command_line;
 };
 

@@ -18,6 +18,7 @@ struct Entry {
   ResolvedCase rc;
   std::string out_dir;
   bool done = false;       // completed earlier with the same resolved case
+  std::string note;        // why a completed earlier run is run again (another build)
   std::string status;      // completed, failed, interrupted, not started, done earlier
   double resumed_from = -1.0;  // s, when continued from a checkpoint
   int rank = -1;               // the MPI rank that ran it (MPI sweeps)
@@ -33,8 +34,10 @@ struct SweepPlan {
 
 // Reads and checks every run; false (with the problems printed when `print`) if refused.
 bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan& plan, bool print);
-// True when the entry's output directory holds a completed run of the same resolved case.
-bool completed_before(const Entry& e);
+// True when the entry's output directory holds a completed run of the same resolved case
+// by this build of wetbed (io/engine_identity.hpp), or by any build when other_builds.
+// A completed run by another build is not done: e.note then says so.
+bool completed_before(Entry& e, bool other_builds);
 // Runs one entry on `threads` threads; on_progress(t, particle-steps done). Returns the
 // run's exit code and sets the entry's status, wall time and rate.
 int run_entry(Entry& e, int threads, const SweepOptions& options,

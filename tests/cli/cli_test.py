@@ -449,6 +449,33 @@ class Sweep(unittest.TestCase):
         self.assertIn("2 done earlier", again.stdout)
         self.assertEqual(before, [os.path.getmtime(self.h5(n)) for n in self.names])
 
+    def test_runs_by_another_build_are_run_again(self):
+        # A run completed by another build of wetbed is run again, unless asked to keep it
+        # (--keep-other-builds). In place (a run's resolved case names its directory); the
+        # run done again ends as it was, by this build.
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        summary = os.path.join(self.out, self.names[0], self.names[0] + ".summary.json")
+        with open(summary) as f:
+            data = json.load(f)
+        this_build = data["engine"]
+        self.assertRegex(this_build, r"^\d+\.\d+\.\d+ exe:[0-9a-f]{16}$")
+        with h5py.File(self.h5(self.names[0])) as f:
+            build = f.attrs["wetbed_build"]
+            self.assertEqual(build.decode() if isinstance(build, bytes) else build, this_build)
+        data["engine"] = "0.0.1 exe:0000000000000000"
+        with open(summary, "w") as f:
+            json.dump(data, f, indent=2)
+        kept = run(["sweep", self.sweep, "--keep-other-builds"])
+        self.assertEqual(kept.returncode, 0, kept.stderr)
+        self.assertIn("2 done earlier", kept.stdout)
+        again = run(["sweep", self.sweep])
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn("1 done earlier", again.stdout)
+        self.assertIn(self.names[0] + ": completed earlier by another build of wetbed "
+                      "(0.0.1 exe:0000000000000000", again.stdout)
+        with open(summary) as f:
+            self.assertEqual(json.load(f)["engine"], this_build)
+
     def test_report_side_by_side_and_json(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
         files = [self.h5(n) for n in self.names]
