@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "io/hdf5.hpp"
+#include "io/engine_identity.hpp"
 
 namespace wetbed::io {
 
@@ -22,6 +23,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     const hid_t meta = f.group("/meta");
     h5::write_attribute(meta, "format", std::string(format_name));
     h5::write_attribute(meta, "wetbed_version", std::string(WETBED_VERSION));
+    h5::write_attribute(meta, "wetbed_build", engine_identity());
     h5::write_attribute(meta, "case", c.case_toml);
     h5::write_attribute(meta, "case_name", c.case_name);
     h5::write_attribute(meta, "case_source", c.case_source);
@@ -59,6 +61,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.case_source = h5::read_string_attribute(meta.get(), "case_source");
     c.out_dir = h5::read_string_attribute(meta.get(), "out_dir");
     c.command_line = h5::read_string_attribute(meta.get(), "command_line");
+    if (H5Aexists(meta.get(), "wetbed_build") > 0) c.engine = h5::read_string_attribute(meta.get(), "wetbed_build");
     c.step = h5::read_int_attribute(meta.get(), "step");
     c.time = h5::read_double_attribute(meta.get(), "time");
     c.records = h5::read_int_attribute(meta.get(), "records");

@@ -5,7 +5,8 @@
 // and gives the same bytes (particles, gas, time series, snapshots, analyses) as the run
 // never stopped; a sweep resumes its unfinished runs from theirs.
 //
-//   /meta           attributes: format, wetbed_version, case (the resolved TOML), case_name,
+//   /meta           attributes: format, wetbed_version, wetbed_build (io/engine_identity.hpp),
+//                   case (the resolved TOML), case_name,
 //                   case_source, out_dir, command_line, step, time, records (time-series
 //                   rows written), snapshots (snapshot rows written), wall_seconds
 //   /state/real/*   the simulation's and the analyses' state (engine StateArchive), and the
@@ -22,6 +23,8 @@ namespace wetbed::io {
 
 struct Checkpoint {
   std::string case_toml, case_name, case_source, out_dir, command_line;
+  // The build of wetbed that wrote it (io/engine_identity.hpp; "" before session 13).
+  std::string engine;
   std::int64_t step = 0;
   double time = 0.0;
   std::int64_t records = 0, snapshots = 0;

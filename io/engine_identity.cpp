@@ -12,7 +12,8 @@ namespace {
 
 std::string compute() {
   std::ifstream in("/proc/self/exe", std::ios::binary);
-  if (!in) return WETBED_VERSION;
+  const std::string unknown = std::string(WETBED_VERSION) + " exe:unknown";
+  if (!in) return unknown;
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
   std::vector<char> buffer(1 << 16);
   while (in) {
@@ -23,6 +24,7 @@ std::string compute() {
       h *= 0x100000001b3ull;
     }
   }
+  if (in.bad()) return unknown;
   return fmt::format("{} exe:{:016x}", WETBED_VERSION, h);
 }
 

@@ -134,6 +134,14 @@ void copy_for_resume(const std::string& path) {
     for (const char* a : {"wetbed_version", "command_line"})
       if (H5Aexists(src_root.get(), a) > 0)
         h5::write_attribute(dst_root, a, h5::read_string_attribute(src_root.get(), a));
+    // The builds that wrote the run, in turn ("A, then B" when another build resumed it).
+    std::string build = engine_identity();
+    if (H5Aexists(src_root.get(), "wetbed_build") > 0) {
+      const std::string before = h5::read_string_attribute(src_root.get(), "wetbed_build");
+      const bool same = before.size() >= build.size() && before.compare(before.size() - build.size(), build.size(), build) == 0;
+      build = same ? before : before + ", then " + build;
+    }
+    h5::write_attribute(dst_root, "wetbed_build", build);
     for (const std::string& name : h5::child_names(src_root.get())) {
       if (name == "summary" || name == "analysis") continue;
       if (H5Ocopy(src.get(), name.c_str(), dst.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)

@@ -204,7 +204,7 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
     return false;
   }
   for (const Entry& e : plan.entries)
-    if (print && !e.note.empty()) fmt::print("wetbed sweep: {}: {}\n", e.name, e.note);
+    if (print && !options.quiet && !e.note.empty()) fmt::print("wetbed sweep: {}: {}\n", e.name, e.note);
   for (std::size_t k = 0; k < plan.entries.size(); ++k)
     if (plan.entries[k].done) plan.entries[k].status = "done earlier";
     else {
@@ -228,6 +228,12 @@ int run_entry(Entry& e, int threads, const SweepOptions& options,
     try {
       ckpt = read_checkpoint(ckpt_file);
       if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
+      else if (!options.other_builds && ckpt->engine != engine_identity()) {
+        fmt::print(stderr, "\nwetbed: run {}: its checkpoint is from another build of wetbed ({}; this is {}), "
+                           "starting afresh (--keep-other-builds continues it)\n",
+                   e.name, ckpt->engine.empty() ? "unrecorded" : ckpt->engine, engine_identity());
+        ckpt.reset();
+      }
     } catch (const std::exception& err) {
       fmt::print(stderr, "\nwetbed: run {}: its checkpoint is unreadable, starting afresh: {}\n", e.name, err.what());
     }

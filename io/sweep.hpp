@@ -11,8 +11,9 @@
 //                                          #   (default runs/<sweep file stem>)
 //
 // Every case is read and checked before any runs; a refused case refuses the sweep. Runs
-// whose output holds a completed summary of the same resolved case are not run again, so
-// a sweep that stopped is resumed by running it again. A failed run is reported and the
+// whose output holds a completed summary of the same resolved case by the same build of
+// wetbed are not run again, so a sweep that stopped is resumed by running it again (runs
+// and checkpoints of another build are redone unless SweepOptions::other_builds). A failed run is reported and the
 // others go on. One progress line for the whole sweep; out/sweep.json lists the runs.
 #include <string>
 #include <vector>

@@ -17,7 +17,7 @@ struct Entry {
   std::vector<std::string> overrides;
   ResolvedCase rc;
   std::string out_dir;
-  bool done = false;       // completed earlier with the same resolved case
+  bool done = false;       // completed earlier with the same resolved case and build
   std::string note;        // why a completed earlier run is run again (another build)
   std::string status;      // completed, failed, interrupted, not started, done earlier
   double resumed_from = -1.0;  // s, when continued from a checkpoint

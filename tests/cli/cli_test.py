@@ -456,10 +456,16 @@ class Sweep(unittest.TestCase):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
         summary = os.path.join(self.out, self.names[0], self.names[0] + ".summary.json")
         with open(summary) as f:
-            data = json.load(f)
+            original = f.read()
+        data = json.loads(original)
         this_build = data["engine"]
+
+        def restore():
+            with open(summary, "w") as f:
+                f.write(original)
+        self.addCleanup(restore)  # whatever happens below, the fixture's summary as it was
         self.assertRegex(this_build, r"^\d+\.\d+\.\d+ exe:[0-9a-f]{16}$")
-        with h5py.File(self.h5(self.names[0])) as f:
+        with h5py.File(self.h5(self.names[0]), "r") as f:
             build = f.attrs["wetbed_build"]
             self.assertEqual(build.decode() if isinstance(build, bytes) else build, this_build)
         data["engine"] = "0.0.1 exe:0000000000000000"
@@ -468,6 +474,7 @@ class Sweep(unittest.TestCase):
         kept = run(["sweep", self.sweep, "--keep-other-builds"])
         self.assertEqual(kept.returncode, 0, kept.stderr)
         self.assertIn("2 done earlier", kept.stdout)
+        self.assertNotIn("another build", kept.stdout)
         again = run(["sweep", self.sweep])
         self.assertEqual(again.returncode, 0, again.stderr)
         self.assertIn("1 done earlier", again.stdout)

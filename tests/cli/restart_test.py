@@ -169,16 +169,48 @@ class Restart(unittest.TestCase):
         if proc.returncode == 0:
             self.skipTest("the sweep ended before the signal (a very fast machine)")
         self.assertEqual(proc.returncode, 128 + signal.SIGTERM, err)
-        with open(os.path.join(self.tmp.name, "sweep", "sweep.json")) as f:
+        out = os.path.join(self.tmp.name, "sweep")
+        with open(os.path.join(out, "sweep.json")) as f:
             self.assertEqual([r["status"] for r in json.load(f)["runs"]], ["interrupted", "not started"])
-        again = subprocess.run([WETBED, "sweep", sweep, "--jobs", "1", "--threads", "2"],
-                               capture_output=True, text=True, timeout=600)
-        self.assertEqual(again.returncode, 0, again.stderr)
+        import shutil
+        shutil.copytree(out, out + ".interrupted")
+        checkpoint = os.path.join(out, first, first + ".checkpoint.h5")
+
+        def build_of(path, other=None):  # the checkpoint's wetbed_build, or set it to other
+            with h5py.File(path, "r" if other is None else "a") as f:
+                if other is not None:
+                    f["meta"].attrs["wetbed_build"] = other
+                b = f["meta"].attrs["wetbed_build"]
+                return b.decode() if isinstance(b, bytes) else b
+        self.assertRegex(build_of(checkpoint), r"^\d+\.\d+\.\d+ exe:[0-9a-f]{16}$")
+        other = "0.0.1 exe:0000000000000000"
+
+        def finish(*extra):
+            again = subprocess.run([WETBED, "sweep", sweep, "--jobs", "1", "--threads", "2", *extra],
+                                   capture_output=True, text=True, timeout=600)
+            self.assertEqual(again.returncode, 0, again.stderr)
+            with open(os.path.join(out, "sweep.json")) as f:
+                self.assertEqual([r["status"] for r in json.load(f)["runs"]], ["completed", "completed"])
+            # The first run's case is the straight run's (V* = 1e-4): the same bytes.
+            self.assert_same_run(os.path.join(out, first), first)
+            return again
+
+        # A checkpoint of another build is not continued: the run starts afresh.
+        build_of(checkpoint, other)
+        again = finish()
+        self.assertIn(f"run {first}: its checkpoint is from another build of wetbed ({other}", again.stderr)
+        self.assertNotIn("resumed at", again.stdout)
+        # Unless asked to: the sweep resumes its unfinished run from the checkpoint.
+        shutil.rmtree(out)
+        shutil.copytree(out + ".interrupted", out)
+        build_of(checkpoint, other)
+        again = finish("--keep-other-builds")
         self.assertIn("resumed at", again.stdout)
-        with open(os.path.join(self.tmp.name, "sweep", "sweep.json")) as f:
-            self.assertEqual([r["status"] for r in json.load(f)["runs"]], ["completed", "completed"])
-        # The first run's case is the straight run's (V* = 1e-4): the same bytes.
-        self.assert_same_run(os.path.join(self.tmp.name, "sweep", first), first)
+        self.assertNotIn("another build", again.stderr)
+        with h5py.File(os.path.join(out, first, first + ".h5"), "r") as f:
+            b = f.attrs["wetbed_build"]
+            b = b.decode() if isinstance(b, bytes) else b
+        self.assertRegex(b, r"^\d+\.\d+\.\d+ exe:[0-9a-f]{16}$")  # the run file's, one build
 
     def test_bad_resume_refused(self):
         res = subprocess.run([WETBED, "run", "--resume", os.path.join(self.tmp.name, "none.h5")],

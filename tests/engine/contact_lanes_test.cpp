@@ -86,14 +86,14 @@ struct Paths {
   std::vector<std::size_t> apart, within;
   std::vector<bool> slid, clamped;
 };
-void run(Star& st, Paths& paths) {
+std::vector<Result> run(Star& st, Paths& paths) {
   std::vector<std::size_t>& apart = paths.apart;
   std::vector<std::size_t>& within = paths.within;
   std::vector<Result> expected;
   for (std::size_t k = 0; k < st.list.size(); ++k) expected.push_back(scalar_law(st, k));
   const ContactLaneArgs a = st.args();
   FirstMembers first(st.list, 0);
-  static ContactLanes lanes;
+  ContactLanes lanes;  // as the pass has it: uninitialised until the screen writes it
   contact_lanes<false>(
       a, 0, st.list.size(), first, lanes, [&](std::size_t k) { apart.push_back(k); },
       [&](std::size_t k, const ContactLanes& L, std::size_t c) {
@@ -111,6 +111,7 @@ void run(Star& st, Paths& paths) {
           EXPECT_TRUE(same_bits(got_f[q], e.f[q])) << "pair " << k << " force " << q << ": "
                                                   << got_f[q] << " vs " << e.f[q];
       });
+  return expected;
 }
 
 // A touching partner along direction u, overlapping by a fraction of the diameter.
@@ -136,7 +137,7 @@ TEST(ContactLanes, EdgeCasesOfTheLawGiveTheScalarBits) {
   // Sliding with slip, a spring rotated into the tangent plane.
   st.add(touching(Vec3(1, 0, 1)), {0.5, 0.1, -0.2}, {10, 0, -5}, 1, {2e-5, 3e-5, -1e-5});
   Paths paths;
-  run(st, paths);
+  const std::vector<Result> r = run(st, paths);
   EXPECT_TRUE(paths.apart.empty());
   EXPECT_EQ(paths.within.size(), 6u);
   // Each case took the path it was placed for (the clamped pair slides too: its limit is
@@ -144,17 +145,16 @@ TEST(ContactLanes, EdgeCasesOfTheLawGiveTheScalarBits) {
   EXPECT_EQ(paths.slid, (std::vector<bool>{true, true, false, false, true, true}));
   EXPECT_EQ(paths.clamped, (std::vector<bool>{false, false, false, false, true, false}));
   // The first pair did slide without slip and kept the trial force's direction, the
-  // spring's (0, 1, 0) reversed: f_t = -mu f_n e_y (f_n = -f_x, n = e_x; to a few ulps,
-  // the trial force's length being sqrt(f_y^2)).
-  const Result r = scalar_law(st, 0);
-  EXPECT_GT(-r.f[0], 0.0);
-  EXPECT_DOUBLE_EQ(r.f[1], -(mu * -r.f[0]));
-  EXPECT_EQ(r.f[2], 0.0);
+  // spring's (0, 1, 0) reversed: f_t = -mu f_n e_y (f_n = -f_x, n = e_x; exactly, the
+  // trial force's length being sqrt(f_y^2) = |f_y|).
+  EXPECT_GT(-r[0].f[0], 0.0);
+  EXPECT_EQ(r[0].f[1], -(mu * -r[0].f[0]));
+  EXPECT_EQ(r[0].f[2], 0.0);
 }
 
 TEST(ContactLanes, EveryApartPairIsReportedOnceInOrderAcrossFullApartLists) {
   // 600 pairs apart (over two full apart lists of 256 before a lane fills), 5 touching,
-  // 300 apart, 70 touching (a full chunk of 64 and a short one), 3 apart.
+  // 300 apart, 70 touching (a full chunk of 5 + 59 lanes, then 11), 3 apart.
   Star st;
   std::vector<std::size_t> want_apart, want_within;
   auto far = [&](int n) {
