@@ -138,8 +138,7 @@ void copy_for_resume(const std::string& path) {
     std::string build = engine_identity();
     if (H5Aexists(src_root.get(), "wetbed_build") > 0) {
       const std::string before = h5::read_string_attribute(src_root.get(), "wetbed_build");
-      const bool same = before.size() >= build.size() && before.compare(before.size() - build.size(), build.size(), build) == 0;
-      build = same ? before : before + ", then " + build;
+      build = before.ends_with(build) ? before : before + ", then " + build;
     }
     h5::write_attribute(dst_root, "wetbed_build", build);
     for (const std::string& name : h5::child_names(src_root.get())) {
