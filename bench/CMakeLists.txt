@@ -25,3 +25,17 @@ if(WETBED_PYTHON)
            --wetbed $<TARGET_FILE:wetbed> --smoke)
   set_tests_properties(sweep_throughput_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endif()
+# The reference protocol in LIGGGHTS beside wetbed's (bench/peers/liggghts.py) for one
+# short round, when LIGGGHTS is installed (scripts/deps.sh --peers; CI installs it), so
+# that the peer's input files and the script keep working. Not a speed measurement.
+find_program(WETBED_LIGGGHTS NAMES liggghts)
+find_program(WETBED_MPIRUN NAMES mpirun)
+if(WETBED_PYTHON AND WETBED_LIGGGHTS AND WETBED_MPIRUN)
+  add_test(NAME liggghts_peer_smoke COMMAND ${CMAKE_COMMAND} -E env WETBED_BENCH_SETTLE_TIME=0.005
+           WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/peer_cache
+           ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/peers/liggghts.py --liggghts ${WETBED_LIGGGHTS}
+           --wetbed $<TARGET_FILE:wetbed_protocol_bench> --rounds 1)
+  set_tests_properties(liggghts_peer_smoke PROPERTIES LABELS bench TIMEOUT 300)
+else()
+  message(STATUS "LIGGGHTS or mpirun not found: the peer smoke test is not registered (scripts/deps.sh --peers)")
+endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages wetbed needs to build, test and benchmark.
 # Installs only what is missing, so a second run is a no-op. Needs root or sudo.
+#   scripts/deps.sh --peers   also LIGGGHTS 3.8, the peer of bench/peers/liggghts.py
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,11 @@ packages=(
   hdf5-tools python3 python3-numpy python3-h5py python3-matplotlib
   libopenmpi-dev openmpi-bin libbenchmark-tools python3-scipy
 )
+case "${1:-}" in
+  "") ;;
+  --peers) packages+=(liggghts) ;;
+  *) echo "deps: unknown option '$1' (scripts/deps.sh [--peers])" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
