@@ -230,7 +230,7 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
   const Vec3 box = scene_.box;
   ParticleStore& p = p_;
   auto run = [&]<bool Kick, bool Drift, bool Rotation>() {
-    for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+    owned_->kick_drift.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                  std::size_t b) {
       double max_d2 = 0.0;
       bool outside = false;

@@ -27,6 +27,7 @@
 #include "engine/gas_coupling.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/pair_table.hpp"
+#include "engine/parallel.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/scene.hpp"
 #include "engine/state_archive.hpp"
@@ -182,6 +183,11 @@ class Simulation {
 
   Scene scene_;
   std::unique_ptr<tbb::task_arena> arena_;
+  // The step's loops, each core keeping its run of blocks from step to step.
+  struct Owned {
+    OwnedBlocks pairs, gather, kick_drift;
+  };
+  std::unique_ptr<Owned> owned_ = std::make_unique<Owned>();
   ParticleStore p_;
   CellGrid grid_;
   PairList pairs_;

@@ -56,7 +56,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   PairForce* const force = pair_force_.data();
   const bool forces_current = pair_forces_current_;
   const auto mark = start_marking_live_particles();
-  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+  owned_->pairs.run(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
@@ -441,7 +441,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
     reach = uniform_radius_ > 0.0 ? std::max(reach, bc.uniform_wall_h_cr)
                                   : std::numeric_limits<double>::infinity();
   ParticleStore& p = p_;
-  for_each_block(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
+  owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                std::size_t b) {
     double floor_force = 0.0;
     Vec3 wall_force = Vec3::Zero();
