@@ -5,7 +5,6 @@
 // bitwise identical for any number of threads.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 

@@ -231,7 +231,7 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
   ParticleStore& p = p_;
   auto run = [&]<bool Kick, bool Drift, bool Rotation>() {
     owned_->kick_drift.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
-                                                 std::size_t b) {
+                                                         std::size_t b) {
       double max_d2 = 0.0;
       bool outside = false;
       kick_drift_block<Kick, Drift, Rotation>(p, begin, end, dt, box, max_d2, outside);

@@ -57,7 +57,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   const bool forces_current = pair_forces_current_;
   const auto mark = start_marking_live_particles();
   owned_->pairs.run(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
-                                                std::size_t b) {
+                                                   std::size_t b) {
     std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
     WorstOverlap worst;
@@ -442,7 +442,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
                                   : std::numeric_limits<double>::infinity();
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
-                                               std::size_t b) {
+                                                   std::size_t b) {
     double floor_force = 0.0;
     Vec3 wall_force = Vec3::Zero();
     std::int32_t wall_contacts = 0;

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
-#include <thread>
 #include <vector>
 
 #include <tbb/global_control.h>
