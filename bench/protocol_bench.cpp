@@ -146,6 +146,7 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
   const int threads = static_cast<int>(state.range(0));
   const std::int64_t steps = segment_steps();
   Diagnostics d;
+  PhaseSeconds phases;
   for (auto _ : state) {
     state.PauseTiming();
     auto sim = start(seg, threads);
@@ -156,12 +157,17 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
         p.set_velocity(i, Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
     }
     if (seg == Vib) sim->advance(steps);  // warm-up: the bed takes up the motion
+    sim->reset_phase_seconds();
     state.ResumeTiming();
     sim->advance(steps);
     state.PauseTiming();
     d = sim->diagnostics();
+    phases = sim->phase_seconds();
     state.ResumeTiming();
   }
+  // Microseconds a step in each part (the last iteration's; a segment is one iteration).
+  for (const auto& [name, seconds] : phases.parts())
+    if (seconds > 0.0) state.counters[std::string("us_") + name] = 1e6 * seconds / static_cast<double>(steps);
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = threads;

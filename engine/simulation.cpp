@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -117,25 +118,45 @@ void Simulation::refresh_forces() {
 }
 
 void Simulation::advance(std::int64_t steps) {
+  using Clock = std::chrono::steady_clock;
+  PhaseSeconds& ph = phase_seconds_;
   arena_->execute([&] {
+    Clock::time_point mark = Clock::now();
+    // Adds the time since the last mark to `part` and moves the mark.
+    auto lap = [&mark](double& part) {
+      const Clock::time_point now = Clock::now();
+      part += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
     for (std::int64_t s = 0; s < steps; ++s) {
       if (gas_ && step_ == next_gas_step_) {
         gas_step();
         next_gas_step_ += scene_.gas.substeps;
+        lap(ph.gas);
       }
       if (implicit_lubrication_) {
         kick_drift_impl(true, false);
+        lap(ph.kick_drift);
         relax_lubrication(0.5 * scene_.dt);
+        lap(ph.lubrication);
         kick_drift_impl(false, true);
       } else {
         kick_drift();
       }
+      lap(ph.kick_drift);
       check_box_and_rebuild_rule();
+      lap(ph.rebuild);
       pair_pass(scene_.dt);
+      lap(ph.pair_pass);
       gather(true);
-      if (implicit_lubrication_) relax_lubrication(0.5 * scene_.dt);
+      lap(ph.gather);
+      if (implicit_lubrication_) {
+        relax_lubrication(0.5 * scene_.dt);
+        lap(ph.lubrication);
+      }
       check_overlaps();
       ++step_;
+      lap(ph.checks);
     }
   });
 }

@@ -69,6 +69,28 @@ struct BridgeTally {
   }
 };
 
+// Wall seconds spent in each part of advance(), summed since the simulation was made (or
+// since reset_phase_seconds()): where the time of a run goes, for the run's summary and
+// the benchmarks' per-part figures. Timing only; no result depends on it.
+struct PhaseSeconds {
+  double gas = 0.0;          // gas steps (solve, drag, deposition)
+  double kick_drift = 0.0;   // first half-kick and drift (both halves with implicit lubrication)
+  double rebuild = 0.0;      // the box check, the rebuild rule and the rebuilds
+  double pair_pass = 0.0;
+  double gather = 0.0;       // gather and second half-kick
+  double lubrication = 0.0;  // implicit lubrication's relaxations
+  double checks = 0.0;       // the overlap guard
+  double total() const {
+    return gas + kick_drift + rebuild + pair_pass + gather + lubrication + checks;
+  }
+  // (name, seconds) in the order above.
+  std::vector<std::pair<const char*, double>> parts() const {
+    return {{"gas", gas},           {"kick_drift", kick_drift}, {"rebuild", rebuild},
+            {"pair_pass", pair_pass}, {"gather", gather},         {"lubrication", lubrication},
+            {"checks", checks}};
+  }
+};
+
 class Simulation {
  public:
   // Places the particles (scene.packing), builds neighbours and the initial forces.
@@ -88,6 +110,9 @@ class Simulation {
   void restore_state(const StateArchive& a);
 
   void advance(std::int64_t steps);
+  // Where advance()'s time went (about 0.2 us of clock reads a step).
+  const PhaseSeconds& phase_seconds() const { return phase_seconds_; }
+  void reset_phase_seconds() { phase_seconds_ = PhaseSeconds{}; }
 
   Diagnostics diagnostics();
   const Scene& scene() const { return scene_; }
@@ -211,6 +236,7 @@ class Simulation {
 
   std::int64_t step_ = 0;
   std::int64_t rebuilds_ = 0;
+  PhaseSeconds phase_seconds_;
   std::int64_t history_lost_ = 0;
   std::int64_t pair_clamps_total_ = 0;
   // Per-block partials (fixed blocks, summed in order).

@@ -389,6 +389,7 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   h5::write_attribute(g, "particle_steps_per_second", s.particle_steps_per_second);
   h5::write_attribute(g, "threads", static_cast<std::int64_t>(s.threads));
   h5::write_attribute(g, "weight", s.weight);
+  for (const auto& [part, seconds] : s.phase_seconds) h5::write_attribute(g, "seconds_in_" + part, seconds);
   for (const RealColumn& col : real_columns) h5::write_attribute(g, col.name, d.*col.field);
   for (const CountColumn& col : count_columns) h5::write_attribute(g, col.name, d.*col.field);
   if (wet_) {
@@ -416,6 +417,10 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   for (std::size_t i = 0; i < s.memory_parts.size(); ++i)
     json += fmt::format("{}\n    {}: {}", i ? "," : "", json_string(s.memory_parts[i].first), s.memory_parts[i].second);
   json += s.memory_parts.empty() ? "}" : "\n  }";
+  json += ",\n  \"phase_seconds\": {";
+  for (std::size_t i = 0; i < s.phase_seconds.size(); ++i)
+    json += fmt::format("{}\n    {}: {:.6g}", i ? "," : "", json_string(s.phase_seconds[i].first), s.phase_seconds[i].second);
+  json += s.phase_seconds.empty() ? "}" : "\n  }";
   for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
   for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
   if (wet_) {

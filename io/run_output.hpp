@@ -33,6 +33,9 @@ struct RunSummary {
   int threads = 0;
   std::size_t memory_bytes = 0;  // the particle phase (Simulation::memory_bytes) at the end
   std::vector<std::pair<std::string, std::size_t>> memory_parts;  // its parts (memory_breakdown)
+  // Where this process's steps spent their time (Simulation::phase_seconds), by part; a
+  // resumed run's earlier processes are not included.
+  std::vector<std::pair<std::string, double>> phase_seconds;
   Diagnostics final_state;
   double weight = 0.0;  // total particle weight, N
 };

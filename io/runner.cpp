@@ -46,6 +46,15 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
                              static_cast<double>(bytes) / static_cast<double>(std::max<std::int64_t>(1, sc.particle_count)));
     fmt::print("                    of which (B per particle): {}\n", parts);
   }
+  double stepping = 0.0;
+  for (const auto& part : s.phase_seconds) stepping += part.second;
+  if (stepping > 0.0) {
+    std::string parts;
+    for (const auto& [name, seconds] : s.phase_seconds)
+      if (seconds >= 0.005 * stepping)
+        parts += fmt::format("{}{} {:.0f} %", parts.empty() ? "" : ", ", name, 100.0 * seconds / stepping);
+    fmt::print("  time by part      {} (of {:.1f} s stepping)\n", parts, stepping);
+  }
   fmt::print("  kinetic energy    {:.4g} J translational, {:.4g} J rotational\n",
              d.kinetic_energy, d.rotational_energy);
   fmt::print("  contacts          {} particle-particle, {} particle-wall; max overlap {:.3g} m "
@@ -273,6 +282,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   summary.final_state = last;
   summary.memory_bytes = sim->memory_bytes();
   summary.memory_parts = sim->memory_breakdown();
+  for (const auto& [part, seconds] : sim->phase_seconds().parts()) summary.phase_seconds.emplace_back(part, seconds);
   std::optional<BedResults> results;
   if (analysis) results = analysis->results();
   output.finish(summary, results ? &*results : nullptr);

@@ -93,6 +93,19 @@ class RunOutputs(unittest.TestCase):
         parts = s["memory_parts"]
         self.assertEqual(sum(parts.values()), s["memory_bytes"])
         self.assertEqual(parts["particles"], 216 * 300)
+        # Where the steps' time went: laps of one clock inside the run's wall time, with
+        # the force passes in it and no gas or implicit lubrication in this case.
+        phases = s["phase_seconds"]
+        self.assertEqual(set(phases), {"gas", "kick_drift", "rebuild", "pair_pass", "gather",
+                                       "lubrication", "checks"})
+        self.assertLessEqual(sum(phases.values()), s["wall_seconds"])
+        self.assertGreater(phases["pair_pass"], 0)
+        self.assertGreater(phases["gather"], 0)
+        self.assertEqual(phases["gas"], 0)
+        with h5py.File(os.path.join(self.out, "settle.h5"), "r") as f:
+            # (the JSON keeps 6 significant digits)
+            self.assertAlmostEqual(f["summary"].attrs["seconds_in_pair_pass"], phases["pair_pass"],
+                                   delta=1e-5 * phases["pair_pass"])
 
     def test_xdmf_points_at_datasets_of_the_right_shape(self):
         tree = ET.parse(os.path.join(self.out, "settle.xdmf"))
