@@ -24,6 +24,11 @@ if(WETBED_PYTHON)
   add_test(NAME sweep_throughput_smoke COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_throughput.py
            --wetbed $<TARGET_FILE:wetbed> --smoke)
   set_tests_properties(sweep_throughput_smoke PROPERTIES LABELS bench TIMEOUT 300)
+  # The interleaved 1- and 2-thread scaling by part (bench/scaling.py), one shortened round.
+  add_test(NAME scaling_smoke COMMAND ${CMAKE_COMMAND} -E env WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}
+           ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scaling.py --bench $<TARGET_FILE:wetbed_protocol_bench>
+           --smoke --rounds 1)
+  set_tests_properties(scaling_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endif()
 # The reference protocol in LIGGGHTS beside wetbed's (bench/peers/liggghts.py) for one
 # short round, when LIGGGHTS is installed (scripts/deps.sh --peers; CI installs it), so
