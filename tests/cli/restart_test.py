@@ -35,8 +35,10 @@ BED = SMALL_WET_BED.replace("snapshot_interval = 0.05",
                             "snapshot_interval = 0.01\ncheckpoint_interval = 0.02")
 assert "checkpoint_interval" in BED
 
-# Written at the end of a run (status, wall time, rates): not part of the trajectory.
+# Written at the end of a run (status, wall time, rates, the step loop's time by part):
+# not part of the trajectory.
 RUN_ONLY = {"wall_seconds", "particle_steps_per_second", "threads", "status", "message"}
+RUN_ONLY_PREFIXES = ("seconds_in_",)
 
 
 def datasets(path):
@@ -49,7 +51,7 @@ def datasets(path):
         for group in ["summary", "analysis"]:
             if group in f:
                 for k, v in f[group].attrs.items():
-                    if k not in RUN_ONLY:
+                    if k not in RUN_ONLY and not k.startswith(RUN_ONLY_PREFIXES):
                         attrs[group + "@" + k] = v
     return out, attrs
 
