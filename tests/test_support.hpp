@@ -45,6 +45,20 @@ inline Scene agitated_lattice(std::uint64_t seed) {
   return s;
 }
 
+// The tests' gas: U = 0.9 m/s through 4 x 3 x 8 cells, a gas step of 1e-4 s every 27
+// particle steps.
+inline Scene with_gas(Scene s) {
+  s.gas.enabled = true;
+  s.gas.cells[0] = 4;
+  s.gas.cells[1] = 3;
+  s.gas.cells[2] = 8;
+  s.gas.inflow = {{0.0, 0.9}};
+  s.gas.dt = 1e-4;
+  s.dt = 1e-4 / 27;
+  s.gas.substeps = 27;
+  return s;
+}
+
 inline double particle_mass(const Scene& s) {
   const double r = 0.5 * s.diameter;
   return s.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;

@@ -26,16 +26,7 @@ Scene agitated(double v_star, bool gas) {
   s.analysis.mixing_cells[0] = 4;
   s.analysis.mixing_cells[1] = 3;
   s.analysis.mixing_cells[2] = 8;
-  if (gas) {
-    s.gas.enabled = true;
-    s.gas.cells[0] = 4;
-    s.gas.cells[1] = 3;
-    s.gas.cells[2] = 8;
-    s.gas.inflow = {{0.0, 0.9}};
-    s.gas.dt = 1e-4;
-    s.dt = 1e-4 / 27;
-    s.gas.substeps = 27;
-  }
+  if (gas) s = test::with_gas(s);
   return s;
 }
 

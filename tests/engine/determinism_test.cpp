@@ -155,15 +155,7 @@ TEST(Determinism, GatherModesGiveTheReferenceBits) {
 // bytes of particles and gas fields equal for any thread count.
 TEST(Determinism, IdenticalBytesWithGas) {
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
-  Scene s = test::agitated_lattice(99);
-  s.gas.enabled = true;
-  s.gas.cells[0] = 4;
-  s.gas.cells[1] = 3;
-  s.gas.cells[2] = 8;
-  s.gas.inflow = {{0.0, 0.9}};
-  s.gas.dt = 1e-4;
-  s.dt = 1e-4 / 27;
-  s.gas.substeps = 27;
+  const Scene s = test::with_gas(test::agitated_lattice(99));
   std::vector<std::unique_ptr<Simulation>> runs;
   for (const int threads : {1, 2, 8}) {
     runs.push_back(std::make_unique<Simulation>(s, threads));

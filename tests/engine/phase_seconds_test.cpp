@@ -43,15 +43,7 @@ TEST(PhaseSeconds, PartsAddUpToTheStepLoopAndNameWhatRan) {
 }
 
 TEST(PhaseSeconds, GasStepsAreTheirOwnPart) {
-  Scene s = test::agitated_lattice(99);
-  s.gas.enabled = true;
-  s.gas.cells[0] = 4;
-  s.gas.cells[1] = 3;
-  s.gas.cells[2] = 8;
-  s.gas.inflow = {{0.0, 0.9}};
-  s.gas.dt = 1e-4;
-  s.dt = 1e-4 / 27;
-  s.gas.substeps = 27;
+  const Scene s = test::with_gas(test::agitated_lattice(99));
   Simulation sim(s, 2);
   sim.advance(27 * 20);
   ASSERT_EQ(sim.diagnostics().gas_steps, 20);
