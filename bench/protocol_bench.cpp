@@ -22,12 +22,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "bench_options.hpp"
 #include "engine/random.hpp"
@@ -182,6 +184,39 @@ WETBED_PROTOCOL(packed, Packed);
 WETBED_PROTOCOL(kick, Kick);
 WETBED_PROTOCOL(vib, Vib);
 WETBED_PROTOCOL(packed_wet, PackedWet);
+
+// Two simulations of a segment in one process, each on its own thread with a 1-thread
+// arena, side by side: the same cores and the same process as BM_Protocol on 2 threads,
+// but nothing shared between the threads. particle_steps_per_s counts both beds. Against
+// BM_Protocol/threads:1 it says what two cores give when the threads share no data (the
+// ceiling of the 2-thread step), against threads:2 what sharing one bed costs.
+void BM_ProtocolTwin(benchmark::State& state, Segment seg) {
+  const std::int64_t steps = segment_steps();
+  double slowest = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::unique_ptr<Simulation> sims[2] = {start(seg, 1), start(seg, 1)};
+    if (seg == Vib)
+      for (auto& s : sims) s->advance(steps);
+    state.ResumeTiming();
+    double seconds[2] = {0.0, 0.0};
+    std::thread other([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      sims[1]->advance(steps);
+      seconds[1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    sims[0]->advance(steps);
+    seconds[0] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    other.join();
+    slowest = std::max(seconds[0], seconds[1]);
+  }
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      2.0 * static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["slowest_s"] = slowest;
+}
+BENCHMARK_CAPTURE(BM_ProtocolTwin, packed, Packed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 // Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
 // protocol's particles made wider and deeper (30 layers of a touching simple cubic
