@@ -22,7 +22,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +29,8 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "bench_options.hpp"
 #include "engine/random.hpp"
@@ -144,6 +145,28 @@ std::unique_ptr<Simulation> start(Segment seg, int threads) {
   return scalar_if_asked(std::make_unique<Simulation>(scene, std::move(p), threads));
 }
 
+// A segment ready to be timed: started from the settled state, kicked (kick) or warmed up
+// (vib), its part timers at zero.
+std::unique_ptr<Simulation> prepared(Segment seg, int threads) {
+  auto sim = start(seg, threads);
+  if (seg == Kick) {
+    Random rng(7);
+    ParticleStore& p = sim->mutable_particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.set_velocity(i, Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
+  }
+  if (seg == Vib) sim->advance(segment_steps());  // warm-up: the bed takes up the motion
+  sim->reset_phase_seconds();
+  return sim;
+}
+
+// Counters us_<part>: microseconds a step in each part of the step.
+void part_counters(benchmark::State& state, const std::vector<std::pair<const char*, double>>& parts,
+                   std::int64_t steps) {
+  for (const auto& [name, seconds] : parts)
+    if (seconds > 0.0) state.counters[std::string("us_") + name] = 1e6 * seconds / static_cast<double>(steps);
+}
+
 void BM_Protocol(benchmark::State& state, Segment seg) {
   const int threads = static_cast<int>(state.range(0));
   const std::int64_t steps = segment_steps();
@@ -151,15 +174,7 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
   PhaseSeconds phases;
   for (auto _ : state) {
     state.PauseTiming();
-    auto sim = start(seg, threads);
-    if (seg == Kick) {
-      Random rng(7);
-      ParticleStore& p = sim->mutable_particles();
-      for (std::size_t i = 0; i < p.size(); ++i)
-        p.set_velocity(i, Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
-    }
-    if (seg == Vib) sim->advance(steps);  // warm-up: the bed takes up the motion
-    sim->reset_phase_seconds();
+    auto sim = prepared(seg, threads);
     state.ResumeTiming();
     sim->advance(steps);
     state.PauseTiming();
@@ -167,9 +182,7 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
     phases = sim->phase_seconds();
     state.ResumeTiming();
   }
-  // Microseconds a step in each part (the last iteration's; a segment is one iteration).
-  for (const auto& [name, seconds] : phases.parts())
-    if (seconds > 0.0) state.counters[std::string("us_") + name] = 1e6 * seconds / static_cast<double>(steps);
+  part_counters(state, phases.parts(), steps);  // the last iteration's; a segment is one iteration
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = threads;
@@ -192,30 +205,28 @@ WETBED_PROTOCOL(packed_wet, PackedWet);
 // ceiling of the 2-thread step), against threads:2 what sharing one bed costs.
 void BM_ProtocolTwin(benchmark::State& state, Segment seg) {
   const std::int64_t steps = segment_steps();
-  double slowest = 0.0;
+  std::vector<std::pair<const char*, double>> mean;
   for (auto _ : state) {
     state.PauseTiming();
-    std::unique_ptr<Simulation> sims[2] = {start(seg, 1), start(seg, 1)};
-    if (seg == Vib)
-      for (auto& s : sims) s->advance(steps);
+    std::unique_ptr<Simulation> sims[2] = {prepared(seg, 1), prepared(seg, 1)};
     state.ResumeTiming();
-    double seconds[2] = {0.0, 0.0};
-    std::thread other([&] {
-      const auto t0 = std::chrono::steady_clock::now();
-      sims[1]->advance(steps);
-      seconds[1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    });
-    const auto t0 = std::chrono::steady_clock::now();
+    std::thread other([&] { sims[1]->advance(steps); });
     sims[0]->advance(steps);
-    seconds[0] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     other.join();
-    slowest = std::max(seconds[0], seconds[1]);
+    state.PauseTiming();
+    // Each part's time, the mean of the two beds'.
+    mean = sims[0]->phase_seconds().parts();
+    const auto second = sims[1]->phase_seconds().parts();
+    for (std::size_t k = 0; k < mean.size(); ++k) mean[k].second = 0.5 * (mean[k].second + second[k].second);
+    state.ResumeTiming();
   }
+  part_counters(state, mean, steps);
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       2.0 * static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["slowest_s"] = slowest;
 }
 BENCHMARK_CAPTURE(BM_ProtocolTwin, packed, Packed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ProtocolTwin, kick, Kick)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ProtocolTwin, vib, Vib)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 // Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
