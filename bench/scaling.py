@@ -65,7 +65,7 @@ def main():
     ap.add_argument("--bench", default=os.path.join(ROOT, "build", "release", "bench", "wetbed_protocol_bench"),
                     help="the protocol benchmark binary (default build/release/bench/wetbed_protocol_bench)")
     ap.add_argument("--segments", nargs="+", default=SEGMENTS, help=f"of {', '.join(SEGMENTS)} (default all)")
-    ap.add_argument("--rounds", type=int, default=3, help="alternations of 1 and 2 threads (default 3)")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds of the 1-thread, 2-thread and twin runs (default 3)")
     ap.add_argument("--json", help="write every round's figures to this file")
     ap.add_argument("--no-twin", action="store_true",
                     help="skip the twin runs (two beds on one thread each: the ceiling for 2 threads)")
@@ -88,10 +88,7 @@ def main():
     figures = {s: {t: [] for t in kinds} for s in args.segments}
     for r in range(args.rounds):
         for s in args.segments:
-            order = kinds[r % len(kinds):] + kinds[:r % len(kinds)]  # who runs first rotates
-            if r % 2 == 1:
-                order = order[::-1]
-            for t in order:
+            for t in kinds[r % len(kinds):] + kinds[:r % len(kinds)]:  # who runs first rotates
                 what = "two beds on one thread each" if t == "twin" else f"{t} thread{'s' if t > 1 else ''}"
                 print(f"round {r + 1}/{args.rounds}: {s} on {what}", flush=True)
                 figures[s][t].append(run(args.bench, s, t, env))
