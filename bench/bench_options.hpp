@@ -24,4 +24,24 @@ inline void apply_gather_mode(Simulation& sim) {
   }
 }
 
+// $WETBED_BENCH_FETCH_AHEAD=on|off forces whether the pair pass requests second members'
+// state ahead (Simulation::FetchAhead; auto or unset: automatic, by the bed's size).
+inline void apply_fetch_ahead(Simulation& sim) {
+  const char* v = std::getenv("WETBED_BENCH_FETCH_AHEAD");
+  if (!v) return;
+  const std::string mode(v);
+  if (mode == "on") sim.set_fetch_ahead(Simulation::FetchAhead::on);
+  else if (mode == "off") sim.set_fetch_ahead(Simulation::FetchAhead::off);
+  else if (mode != "auto") {
+    std::fprintf(stderr, "WETBED_BENCH_FETCH_AHEAD: expected on, off or auto (got %s)\n", v);
+    std::exit(2);
+  }
+}
+
+// Both of the above.
+inline void apply_bench_options(Simulation& sim) {
+  apply_gather_mode(sim);
+  apply_fetch_ahead(sim);
+}
+
 }  // namespace wetbed::bench

@@ -127,7 +127,7 @@ const StateArchive& settled() {
 std::unique_ptr<Simulation> scalar_if_asked(std::unique_ptr<Simulation> sim) {
   if (const char* v = std::getenv("WETBED_PROTOCOL_SCALAR"); v && std::string(v) == "1")
     sim->set_vector_pair_pass(false);
-  apply_gather_mode(*sim);
+  apply_bench_options(*sim);
   return sim;
 }
 
@@ -254,17 +254,23 @@ void BM_Size(benchmark::State& state) {
   const std::int64_t steps = smoke() ? 20 : 200;
   std::size_t bytes = 0;
   std::vector<std::pair<std::string, std::size_t>> parts;
+  PhaseSeconds phases;
   for (auto _ : state) {
     state.PauseTiming();
     auto sim = std::make_unique<Simulation>(size_scene(n), threads);
+    apply_bench_options(*sim);
     sim->advance(steps / 2);
+    sim->reset_phase_seconds();
     state.ResumeTiming();
     sim->advance(steps);
     state.PauseTiming();
     bytes = sim->memory_bytes();
     parts = sim->memory_breakdown();
+    phases = sim->phase_seconds();
     state.ResumeTiming();
   }
+  // Where a step's time goes (us per step of each part), as BM_Protocol reports it.
+  part_counters(state, phases.parts(), steps);
   // Bytes per particle of each part (Simulation::memory_breakdown), for
   // docs/performance.md's memory table.
   for (const auto& [name, b] : parts) {

@@ -102,7 +102,7 @@ std::unique_ptr<Simulation> settled_muller(Bed bed, int threads, const Scene* sc
   }
   restore(state, sim->mutable_particles());
   sim->refresh_forces();
-  apply_gather_mode(*sim);
+  apply_bench_options(*sim);
   return sim;
 }
 

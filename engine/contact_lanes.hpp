@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 
 #include "engine/pair_list.hpp"
 
@@ -39,9 +40,19 @@ struct ContactLaneArgs {
   // Equal spheres (every radius and every mass the same) or -1: the members' radius and
   // mass are then not loaded (the same values, so the same bits).
   double uniform_radius, uniform_mass;
+  // Request each second member's state contact_lanes_fetch_ahead pairs before the screen
+  // reads it: for a bed larger than the caches (Simulation::fetch_ahead_active). Only
+  // requests: the results are the same bits either way.
+  bool fetch_ahead = false;
 };
 
 inline constexpr std::size_t contact_lanes_chunk = 64;
+// How far ahead in the list (half a chunk). The screen's loads of x[j] for the pairs of
+// one chunk overlap on their own; the nine other arrays' loads wait behind the law of the
+// chunk before. On a bed of 1e6 particles, where second members miss every cache (the
+// Morton curve's far neighbours, each in up to ten arrays), the requests made the step
+// 1.1-1.4 x faster; 64 ahead was no better (session 17, docs/performance.md).
+inline constexpr std::size_t contact_lanes_fetch_ahead = 32;
 
 // The results of one chunk, lane c for pair k[c].
 struct ContactLanes {
@@ -237,6 +248,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   const double reach_extra = a.reach_extra;
   const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
   const double r_u = a.uniform_radius, m_u = a.uniform_mass;
+  const bool fetch_ahead = a.fetch_ahead;
 
   std::size_t k = begin;
   while (k < end) {
@@ -249,6 +261,15 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       if (m == ContactLanes::A) [[unlikely]] {
         for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
         m = 0;
+      }
+      if (fetch_ahead && k + contact_lanes_fetch_ahead < end) {
+        const std::int32_t f = second[k + contact_lanes_fetch_ahead];
+        for (const double* arr : {x, y, z, vx, vy, vz, wx, wy, wz}) __builtin_prefetch(arr + f);
+        __builtin_prefetch(id + f);
+        if (!uniform) {
+          __builtin_prefetch(radius + f);
+          __builtin_prefetch(mass + f);
+        }
       }
       const std::int32_t i = first(k), j = second[k];
       const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];

@@ -160,6 +160,17 @@ class Simulation {
   void set_gather_mode(GatherMode m) { gather_mode_ = m; }
   // Whether the last gather skipped the dead pairs.
   bool last_gather_sparse() const { return last_gather_sparse_; }
+  // Whether the vector pair pass requests the second members' state ahead of its screen
+  // (ContactLaneArgs::fetch_ahead): by default (automatic) for beds of at least
+  // fetch_ahead_min_particles, whose state outgrows the caches; on and off for tests and
+  // for A/B benchmarks in one binary. The same bits in every mode. The threshold lies
+  // between the beds measured (session 17): at 1e4 particles (about 5 MB of state, in
+  // the caches) the requests cost the 1-thread protocol bed 1-8 %; at 1e5 (50 MB) they
+  // gain a little, at 1e6 1.1-1.4 x.
+  enum class FetchAhead { automatic, on, off };
+  void set_fetch_ahead(FetchAhead m) { fetch_ahead_ = m; }
+  bool fetch_ahead_active() const;
+  static constexpr std::size_t fetch_ahead_min_particles = 50000;
   void gather(bool kick);
 
   bool wet() const { return wet_; }
@@ -230,6 +241,7 @@ class Simulation {
   bool vector_pair_pass_ = true;
   GatherMode gather_mode_ = GatherMode::automatic;
   bool last_gather_sparse_ = false;
+  FetchAhead fetch_ahead_ = FetchAhead::automatic;
   double uniform_radius_ = -1.0, uniform_mass_ = -1.0;  // equal spheres, or -1
   double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
   double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m

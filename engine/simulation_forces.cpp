@@ -34,6 +34,15 @@ void Simulation::pair_pass(double spring_dt) {
   pair_forces_current_ = true;
 }
 
+bool Simulation::fetch_ahead_active() const {
+  switch (fetch_ahead_) {
+    case FetchAhead::on: return true;
+    case FetchAhead::off: return false;
+    case FetchAhead::automatic: break;
+  }
+  return p_.size() >= fetch_ahead_min_particles;
+}
+
 // The contact law as vector code (engine/contact_lanes.hpp); the per-pair epilogue stores
 // it, and wet adds the liquid bridge in the scalar pass's order of operations.
 template <bool Wet>
@@ -45,7 +54,8 @@ void Simulation::vector_pair_pass(double spring_dt) {
                              p.radius.data(), p.mass.data(), p.id.data(), pairs_.second.data(), table.spring_x.data(),
                              table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
                              pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
-                             Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_};
+                             Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_,
+                             fetch_ahead_active()};
   const BridgeConstants bc = bridge_;
   const bool implicit = Wet && implicit_lubrication_;
   if (implicit) {

@@ -86,12 +86,13 @@ struct Paths {
   std::vector<std::size_t> apart, within;
   std::vector<bool> slid, clamped;
 };
-std::vector<Result> run(Star& st, Paths& paths) {
+std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false) {
   std::vector<std::size_t>& apart = paths.apart;
   std::vector<std::size_t>& within = paths.within;
   std::vector<Result> expected;
   for (std::size_t k = 0; k < st.list.size(); ++k) expected.push_back(scalar_law(st, k));
-  const ContactLaneArgs a = st.args();
+  ContactLaneArgs a = st.args();
+  a.fetch_ahead = fetch_ahead;
   FirstMembers first(st.list, 0);
   ContactLanes lanes;  // as the pass has it: uninitialised until the screen writes it
   contact_lanes<false>(
@@ -180,6 +181,24 @@ TEST(ContactLanes, EveryApartPairIsReportedOnceInOrderAcrossFullApartLists) {
   run(st, paths);
   EXPECT_EQ(paths.apart, want_apart);
   EXPECT_EQ(paths.within, want_within);
+}
+
+// For a large bed the screen requests the second member's state of the pair
+// contact_lanes_fetch_ahead places ahead. Every pair must still give the scalar law's bits
+// (checked in run()), and the look-ahead must stop at the end of the range: the sanitizer
+// build checks that no request reads the list past it (the list here is exactly the range).
+TEST(ContactLanes, FetchingAheadKeepsTheScalarBitsAndStaysInTheList) {
+  Star st;
+  for (int q = 0; q < 400; ++q) {  // pairs (0, 1..400), all touching: several full chunks
+    const double a = 0.37 * q;
+    st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3 - 0.001 * q)), {0.01 * (q % 7), 0, -0.02},
+           {0, 1, 0}, 1000 + q, {1e-7 * (q % 5), 0, 0});
+  }
+  Paths paths;
+  run(st, paths, true);
+  EXPECT_TRUE(paths.apart.empty());
+  ASSERT_EQ(paths.within.size(), 400u);
+  for (std::size_t k = 0; k < paths.within.size(); ++k) EXPECT_EQ(paths.within[k], k);
 }
 
 }  // namespace

@@ -106,6 +106,37 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
   expect_vector_pass_bits(s);
 }
 
+// The pair pass may request second members' state ahead of its screen (for beds larger
+// than the caches; automatic leaves it off for this small lattice). Requests change no
+// value: forced on, the run must give the bits of the run with it off, dry and wet.
+void expect_fetch_ahead_bits(const Scene& s) {
+  Simulation on(s, 2), off(s, 2);
+  ASSERT_FALSE(off.fetch_ahead_active());
+  on.set_fetch_ahead(Simulation::FetchAhead::on);
+  off.set_fetch_ahead(Simulation::FetchAhead::off);
+  ASSERT_TRUE(on.fetch_ahead_active());
+  for (int round = 0; round < 3; ++round) {
+    on.advance(2000);
+    off.advance(2000);
+    ParticleStore& pa = on.mutable_particles();
+    ParticleStore& pb = off.mutable_particles();
+    for (auto field : motion_and_forces)
+      EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+  }
+  const Diagnostics d = off.diagnostics();
+  EXPECT_GT(d.normal_force_clamps, 1000);
+  EXPECT_GT(d.rebuilds, 5);
+  EXPECT_EQ(on.diagnostics().pair_contacts, d.pair_contacts);
+}
+
+TEST(Determinism, FetchingAheadKeepsTheBits) {
+  Scene s = test::agitated_lattice(99);
+  ASSERT_LT(static_cast<std::size_t>(s.particle_count), Simulation::fetch_ahead_min_particles);
+  expect_fetch_ahead_bits(s);
+  s.liquid.relative_volume = 1e-3;
+  expect_fetch_ahead_bits(s);
+}
+
 // The gather skips the pair loops of the particles the pair pass found without a live
 // pair, and of the others reads only the live pairs where few are live (sparse) or every
 // pair (dense). Each must give the reference's bits (every pair of every particle read):
