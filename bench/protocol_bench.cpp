@@ -232,7 +232,8 @@ BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)->Iterations(1)->UseRea
 // Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
 // protocol's particles made wider and deeper (30 layers of a touching simple cubic
 // lattice, nx : ny = 4 : 1, the floor under gravity, velocities +-0.05 m/s), timed over
-// 200 steps after 100; and the bytes per particle the particle phase holds.
+// 200 steps after 100 (on 1e6 / n beds in turn); the bytes per particle the particle
+// phase holds; and each part's us per step.
 Scene size_scene(std::int64_t n) {
   Scene s = protocol_scene(Packed);
   const int layers = 30;
@@ -252,25 +253,37 @@ void BM_Size(benchmark::State& state) {
   const std::int64_t n = state.range(0);
   const int threads = static_cast<int>(state.range(1));
   const std::int64_t steps = smoke() ? 20 : 200;
+  // A bed of n particles is timed over `copies` fresh beds in turn (each its own 100
+  // steps untimed, then 200 timed), so that every size times the same 2e8 particle-steps:
+  // one 1e4 bed's 200 steps take about 0.1 s, which the VM's slow phases swamp (identical
+  // code read 56-82 ns per particle-step there in session 17).
+  const std::int64_t copies = smoke() ? 1 : std::max<std::int64_t>(1, 1000000 / n);
   std::size_t bytes = 0;
   std::vector<std::pair<std::string, std::size_t>> parts;
-  PhaseSeconds phases;
+  std::vector<std::pair<const char*, double>> part_seconds;
   for (auto _ : state) {
-    state.PauseTiming();
-    auto sim = std::make_unique<Simulation>(size_scene(n), threads);
-    apply_bench_options(*sim);
-    sim->advance(steps / 2);
-    sim->reset_phase_seconds();
-    state.ResumeTiming();
-    sim->advance(steps);
-    state.PauseTiming();
-    bytes = sim->memory_bytes();
-    parts = sim->memory_breakdown();
-    phases = sim->phase_seconds();
-    state.ResumeTiming();
+    part_seconds.clear();
+    for (std::int64_t c = 0; c < copies; ++c) {
+      state.PauseTiming();
+      auto sim = std::make_unique<Simulation>(size_scene(n), threads);
+      apply_bench_options(*sim);
+      sim->advance(steps / 2);
+      sim->reset_phase_seconds();
+      state.ResumeTiming();
+      sim->advance(steps);
+      state.PauseTiming();
+      bytes = sim->memory_bytes();
+      parts = sim->memory_breakdown();
+      const auto these = sim->phase_seconds().parts();
+      if (part_seconds.empty()) part_seconds = these;
+      else
+        for (std::size_t k = 0; k < these.size(); ++k) part_seconds[k].second += these[k].second;
+      sim.reset();
+      state.ResumeTiming();
+    }
   }
   // Where a step's time goes (us per step of each part), as BM_Protocol reports it.
-  part_counters(state, phases.parts(), steps);
+  part_counters(state, part_seconds, steps * copies);
   // Bytes per particle of each part (Simulation::memory_breakdown), for
   // docs/performance.md's memory table.
   for (const auto& [name, b] : parts) {
@@ -280,10 +293,11 @@ void BM_Size(benchmark::State& state) {
     state.counters[key] = static_cast<double>(b) / static_cast<double>(n);
   }
   state.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(steps * n), benchmark::Counter::kIsIterationInvariantRate);
+      static_cast<double>(steps * n * copies), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["ns_per_particle_step"] = benchmark::Counter(
-      static_cast<double>(steps * n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+      static_cast<double>(steps * n * copies) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["bytes_per_particle"] = static_cast<double>(bytes) / static_cast<double>(n);
+  state.counters["beds"] = static_cast<double>(copies);
 }
 BENCHMARK(BM_Size)->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})->ArgNames({"particles", "threads"})
     ->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
