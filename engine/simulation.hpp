@@ -166,7 +166,7 @@ class Simulation {
   // for A/B benchmarks in one binary. The same bits in every mode. The threshold lies
   // between the beds measured (session 17): at 1e4 particles (about 5 MB of state, in
   // the caches) the requests cost the 1-thread protocol bed 1-8 %; at 1e5 (50 MB) they
-  // gain a little, at 1e6 1.1-1.4 x.
+  // make the pair pass 1.05 x faster, at 1e6 1.13-1.15 x.
   enum class FetchAhead { automatic, on, off };
   void set_fetch_ahead(FetchAhead m) { fetch_ahead_ = m; }
   bool fetch_ahead_active() const;
