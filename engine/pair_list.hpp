@@ -21,9 +21,19 @@
 namespace wetbed {
 
 // The force of one pair on its first member, and n x F_t (the torque on member k is
-// R_k n x F_t for both members); one per listed pair, written by the pair pass.
+// R_k n x F_t for both members); one per listed pair, written by the pair pass from the
+// law's doubles and summed by the gather into doubles. Stored in single precision (24 B
+// instead of 48): on a bed of 1e6 particles these records are the largest array the step
+// streams, and the gather's reverse loop reads them out of order. Each member receives the
+// same rounded value with opposite signs, so momentum stays exactly conserved; the
+// rounding (relative 6e-8 per pair and step) is far below the time step's error
+// (session 18, docs/performance.md).
 struct PairForce {
-  double fx, fy, fz, tx, ty, tz;
+  float fx, fy, fz, tx, ty, tz;
+  PairForce() = default;
+  constexpr PairForce(double f_x, double f_y, double f_z, double t_x, double t_y, double t_z)
+      : fx(static_cast<float>(f_x)), fy(static_cast<float>(f_y)), fz(static_cast<float>(f_z)),
+        tx(static_cast<float>(t_x)), ty(static_cast<float>(t_y)), tz(static_cast<float>(t_z)) {}
 };
 
 struct PairList {

@@ -1,8 +1,12 @@
 #include "engine/pair_table.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
+
+#include "engine/parallel.hpp"
 
 namespace wetbed {
 
@@ -17,7 +21,7 @@ void PairTable::resize(std::size_t n) {
 // pair force lives in it.
 std::size_t PairCarry::collect(const PairTable& table, const PairList& pairs,
                                std::span<const std::int32_t> id, std::span<PairForce> buffer) {
-  static_assert(sizeof(Live) + sizeof(Record) <= sizeof(PairForce));
+  static_assert(sizeof(Live) + sizeof(Record) <= sizeof(PairForce));  // see sort()
   if (pairs.size() != table.size() || buffer.size() < table.size())
     throw std::logic_error("PairCarry::collect: the table, pair list and buffer differ in size");
   bytes_ = reinterpret_cast<std::byte*>(buffer.data());
@@ -35,7 +39,7 @@ std::size_t PairCarry::collect(const PairTable& table, const PairList& pairs,
   return live_;
 }
 
-void PairCarry::sort(const PairTable& old_table, std::span<const std::int32_t> place_of) {
+void PairCarry::sort(std::span<const std::int32_t> place_of, std::size_t new_pairs) {
   const std::byte* tail = bytes_ + capacity_ - live_ * sizeof(Live);
   auto live = [&](std::size_t q) {
     Live e;
@@ -51,35 +55,69 @@ void PairCarry::sort(const PairTable& old_table, std::span<const std::int32_t> p
   }
   std::int32_t end = 0;
   for (std::int32_t& g : group_) g = end += g;
-  // Record r ends at (r + 1) * sizeof(Record) <= live * 32 <= capacity - live * 16 (as
-  // live <= table entries <= buffer entries of 48 bytes): writes never reach the ids.
+  // Record r ends at (r + 1) * 8 <= live * 8 <= capacity - live * 16 (as live <= table
+  // entries <= buffer entries of 24 bytes): writes never reach the ids still to be read.
   for (std::size_t q = 0; q < live_; ++q) {
     const Live e = live(q);
     const std::int32_t pa = place_of[e.id_a], pb = place_of[e.id_b];
-    const auto k = static_cast<std::size_t>(e.entry);
-    const Record r{old_table.spring_x[k], old_table.spring_y[k], old_table.spring_z[k],
-                   pa < pb ? e.id_b : e.id_a, old_table.flags[k]};
+    const Record r{pa < pb ? e.id_b : e.id_a, e.entry};
     const std::int32_t at = --group_[std::min(pa, pb)];
     std::memcpy(bytes_ + static_cast<std::size_t>(at) * sizeof(Record), &r, sizeof(Record));
   }
+  from_.resize(new_pairs);
 }
 
-bool PairCarry::carry(std::int32_t i, std::int32_t j, std::int32_t id_i, std::int32_t id_j,
-                      PairTable& table, std::size_t k) const {
+bool PairCarry::find(std::int32_t i, std::int32_t j, std::int32_t id_i, std::int32_t id_j,
+                     std::size_t k) {
   const std::int32_t g = std::min(i, j), other = i < j ? id_j : id_i;
   for (std::int32_t at = group_[g]; at < group_[g + 1]; ++at) {
     Record r;
     std::memcpy(&r, bytes_ + static_cast<std::size_t>(at) * sizeof(Record), sizeof(Record));
     if (r.other_id != other) continue;
-    table.spring_x[k] = r.spring_x;
-    table.spring_y[k] = r.spring_y;
-    table.spring_z[k] = r.spring_z;
-    table.flags[k] = static_cast<std::uint8_t>(r.flags);
+    from_[k] = r.entry;
     return true;
   }
-  table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
-  table.flags[k] = 0;
+  from_[k] = -1;
   return false;
+}
+
+namespace {
+
+// column := spare with entry k = column[from[k]] (or zero), then the two swap. Without a
+// branch: in a packed bed live and dead pairs alternate unpredictably, and a branch per
+// entry cost more than the loads (session 18).
+template <class T, class A>
+void gather_column(std::vector<T, A>& column, std::vector<T, A>& spare,
+                   const AlignedVector<std::int32_t>& from) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint8_t>;
+  static_assert(sizeof(Bits) == sizeof(T));
+  spare.resize(from.size());
+  if (column.empty()) {  // nothing was live: every entry zero
+    std::fill(spare.begin(), spare.end(), T{});
+  } else {
+    const T* const old = column.data();
+    T* const out = spare.data();
+    const std::int32_t* const f = from.data();
+    constexpr std::size_t block = 1 << 14;
+    for_each_block(from.size(), block, [=](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const std::int32_t e = f[k];
+        const auto keep = static_cast<Bits>(Bits{0} - static_cast<Bits>(e >= 0));  // all ones or 0
+        const Bits v = std::bit_cast<Bits>(old[e & ~(e >> 31)]);                   // old[max(e, 0)]
+        out[k] = std::bit_cast<T>(static_cast<Bits>(v & keep));
+      }
+    });
+  }
+  column.swap(spare);
+}
+
+}  // namespace
+
+void PairCarry::carry(PairTable& table) {
+  gather_column(table.spring_x, spare_, from_);
+  gather_column(table.spring_y, spare_, from_);
+  gather_column(table.spring_z, spare_, from_);
+  gather_column(table.flags, spare_flags_, from_);
 }
 
 }  // namespace wetbed

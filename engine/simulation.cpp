@@ -473,19 +473,19 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   pairs_generation_ = p_.generation();
 
   // Pair k of the new list gets the collected state of its pair of ids, or zero state.
-  carry_.sort(table_, p_.index_of_ids());
   const std::size_t n_pairs = pairs_.size();
-  table_.resize(n_pairs);
+  carry_.sort(p_.index_of_ids(), n_pairs);
   block_carried_.assign(block_count(n_pairs, pair_block), 0);
   for_each_block(n_pairs, pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     std::int64_t carried = 0;
     FirstMembers first(pairs_, begin);
     for (std::size_t k = begin; k < end; ++k) {
       const std::int32_t i = first(k), j = pairs_.second[k];
-      carried += carry_.carry(i, j, p_.id[i], p_.id[j], table_, k);
+      carried += carry_.find(i, j, p_.id[i], p_.id[j], k);
     }
     block_carried_[b] = carried;
   });
+  carry_.carry(table_);
   history_lost_ += static_cast<std::int64_t>(live) - sum_in_order(block_carried_);
 
   pair_force_.resize(pairs_.size());

@@ -549,6 +549,12 @@ void Simulation::gather_impl(bool kick, bool marked) {
     alignas(64) double f_x[C], f_y[C], f_z[C], t_x[C], t_y[C], t_z[C];
     alignas(64) std::int64_t near[C];  // as wide as a double: one vector shape
     const double* const radius = p.radius.data();
+    // The pair loops' arrays as local pointers: through the members they were reloaded at
+    // every pair (a store to the chunk's sums may alias them, as far as the compiler knows).
+    const PairForce* const force = pair_force_.data();
+    const std::int32_t* const offset = pairs_.offset.data();
+    const std::int32_t* const rev_offset = pairs_.rev_offset.data();
+    const std::int32_t* const rev_pair = pairs_.rev_pair.data();
     const ChunkStart start{g, box, floor_z, reach};
     for (std::size_t s = begin; s < end; s += C) {
       const std::size_t n = std::min(C, end - s);
@@ -564,17 +570,18 @@ void Simulation::gather_impl(bool kick, bool marked) {
         // where it is unpredictable, than the loads it saves). Sparse (few live pairs, see
         // gather()): only the pairs with flags.
         if (!marked || live_particle[i] != 0) {
-          for (std::int32_t k = pairs_.offset[i]; k < pairs_.offset[i + 1]; ++k) {
+          for (std::int32_t k = offset[i], k_end = offset[i + 1]; k < k_end; ++k) {
             if constexpr (Sparse)
               if (pair_flags[k] == 0) continue;
-            const PairForce& pf = pair_force_[k];
+            const PairForce& pf = force[k];
             f += Vec3(pf.fx, pf.fy, pf.fz);
             t += r * Vec3(pf.tx, pf.ty, pf.tz);
           }
-          for (std::int32_t q = pairs_.rev_offset[i]; q < pairs_.rev_offset[i + 1]; ++q) {
+          for (std::int32_t q = rev_offset[i], q_end = rev_offset[i + 1]; q < q_end; ++q) {
+            const std::int32_t k = rev_pair[q];
             if constexpr (Sparse)
-              if (pair_flags[pairs_.rev_pair[q]] == 0) continue;
-            const PairForce& pf = pair_force_[pairs_.rev_pair[q]];
+              if (pair_flags[k] == 0) continue;
+            const PairForce& pf = force[k];
             f -= Vec3(pf.fx, pf.fy, pf.fz);
             t += r * Vec3(pf.tx, pf.ty, pf.tz);
           }

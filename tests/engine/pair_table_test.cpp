@@ -52,20 +52,21 @@ TEST(PairCarry, CarriesLiveStateByIdsAndZeroesTheRest) {
   EXPECT_EQ(carry.collect(old_table, old_list, id, buffer), 3u);  // pairs 0, 3, 4
   const std::vector<std::int32_t> place_of = {2, 0, 3, 1};  // id -> place
   const std::vector<std::int32_t> id_at = {1, 3, 0, 2};     // place -> id
-  carry.sort(old_table, place_of);
+  carry.sort(place_of, 4);
 
   // The new list, by places: ids (0,3) = places (2,1); ids (1,2) = (0,3), not live;
   // ids (3,2) = (1,3); ids (3,1) = (1,0), new.
   const std::vector<std::int32_t> new_first = {2, 0, 1, 1}, new_second = {1, 3, 3, 0};
-  PairTable t;
-  t.resize(4);
-  t.flags = {7, 7, 7, 7};  // garbage that carry() must overwrite
   std::vector<bool> carried;
   for (std::size_t k = 0; k < 4; ++k) {
     const std::int32_t i = new_first[k], j = new_second[k];
-    carried.push_back(carry.carry(i, j, id_at[i], id_at[j], t, k));
+    carried.push_back(carry.find(i, j, id_at[i], id_at[j], k));
   }
   EXPECT_EQ(carried, (std::vector<bool>{true, false, true, false}));
+  // The state was read from the old table only now: the buffer holds no copy of it.
+  PairTable t = old_table;
+  carry.carry(t);
+  ASSERT_EQ(t.size(), 4u);
   EXPECT_EQ(t.spring_x[0], 5.0);  // old pair 4
   EXPECT_EQ(t.spring_y[0], -8.0);
   EXPECT_EQ(t.spring_z[0], 1.0);
@@ -109,15 +110,58 @@ TEST(PairCarry, FindsEveryPairOfABusyParticleInAFullBuffer) {
   std::vector<PairForce> buffer(n - 1);
   PairCarry carry;
   ASSERT_EQ(carry.collect(old_table, old_list, id, buffer), static_cast<std::size_t>(n - 1));
-  carry.sort(old_table, place_of);
-  PairTable t;
-  t.resize(n - 1);
-  for (int a = n - 1; a >= 1; --a) {  // any order, either member first
-    ASSERT_TRUE(carry.carry(a, 0, id[a], id[0], t, static_cast<std::size_t>(a - 1)));
+  carry.sort(place_of, n);
+  // New pair a - 1 joins places a and 0; new pair n - 1 (places 1 and 2) was not listed.
+  for (int a = n - 1; a >= 1; --a)  // any order, either member first
+    ASSERT_TRUE(carry.find(a, 0, id[a], id[0], static_cast<std::size_t>(a - 1)));
+  EXPECT_FALSE(carry.find(1, 2, id[1], id[2], static_cast<std::size_t>(n - 1)));
+  PairTable t = old_table;
+  carry.carry(t);
+  ASSERT_EQ(t.size(), static_cast<std::size_t>(n));
+  for (int a = 1; a < n; ++a) {
     EXPECT_EQ(t.spring_x[a - 1], a);
     EXPECT_EQ(t.spring_z[a - 1], -a);
+    EXPECT_EQ(t.flags[a - 1], pair_flag::contact);
   }
-  EXPECT_FALSE(carry.carry(1, 2, id[1], id[2], t, 0));
+  EXPECT_EQ(t.spring_x[n - 1], 0.0);
+  EXPECT_EQ(t.flags[n - 1], 0);
+}
+
+// The gather of step 4 runs in blocks over threads: a table larger than one block, every
+// other pair live, carried in reverse order, lands on the same entries for any split.
+TEST(PairCarry, CarriesALargeTableInBlocks) {
+  const int n = 100001;  // places and ids 0..n-1; old pairs (a, a + 1)
+  PairTable old_table;
+  old_table.resize(n - 1);
+  std::vector<std::int32_t> id(n), place_of(n);
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  for (int a = 0; a < n; ++a) id[a] = place_of[a] = a;
+  for (int a = 0; a + 1 < n; ++a) {
+    pairs.emplace_back(a, a + 1);
+    old_table.spring_x[a] = 0.5 * a;
+    old_table.spring_y[a] = -a;
+    old_table.spring_z[a] = a % 7;
+    old_table.flags[a] = a % 2 == 0 ? pair_flag::contact : 0;
+  }
+  std::vector<PairForce> buffer(n - 1);
+  PairCarry carry;
+  ASSERT_EQ(carry.collect(old_table, list_of(n, pairs), id, buffer), static_cast<std::size_t>(n / 2));
+  carry.sort(place_of, n - 1);
+  // New pair k is old pair n - 2 - k, listed with its members swapped.
+  for (int k = 0; k + 1 < n; ++k) {
+    const int a = n - 2 - k;
+    EXPECT_EQ(carry.find(a + 1, a, a + 1, a, static_cast<std::size_t>(k)), a % 2 == 0) << k;
+  }
+  PairTable t = old_table;
+  carry.carry(t);
+  for (int k = 0; k + 1 < n; ++k) {
+    const int a = n - 2 - k;
+    const bool live = a % 2 == 0;
+    ASSERT_EQ(t.spring_x[k], live ? 0.5 * a : 0.0) << k;
+    ASSERT_EQ(t.spring_y[k], live ? -a : 0.0) << k;
+    ASSERT_EQ(t.spring_z[k], live ? a % 7 : 0.0) << k;
+    ASSERT_EQ(t.flags[k], live ? pair_flag::contact : 0) << k;
+  }
 }
 
 // A loose heap of particles squeezed by gravity: many contacts with tangential springs.
