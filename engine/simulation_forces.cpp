@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 #include "engine/contact_lanes.hpp"
 #include "engine/parallel.hpp"
@@ -305,6 +310,20 @@ void Simulation::pair_pass_impl(double spring_dt) {
 
 namespace {
 
+// Four lanes, for the gather's pair sums (g++ vector extensions: AVX where the target has
+// it, two SSE halves where not). Four floats widen to four doubles in one instruction with
+// AVX (g++ 12 splits __builtin_convertvector's form into two halves and an insert); a
+// macro, since a function taking or returning these would change its ABI with the
+// instruction set, which g++ warns of.
+using Lanes4d = double __attribute__((vector_size(32)));
+using Lanes4f = float __attribute__((vector_size(16)));
+#if defined(__AVX__)
+#define WETBED_WIDEN(x) _mm256_cvtps_pd(x)
+#else
+#define WETBED_WIDEN(x) __builtin_convertvector(x, Lanes4d)
+#endif
+static_assert(sizeof(PairForce) == 6 * sizeof(float) && std::is_standard_layout_v<PairForce>);
+
 // The forces and torques a chunk of the gather summed, for particles [begin, begin + n).
 struct GatherChunk {
   std::size_t begin, n;
@@ -570,21 +589,35 @@ void Simulation::gather_impl(bool kick, bool marked) {
         // where it is unpredictable, than the loads it saves). Sparse (few live pairs, see
         // gather()): only the pairs with flags.
         if (!marked || live_particle[i] != 0) {
+          // Four lanes of doubles: a record's floats 0-3 (fx fy fz, and tx unused) add to
+          // the force, its floats 2-5 (fz unused, tx ty tz) times r to the torque; two
+          // loads and two widenings a pair, both within the record. Each used lane is the
+          // scalar sum in the same order (the same bits: no fused multiply-add here).
+          Lanes4d fl = {f.x(), f.y(), f.z(), 0.0};
+          Lanes4d tl = {0.0, t.x(), t.y(), t.z()};
+          const Lanes4d rl = {r, r, r, r};
+          Lanes4f lo, hi;
           for (std::int32_t k = offset[i], k_end = offset[i + 1]; k < k_end; ++k) {
             if constexpr (Sparse)
               if (pair_flags[k] == 0) continue;
-            const PairForce& pf = force[k];
-            f += Vec3(pf.fx, pf.fy, pf.fz);
-            t += r * Vec3(pf.tx, pf.ty, pf.tz);
+            const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
+            std::memcpy(&lo, pf, sizeof lo);
+            std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
+            fl += WETBED_WIDEN(lo);
+            tl += rl * WETBED_WIDEN(hi);
           }
           for (std::int32_t q = rev_offset[i], q_end = rev_offset[i + 1]; q < q_end; ++q) {
             const std::int32_t k = rev_pair[q];
             if constexpr (Sparse)
               if (pair_flags[k] == 0) continue;
-            const PairForce& pf = force[k];
-            f -= Vec3(pf.fx, pf.fy, pf.fz);
-            t += r * Vec3(pf.tx, pf.ty, pf.tz);
+            const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
+            std::memcpy(&lo, pf, sizeof lo);
+            std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
+            fl -= WETBED_WIDEN(lo);
+            tl += rl * WETBED_WIDEN(hi);
           }
+          f = Vec3(fl[0], fl[1], fl[2]);
+          t = Vec3(tl[1], tl[2], tl[3]);
         }
         bool at_wall = near[l] != 0;
         if constexpr (WallBridges) at_wall = at_wall || p.wall_bridge[i] != 0;
@@ -611,5 +644,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
     if constexpr (WallBridges) wall_tally_[b].add_step(tally);
   });
 }
+
+#undef WETBED_WIDEN
 
 }  // namespace wetbed
