@@ -27,6 +27,7 @@ import argparse
 import json
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -69,6 +70,24 @@ def run(binary, filt, out, env):
     return times
 
 
+def share_protocol_bed(new_binary, new_cache, base_cache, new_env):
+    """Both sides start the protocol's segments from one settled bed: the new side's.
+
+    The protocol bed's cache key names the protocol, not the engine, so each side would
+    otherwise keep the bed its own engine (or an older one) settled. Beds settled by
+    engines whose bits differ are different beds, and the vib and kick segments that
+    follow them do different work (session 19: 1543 against 1059 contacts at the end of
+    vib; the pair pass read 5 % slower for code that had not changed)."""
+    for name in ("protocol_settled.h5", "protocol_settled_smoke.h5"):
+        mine = os.path.join(new_cache, name)
+        if name == "protocol_settled.h5" and not os.path.isfile(mine):
+            print("settling the protocol bed with the new binary (once), for both sides", flush=True)
+            subprocess.run([new_binary, "--benchmark_filter=^BM_Protocol/packed/threads:2/"],
+                           check=True, stdout=subprocess.DEVNULL, env=new_env)
+        if os.path.isfile(mine):
+            shutil.copyfile(mine, os.path.join(base_cache, name))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--base", required=True, help="the commit to compare against (e.g. HEAD~2, a tag)")
@@ -96,6 +115,9 @@ def main():
     for side, directory in (("base", os.path.join(cache, "ab-" + sha)), ("new", cache)):
         os.makedirs(directory, exist_ok=True)
         envs[side] = dict(os.environ, WETBED_BENCH_CACHE=directory)
+    if "wetbed_protocol_bench" in binaries:
+        share_protocol_bed(os.path.join(args.new, "wetbed_protocol_bench"), cache,
+                           os.path.join(cache, "ab-" + sha), envs["new"])
 
     # The benchmarks to run, one process each, so that base and new of one benchmark run
     # seconds apart rather than a whole suite apart.
