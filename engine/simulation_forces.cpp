@@ -330,16 +330,18 @@ struct GatherChunk {
   double *f_x, *f_y, *f_z, *t_x, *t_y, *t_z;
 };
 
-// What the gather's first part needs: gravity, the box and the floor, and the distance
-// from the walls beyond which a particle has nothing to do there.
+// What the gather's first part needs: gravity, the box and the floor, and the distances
+// from the walls of the x and y axes and of the z axis beyond which a particle has nothing
+// to do there.
 struct ChunkStart {
   Vec3 g, box;
-  double floor_z, reach;
+  double floor_z, reach_xy, reach_z;
 };
 
 // The gather's first part, as vector code: each particle's force starts as its weight
-// (plus the gas force), its torque as +0, and near[l] says whether it is within reach of
-// a wall (written so that a NaN counts as near: the walls then see it as before).
+// (plus the gas force), its torque as +0, and near[l] has bit a set where it is within
+// reach of a wall of axis a (written so that a NaN counts as near: the walls then see it
+// as before).
 template <bool WithGas>
 void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w,
                  std::int64_t* near) {
@@ -355,7 +357,7 @@ void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w,
   const double gx = w.g.x(), gy = w.g.y(), gz = w.g.z();
   const double lx = w.box.x(), ly = w.box.y(), lz = w.box.z();
   const double half_x = 0.5 * lx, half_y = 0.5 * ly, half_z = 0.5 * lz;
-  const double floor_z = w.floor_z, reach = w.reach;
+  const double floor_z = w.floor_z, reach_xy = w.reach_xy, reach_z = w.reach_z;
   double* const f_x = c.f_x;
   double* const f_y = c.f_y;
   double* const f_z = c.f_z;
@@ -379,7 +381,9 @@ void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w,
     const double gap_x = (x[l] < half_x ? x[l] : lx - x[l]) - r;
     const double gap_y = (y[l] < half_y ? y[l] : ly - y[l]) - r;
     const double gap_z = (z[l] < half_z ? z[l] - floor_z : lz - z[l]) - r;
-    near[l] = !((gap_x > reach) & (gap_y > reach) & (gap_z > reach));
+    near[l] = static_cast<std::int64_t>(!(gap_x > reach_xy)) |
+              static_cast<std::int64_t>(!(gap_y > reach_xy)) << 1 |
+              static_cast<std::int64_t>(!(gap_z > reach_z)) << 2;
   }
 }
 
@@ -447,11 +451,13 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const double floor_vz = scene_.floor_vibration.velocity(t_walls);
   // A spring is live only in contact and zeroed on the first step off the wall. Between
   // rebuilds no particle moves a skin/2 (the rebuild rule), so that step finds it within
-  // the skin (plus the floor's whole stroke); the full sweep after a rebuild catches any
-  // that left faster. Off the band the springs are already zero: no stores (this pass is
+  // the skin (plus, on the z axis, the floor's whole stroke); the full sweep after a
+  // rebuild catches any that left faster. Off the band the springs are already zero: no stores (this pass is
   // memory-bound, and nine spring arrays are most of its traffic).
-  const double zero_band = full_wall_sweep_ ? std::numeric_limits<double>::infinity()
-                                            : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
+  const double everywhere = std::numeric_limits<double>::infinity();
+  const double zero_band_xy = full_wall_sweep_ ? everywhere : scene_.skin;
+  const double zero_band_z =
+      full_wall_sweep_ ? everywhere : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
   [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
   [[maybe_unused]] const std::uint8_t* const live_particle = live_particle_.data();
@@ -461,14 +467,18 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
   const double inverse_inertia_u =
       uniform ? ParticleStore::inverse_inertia_of(uniform_mass_, uniform_radius_) : 0.0;
-  // A particle farther than `reach` from every wall has nothing to do there: no force, no
-  // spring to zero (beyond the zero band), and no wall bridge to form (beyond the uniform
-  // spheres' rupture distance; unequal spheres are all treated as near). Such particles,
-  // most of a bed, skip the walls, and the test runs as vector code.
-  double reach = std::max(zero_band, 0.0);
-  if constexpr (WallBridges)
-    reach = uniform_radius_ > 0.0 ? std::max(reach, bc.uniform_wall_h_cr)
-                                  : std::numeric_limits<double>::infinity();
+  // A particle farther than the reach from the walls of an axis has nothing to do there:
+  // no force, no spring to zero (beyond the zero band), and no wall bridge to form (beyond
+  // the uniform spheres' rupture distance; unequal spheres are all treated as near; a
+  // bridge already there is seen through its bit). Such particles, most of a bed, skip the
+  // walls, and the test runs as vector code; a near one visits only its near axes (in a
+  // box 10 mm deep the y walls' layers are a quarter of the bed, most of them far from the
+  // x walls and the floor).
+  double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
+  if constexpr (WallBridges) {
+    reach_xy = uniform_radius_ > 0.0 ? std::max(reach_xy, bc.uniform_wall_h_cr) : everywhere;
+    reach_z = uniform_radius_ > 0.0 ? std::max(reach_z, bc.uniform_wall_h_cr) : everywhere;
+  }
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                    std::size_t b) {
@@ -478,9 +488,9 @@ void Simulation::gather_impl(bool kick, bool marked) {
     std::int64_t clamps = 0;
     BridgeTally tally;
     WorstOverlap worst;
-    // The six walls of particle i, adding to its force f and torque t. On each axis the
-    // particle can touch only the nearer wall.
-    auto walls = [&](std::size_t i, Vec3& f, Vec3& t) {
+    // The walls of particle i on the axes with their bit set in `axes`, adding to its
+    // force f and torque t. On each axis the particle can touch only the nearer wall.
+    auto walls = [&](std::size_t i, std::int64_t axes, Vec3& f, Vec3& t) {
       const double r = p.radius[i];
       const Vec3 pos = p.position(i);
       const Vec3 v = p.velocity(i);
@@ -509,7 +519,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
           p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
         }
         if (gap >= 0.0) {
-          if (gap < zero_band) spring_1 = spring_2 = 0.0;
+          if (gap < (a == 2 ? zero_band_z : zero_band_xy)) spring_1 = spring_2 = 0.0;
           if (!bridged) return;
         }
         Vec3 n = Vec3::Zero();
@@ -556,9 +566,9 @@ void Simulation::gather_impl(bool kick, bool marked) {
         wall_force += f_wall;
         t += r * n.cross(f_t);
       };
-      wall.template operator()<0>();
-      wall.template operator()<1>();
-      wall.template operator()<2>();
+      if (axes & 1) wall.template operator()<0>();
+      if (axes & 2) wall.template operator()<1>();
+      if (axes & 4) wall.template operator()<2>();
     };
     // Chunks of C particles in three parts: the start (gravity, gas, the wall test) and the
     // end (the stores and the kick) as vector code, the pair sums and the near particles'
@@ -574,7 +584,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
     const std::int32_t* const offset = pairs_.offset.data();
     const std::int32_t* const rev_offset = pairs_.rev_offset.data();
     const std::int32_t* const rev_pair = pairs_.rev_pair.data();
-    const ChunkStart start{g, box, floor_z, reach};
+    const ChunkStart start{g, box, floor_z, reach_xy, reach_z};
     for (std::size_t s = begin; s < end; s += C) {
       const std::size_t n = std::min(C, end - s);
       start_chunk<WithGas>(p, GatherChunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z}, start, near);
@@ -619,9 +629,9 @@ void Simulation::gather_impl(bool kick, bool marked) {
           f = Vec3(fl[0], fl[1], fl[2]);
           t = Vec3(tl[1], tl[2], tl[3]);
         }
-        bool at_wall = near[l] != 0;
-        if constexpr (WallBridges) at_wall = at_wall || p.wall_bridge[i] != 0;
-        if (at_wall) walls(i, f, t);
+        std::int64_t axes = near[l];
+        if constexpr (WallBridges) axes |= p.wall_bridge[i];  // bit a: a bridge on axis a
+        if (axes != 0) walls(i, axes, f, t);
         f_x[l] = f.x();
         f_y[l] = f.y();
         f_z[l] = f.z();
