@@ -452,8 +452,8 @@ void Simulation::gather_impl(bool kick, bool marked) {
   // A spring is live only in contact and zeroed on the first step off the wall. Between
   // rebuilds no particle moves a skin/2 (the rebuild rule), so that step finds it within
   // the skin (plus, on the z axis, the floor's whole stroke); the full sweep after a
-  // rebuild catches any that left faster. Off the band the springs are already zero: no stores (this pass is
-  // memory-bound, and nine spring arrays are most of its traffic).
+  // rebuild catches any that left faster. Off the band the springs are already zero: no
+  // stores (this pass is memory-bound, and nine spring arrays are most of its traffic).
   const double everywhere = std::numeric_limits<double>::infinity();
   const double zero_band_xy = full_wall_sweep_ ? everywhere : scene_.skin;
   const double zero_band_z =
@@ -476,8 +476,11 @@ void Simulation::gather_impl(bool kick, bool marked) {
   // x walls and the floor).
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
   if constexpr (WallBridges) {
-    reach_xy = uniform_radius_ > 0.0 ? std::max(reach_xy, bc.uniform_wall_h_cr) : everywhere;
-    reach_z = uniform_radius_ > 0.0 ? std::max(reach_z, bc.uniform_wall_h_cr) : everywhere;
+    auto bridged_reach = [&](double band_reach) {
+      return uniform_radius_ > 0.0 ? std::max(band_reach, bc.uniform_wall_h_cr) : everywhere;
+    };
+    reach_xy = bridged_reach(reach_xy);
+    reach_z = bridged_reach(reach_z);
   }
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
