@@ -44,6 +44,8 @@ LaceyIndex lacey_index(const GasGrid& cells, std::span<const double> x, std::spa
   r.sigmar_2 = r.sigma0_2 / r.mean_per_cell;
   const double span = r.sigma0_2 - r.sigmar_2;
   r.index = span > 0.0 ? (r.sigma0_2 - r.sigma2) / span : 0.0;
+  const double span_paper = r.sigma0_2 * (1.0 - 1.0 / static_cast<double>(r.sampled_cells));
+  r.index_paper = span_paper > 0.0 ? (r.sigma0_2 - r.sigma2) / span_paper : 0.0;
   return r;
 }
 
@@ -252,6 +254,12 @@ double time_to_reach(std::span<const double> t, std::span<const double> v, doubl
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames,
+                   double plateau, double fraction) {
+  if (frames <= 0 || m.empty() || !(plateau - m.front() >= 0.5)) return std::numeric_limits<double>::quiet_NaN();
+  return time_to_reach(t, m, plateau, fraction);
+}
+
 WindowStats window_stats(std::span<const double> t, std::span<const double> v, double t0, double t1) {
   WindowStats w;
   double sum = 0.0;
@@ -301,6 +309,91 @@ MeanError mean_standard_error(std::span<const double> v) {
   e.correlation_samples = std::max(tau, 1.0);
   e.standard_error = std::sqrt(c0 * e.correlation_samples / static_cast<double>(n));
   return e;
+}
+
+namespace {
+
+// The finite values of v whose time lies in [t0, t1].
+std::vector<double> in_window(std::span<const double> t, std::span<const double> v, double t0, double t1) {
+  std::vector<double> out;
+  if (v.size() != t.size()) return out;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t0 && t[k] <= t1 && std::isfinite(v[k])) out.push_back(v[k]);
+  return out;
+}
+
+double sample_std(std::span<const double> v) {
+  if (v.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0.0;
+  for (const double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0.0;
+  for (const double x : v) ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+// A figure of the whole window with the spread of its two halves.
+template <class F>
+Estimate with_halves(const std::vector<double>& v, F figure) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Estimate e{nan, nan};
+  if (v.size() < 2) return e;
+  e.value = figure(std::span<const double>(v));
+  const std::size_t half = v.size() / 2;
+  if (half >= 2) {
+    const double a = figure(std::span<const double>(v).first(half));
+    const double b = figure(std::span<const double>(v).subspan(half));
+    e.error = 0.5 * std::abs(a - b);
+  }
+  return e;
+}
+
+Estimate mean_estimate(const std::vector<double>& v) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (v.empty()) return {nan, nan};
+  double mean = 0.0;
+  for (const double x : v) mean += x;
+  return {mean / static_cast<double>(v.size()), mean_standard_error(v).standard_error};
+}
+
+}  // namespace
+
+WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
+  WindowFigures f;
+  const std::vector<double> dp = in_window(s.time, s.pressure_drop, w.t0, w.t1);
+  const std::vector<double> face = in_window(s.time, s.face_pressure_drop, w.t0, w.t1);
+  const std::vector<double> h = in_window(s.time, s.bed_height, w.t0, w.t1);
+  f.frames = static_cast<std::int64_t>(dp.size());
+  f.pressure_drop_mean = mean_estimate(dp);
+  f.pressure_drop_std = with_halves(dp, sample_std);
+  f.face_pressure_drop_mean = mean_estimate(face);
+  f.face_pressure_drop_std = with_halves(face, sample_std);
+  f.bed_height_mean = mean_estimate(h);
+  f.bed_height_std = with_halves(h, sample_std);
+  f.mixing_final = mean_estimate(in_window(s.time, s.mixing, w.t0, w.t1));
+  f.mixing_final_paper = mean_estimate(in_window(s.time, s.mixing_paper, w.t0, w.t1));
+  // The dominant frequency: Welch over the window, and over each half with segments no
+  // longer than the half; its error is at least half a bin of the whole window's spectrum.
+  auto frequency = [&](double seconds, Spectrum& whole) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    Estimate e{nan, nan};
+    if (dp.size() < 8 || !(w.frame_dt > 0.0)) return e;
+    const auto samples = [&](std::size_t limit) {
+      return std::clamp<std::size_t>(static_cast<std::size_t>(std::max(4.0, std::round(seconds / w.frame_dt))),
+                                     4, limit);
+    };
+    whole = welch_spectrum(dp, w.frame_dt, samples(dp.size()));
+    e = with_halves(dp, [&](std::span<const double> v) {
+      return welch_spectrum(v, w.frame_dt, samples(v.size())).dominant;
+    });
+    e.value = whole.dominant;
+    const double bin = whole.frequency.size() > 1 ? whole.frequency[1] : nan;
+    if (std::isfinite(e.error)) e.error = std::max(e.error, 0.5 * bin);
+    return e;
+  };
+  f.dominant_frequency = frequency(w.segment, f.spectrum);
+  f.dominant_frequency_long = frequency(w.long_segment, f.spectrum_long);
+  return f;
 }
 
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag) {

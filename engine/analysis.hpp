@@ -18,9 +18,11 @@ namespace wetbed {
 // particles, sigma^2 = sum (c_i - P)^2/(N - 1) with P the overall tag-1 fraction of the
 // sampled particles, sigma_0^2 = P(1 - P), sigma_r^2 = P(1 - P)/n_bar (n_bar the mean
 // particles per sampled cell); M = (sigma_0^2 - sigma^2)/(sigma_0^2 - sigma_r^2):
-// 0 segregated, 1 fully mixed.
+// 0 segregated, 1 fully mixed. index_paper is the same M in the paper's printed form,
+// sigma_r^2 = P(1 - P)/N with N the number of sampled cells (MODEL.md 9).
 struct LaceyIndex {
   double index = 0.0;          // M
+  double index_paper = 0.0;    // M with the paper's sigma_r^2
   double sigma2 = 0.0, sigma0_2 = 0.0, sigmar_2 = 0.0;
   std::int64_t sampled_cells = 0;
   double mean_per_cell = 0.0;  // n_bar
@@ -86,6 +88,13 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
 double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau,
                      double fraction);
 
+// The mixing time of a series whose window mean (its plateau) is `plateau` over `frames`
+// frames: the first reaching `fraction` of it. NaN for an empty window and for a bed that
+// has not mixed (the plateau less than 0.5 above the first frame's M): a fraction of a
+// low plateau is reached by the first fluctuation.
+double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames,
+                   double plateau, double fraction);
+
 // Mean and sample standard deviation of the values whose time lies in [t0, t1].
 struct WindowStats {
   double mean = 0.0, std_dev = 0.0;
@@ -102,6 +111,38 @@ struct MeanError {
   double correlation_samples = 0.0;  // tau, samples
 };
 MeanError mean_standard_error(std::span<const double> v);
+
+// A windowed figure and its uncertainty (NaN where it cannot be told).
+struct Estimate {
+  double value = 0.0;
+  double error = 0.0;
+};
+
+// The headline figures of the per-frame series over [t0, t1] (MODEL.md 7.1-7.4), each
+// with its uncertainty: a mean with its autocorrelation-corrected standard error
+// (mean_standard_error), a standard deviation or a dominant frequency with the standard
+// error of the mean of its values over the window's two halves, |a - b|/2 (a frequency's
+// at least half a bin of its spectrum). Series may be empty (figures NaN); NaN samples
+// (a series that a resumed run began late) are left out.
+struct WindowSeries {
+  std::span<const double> time, pressure_drop, face_pressure_drop, bed_height, mixing, mixing_paper;
+};
+struct WindowSettings {
+  double t0 = 0.0, t1 = 0.0;    // s
+  double frame_dt = 1e-3;       // s
+  double segment = 2.0;         // s, Welch segment of the spectrum
+  double long_segment = 5.0;    // s, Welch segment of the fine spectrum (clamped to the window)
+};
+struct WindowFigures {
+  std::int64_t frames = 0;
+  Estimate pressure_drop_mean, pressure_drop_std;            // Pa (7.1)
+  Estimate face_pressure_drop_mean, face_pressure_drop_std;  // Pa, distributor face to outlet
+  Estimate bed_height_mean, bed_height_std;                  // m (7.2)
+  Estimate dominant_frequency, dominant_frequency_long;      // Hz (7.3)
+  Estimate mixing_final, mixing_final_paper;                 // window mean of M (7.4)
+  Spectrum spectrum, spectrum_long;                          // of the pressure drop
+};
+WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w);
 
 // Median-height tags (MODEL.md 5): 1 above the median of z, 0 at or below.
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag);

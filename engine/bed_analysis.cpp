@@ -36,6 +36,8 @@ void BedAnalysis::save_state(StateArchive& a) const {
   a.put_reals("analysis.pressure_drop", pressure_drop_);
   a.put_reals("analysis.bed_height", bed_height_);
   a.put_reals("analysis.mixing", mixing_);
+  a.put_reals("analysis.face_pressure_drop", face_pressure_drop_);
+  a.put_reals("analysis.mixing_paper", mixing_paper_);
   for (std::size_t h = 0; h < profiles_.size(); ++h)
     profiles_[h].save_state(a, "analysis.profile" + std::to_string(h));
   map_.save_state(a, "analysis.map");
@@ -48,25 +50,34 @@ void BedAnalysis::restore_state(const StateArchive& a) {
   a.get_reals("analysis.bed_height", bed_height_);
   a.get_reals("analysis.mixing", mixing_);
   const std::size_t n = time_.size();
-  if (velocity_.size() != n || pressure_drop_.size() != n || bed_height_.size() != n || mixing_.size() != n)
+  // Checkpoints from before these series: the frames so far have none.
+  for (auto [name, series] : {std::pair{"analysis.face_pressure_drop", &face_pressure_drop_},
+                              std::pair{"analysis.mixing_paper", &mixing_paper_}}) {
+    if (a.has(name)) a.get_reals(name, *series);
+    else series->assign(n, std::numeric_limits<double>::quiet_NaN());
+  }
+  if (velocity_.size() != n || pressure_drop_.size() != n || bed_height_.size() != n || mixing_.size() != n ||
+      face_pressure_drop_.size() != n || mixing_paper_.size() != n)
     throw StateError("the checkpoint's analysis series differ in length");
   for (std::size_t h = 0; h < profiles_.size(); ++h)
     profiles_[h].restore_state(a, "analysis.profile" + std::to_string(h));
   map_.restore_state(a, "analysis.map");
 }
 
-double BedAnalysis::observe(const ParticleStore& p, const Diagnostics& d) {
+LaceyIndex BedAnalysis::observe(const ParticleStore& p, const Diagnostics& d) {
   const LaceyIndex m = lacey_index(cells_, p.x, p.y, p.z, p.tag, settings_.mixing_min_particles);
   time_.push_back(d.time);
   velocity_.push_back(d.superficial_velocity);
   pressure_drop_.push_back(d.pressure_drop);
   bed_height_.push_back(d.bed_height);
   mixing_.push_back(m.index);
+  face_pressure_drop_.push_back(d.face_pressure_drop);
+  mixing_paper_.push_back(m.index_paper);
   // Half a frame of slack so that records at the window's ends count.
   const double slack = 0.5 * frame_dt_;
   if (d.time >= settings_.average_start - slack && d.time <= settings_.average_end + slack)
     accumulate(p);
-  return m.index;
+  return m;
 }
 
 void BedAnalysis::accumulate(const ParticleStore& p) {
@@ -107,23 +118,15 @@ BedResults BedAnalysis::results() const {
   const double end = time_.empty() ? 0.0 : time_.back();
   r.window_start = settings_.average_start;
   r.window_end = std::min(settings_.average_end, end);
+  r.spectrum_segment = settings_.spectrum_segment;
+  r.spectrum_segment_long = settings_.spectrum_segment_long;
   const double slack = 0.5 * frame_dt_;
   const double t0 = r.window_start - slack, t1 = r.window_end + slack;
-  r.pressure_drop = window_stats(time_, pressure_drop_, t0, t1);
-  r.bed_height = window_stats(time_, bed_height_, t0, t1);
-  r.window_frames = r.pressure_drop.samples;
-  std::vector<double> dp;
-  for (std::size_t k = 0; k < time_.size(); ++k)
-    if (time_[k] >= t0 && time_[k] <= t1) dp.push_back(pressure_drop_[k]);
-  const auto segment = static_cast<std::size_t>(std::max(4.0, std::round(settings_.spectrum_segment / frame_dt_)));
-  r.spectrum = welch_spectrum(dp, frame_dt_, segment);
+  const WindowSeries series{time_, pressure_drop_, face_pressure_drop_, bed_height_, mixing_, mixing_paper_};
+  r.figures = window_figures(series, {t0, t1, frame_dt_, settings_.spectrum_segment, settings_.spectrum_segment_long});
   r.mixing_start = mixing_.empty() ? 0.0 : mixing_.front();
-  r.mixing_final = window_stats(time_, mixing_, t0, t1).mean;
-  // A bed that has not mixed (its window mean less than 0.5 above the start) has no
-  // mixing time: 95 % of a low plateau is reached by the first fluctuation.
-  r.mixing_time = r.window_frames > 0 && r.mixing_final - r.mixing_start >= 0.5
-                      ? time_to_reach(time_, mixing_, r.mixing_final, settings_.mixing_plateau)
-                      : std::numeric_limits<double>::quiet_NaN();
+  r.mixing_time = mixing_time(time_, mixing_, r.figures.frames, r.figures.mixing_final.value,
+                              settings_.mixing_plateau);
 
   // The ramp: the last segment of the inflow schedule along which U falls.
   const auto& in = gas_.inflow;

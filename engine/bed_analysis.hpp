@@ -17,13 +17,14 @@ namespace wetbed {
 
 struct BedResults {
   double window_start = 0.0, window_end = 0.0;  // s, the averaging window used
-  std::int64_t window_frames = 0;
-  WindowStats pressure_drop, bed_height;        // over the window (7.1, 7.2)
-  Spectrum spectrum;                            // of the pressure drop in the window (7.3)
+  double spectrum_segment = 0.0, spectrum_segment_long = 0.0;  // s, the Welch segments asked for
+  // Over the window, with their uncertainties (7.1-7.4): frames, pressure drop (from the
+  // bottom cell layer and from the distributor face), bed height, spectra and dominant
+  // frequencies, the final mixing index (its plateau) in both forms.
+  WindowFigures figures;
   double mixing_start = 0.0;                    // M of the first frame
-  double mixing_final = 0.0;                    // mean M over the window (the plateau, 7.4)
-  double mixing_time = 0.0;                     // first reaching mixing_plateau x it; NaN: never,
-                                                // or not mixed (final - start < 0.5)
+  double mixing_time = 0.0;                     // first reaching mixing_plateau x the final M;
+                                                // NaN: never, or not mixed (final - start < 0.5)
   // 7.5, scenes whose inflow ends in a falling ramp.
   bool ramp = false;                            // the schedule has one
   bool ramp_complete = false;                   // and the run went to its end
@@ -44,7 +45,7 @@ class BedAnalysis {
   explicit BedAnalysis(const Scene& scene);
 
   // One frame; returns the Lacey mixing index of it.
-  double observe(const ParticleStore& p, const Diagnostics& d);
+  LaceyIndex observe(const ParticleStore& p, const Diagnostics& d);
   BedResults results() const;
   // Checkpoints: the per-frame series and the window's accumulators.
   void save_state(StateArchive& a) const;
@@ -65,6 +66,8 @@ class BedAnalysis {
   double frame_dt_;
   GasGrid cells_;
   std::vector<double> time_, velocity_, pressure_drop_, bed_height_, mixing_;
+  std::vector<double> face_pressure_drop_, mixing_paper_;  // NaN for frames a resumed run
+                                                            // took from an older checkpoint
   int bins_x_ = 0, bins_z_ = 0;
   std::vector<BinStatistics> profiles_;  // one per height
   BinStatistics map_;

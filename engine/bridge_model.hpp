@@ -13,6 +13,7 @@ namespace wetbed {
 
 struct BridgeConstants {
   double liquid_per_volume = 0.0;  // V*
+  double half_bridges = 12.0;      // 1 / the bridge volume fraction (12 exactly for 1/12)
   double gamma = 0.0, theta = 0.0, mu = 0.0, h_min = 0.0;
   kernels::ContactAngle angle;  // cos and sin of theta
   bool contact_formation = false;  // BridgeFormation::Contact
@@ -33,6 +34,7 @@ struct BridgeConstants {
   static BridgeConstants from(const Liquid& q, double uniform_radius = -1.0) {
     BridgeConstants c;
     c.liquid_per_volume = q.relative_volume;
+    c.half_bridges = 1.0 / q.bridge_volume_fraction;
     c.gamma = q.surface_tension;
     c.theta = q.contact_angle;
     c.angle = kernels::ContactAngle(q.contact_angle);
@@ -59,11 +61,12 @@ struct BridgeConstants {
   double particle_liquid(double r) const {
     return liquid_per_volume * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  // Bridge volumes (MODEL.md 2: a particle's liquid is 12 half-bridges; the wall is dry).
+  // Bridge volumes (MODEL.md 2: a particle's liquid is 12 half-bridges by default; the
+  // wall is dry).
   double pair_volume(double r_i, double r_j) const {
-    return (particle_liquid(r_i) + particle_liquid(r_j)) / 12.0;
+    return (particle_liquid(r_i) + particle_liquid(r_j)) / half_bridges;
   }
-  double wall_volume(double r) const { return particle_liquid(r) / 12.0; }
+  double wall_volume(double r) const { return particle_liquid(r) / half_bridges; }
 
   // Volume and rupture distance of the bridge between spheres of radii r_i, r_j.
   void pair_geometry(double r_i, double r_j, double& volume, double& h_cr) const {

@@ -37,6 +37,7 @@ struct Diagnostics {
   std::int64_t gas_steps = 0;
   double superficial_velocity = 0.0;  // U at the inlet, m/s
   double pressure_drop = 0.0;         // bottom minus top cell layer, Pa
+  double face_pressure_drop = 0.0;    // distributor face minus outlet face, Pa
   std::int64_t momentum_iterations = 0;  // CG iterations of the three velocity solves
   double momentum_residual = 0.0;     // relative residual, largest of the three
   std::int64_t pressure_iterations = 0;  // CG iterations of the pressure solve (0: direct)

@@ -166,6 +166,7 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   report_.time = t;
   report_.superficial_velocity = u_in;
   report_.pressure_drop = solver_.pressure_drop();
+  report_.face_pressure_drop = solver_.face_pressure_drop();
   ++report_.steps;
   // 5. The gas force on each particle, fixed until the next gas step.
   const FaceFields& ufelt = *u_felt;

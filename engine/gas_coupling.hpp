@@ -36,6 +36,7 @@ struct GasReport {
   double time = 0.0;                  // start of the gas step, s
   double superficial_velocity = 0.0;  // U at that time, m/s
   double pressure_drop = 0.0;         // bottom minus top cell layer, Pa
+  double face_pressure_drop = 0.0;    // distributor face minus outlet face, Pa
   double min_eps = 1.0, max_eps = 1.0;  // over cells, after the clamp
   std::int64_t eps_clamps = 0;        // cells clamped at eps_min, summed over steps
   Vec3 drag_on_particles = Vec3::Zero();  // sum of particle drag forces, N

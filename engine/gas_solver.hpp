@@ -63,6 +63,10 @@ class GasSolver {
   std::vector<double> continuity_residual(double dt, double superficial_velocity) const;
   // Mean pressure of the bottom cell layer minus the top layer, Pa.
   double pressure_drop() const;
+  // The pressure drop a manometer across the bed reads (the paper's measurement): the
+  // mean pressure on the distributor face, extrapolated linearly from the two bottom cell
+  // layers' centres (1.5 p_1 - 0.5 p_2), minus the outlet's p = 0, Pa.
+  double face_pressure_drop() const;
   // Face void fraction (mean of the two cells; the wall/inlet/outlet cell at the ends).
   double face_eps(const std::vector<double>& e, int a, const std::array<int, 3>& idx) const;
 

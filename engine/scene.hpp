@@ -58,6 +58,10 @@ struct Liquid {
   BridgeFormation formation = BridgeFormation::Paper;
   LubricationRadius lubrication_radius = LubricationRadius::Paper;
   bool wall_bridges = true;       // particle-wall bridges (half volume, dry wall)
+  // The share of a particle's liquid in each of its half-bridges (MODEL.md 2, 9): a pair
+  // bridge holds it of both particles' liquid, a wall bridge of the particle's. The
+  // paper's 12 half-bridges per particle by default; LIGGGHTS' 5 % is 0.05.
+  double bridge_volume_fraction = 1.0 / 12.0;
   // Lubrication (eq. 17, 18) integrated implicitly: after each half kick, every bridged
   // pair's relative velocity (normal and tangential) relaxes by backward Euler,
   // pair by pair in a fixed order (Simulation::relax_lubrication); stable at any step.
@@ -125,6 +129,7 @@ struct Analysis {
   int mixing_min_particles = 5;     // n_min of a sampled cell
   double mixing_plateau = 0.95;     // mixing time: first reaching this fraction of the plateau
   double spectrum_segment = 2.0;    // s, Welch segment of the pressure spectrum (7.3)
+  double spectrum_segment_long = 5.0;  // s, the fine spectrum's segment (0.2 Hz bins)
 };
 
 // Why the particle time step has the value it has (reported by every run).

@@ -570,6 +570,7 @@ Diagnostics Simulation::diagnostics() {
     d.gas_steps = r.steps;
     d.superficial_velocity = r.superficial_velocity;
     d.pressure_drop = r.pressure_drop;
+    d.face_pressure_drop = r.face_pressure_drop;
     d.momentum_iterations = r.solve.momentum_iterations;
     d.momentum_residual = r.solve.momentum_residual;
     d.pressure_iterations = r.solve.pressure_iterations;

@@ -335,6 +335,7 @@ void GasCoupling::restore_state(const StateArchive& a) {
   r.time = rr[4];
   r.superficial_velocity = rr[5];
   r.pressure_drop = rr[6];
+  r.face_pressure_drop = g.face_pressure_drop();  // a function of the restored pressure
   r.min_eps = rr[7];
   r.max_eps = rr[8];
   r.drag_on_particles = Vec3(rr[9], rr[10], rr[11]);

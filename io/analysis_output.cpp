@@ -19,6 +19,20 @@ hid_t make_group(hid_t parent, const char* name) {
   return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 }
 
+// The windowed figures by their /analysis names (each also written as <name>_err).
+std::vector<std::pair<std::string, Estimate>> figure_list(const WindowFigures& f) {
+  return {{"pressure_drop_mean", f.pressure_drop_mean},
+          {"pressure_drop_std", f.pressure_drop_std},
+          {"face_pressure_drop_mean", f.face_pressure_drop_mean},
+          {"face_pressure_drop_std", f.face_pressure_drop_std},
+          {"bed_height_mean", f.bed_height_mean},
+          {"bed_height_std", f.bed_height_std},
+          {"dominant_frequency", f.dominant_frequency},
+          {"dominant_frequency_long", f.dominant_frequency_long},
+          {"mixing_final", f.mixing_final},
+          {"mixing_final_paper", f.mixing_final_paper}};
+}
+
 }  // namespace
 
 void write_analysis(hid_t file, const BedResults& r) {
@@ -26,14 +40,13 @@ void write_analysis(hid_t file, const BedResults& r) {
   const hid_t a = g.get();
   h5::write_attribute(a, "window_start", r.window_start);
   h5::write_attribute(a, "window_end", r.window_end);
-  h5::write_attribute(a, "window_frames", r.window_frames);
-  h5::write_attribute(a, "pressure_drop_mean", r.pressure_drop.mean);
-  h5::write_attribute(a, "pressure_drop_std", r.pressure_drop.std_dev);
-  h5::write_attribute(a, "bed_height_mean", r.bed_height.mean);
-  h5::write_attribute(a, "bed_height_std", r.bed_height.std_dev);
-  h5::write_attribute(a, "dominant_frequency", r.spectrum.dominant);
+  const WindowFigures& f = r.figures;
+  h5::write_attribute(a, "window_frames", f.frames);
+  for (const auto& [name, e] : figure_list(f)) {
+    h5::write_attribute(a, name, e.value);
+    h5::write_attribute(a, name + "_err", e.error);
+  }
   h5::write_attribute(a, "mixing_start", r.mixing_start);
-  h5::write_attribute(a, "mixing_final", r.mixing_final);
   h5::write_attribute(a, "mixing_time", r.mixing_time);
   h5::write_attribute(a, "ramp", static_cast<std::int64_t>(r.ramp));
   h5::write_attribute(a, "ramp_start", r.ramp_start);
@@ -51,8 +64,13 @@ void write_analysis(hid_t file, const BedResults& r) {
 
   {
     h5::Handle s(make_group(a, "spectrum"), H5Gclose, "creating /analysis/spectrum");
-    h5::write_array(s.get(), "frequency", r.spectrum.frequency, {size(r.spectrum.frequency)});
-    h5::write_array(s.get(), "power", r.spectrum.power, {size(r.spectrum.power)});
+    h5::write_array(s.get(), "frequency", f.spectrum.frequency, {size(f.spectrum.frequency)});
+    h5::write_array(s.get(), "power", f.spectrum.power, {size(f.spectrum.power)});
+  }
+  {
+    h5::Handle s(make_group(a, "spectrum_long"), H5Gclose, "creating /analysis/spectrum_long");
+    h5::write_array(s.get(), "frequency", f.spectrum_long.frequency, {size(f.spectrum_long.frequency)});
+    h5::write_array(s.get(), "power", f.spectrum_long.power, {size(f.spectrum_long.power)});
   }
   {
     h5::Handle p(make_group(a, "profiles"), H5Gclose, "creating /analysis/profiles");
@@ -93,39 +111,29 @@ std::vector<double> read_series(hid_t file, const char* path) {
 
 // The headline figures of a run that stopped before writing /analysis (killed, or still
 // running), from its time series so far: the window clipped to the last record.
-void figures_from_series(hid_t file, double t0, double t1, double segment, double plateau_fraction,
-                         std::map<std::string, double>& fig) {
+void figures_from_series(hid_t file, double t0, double t1, double segment, double long_segment,
+                         double plateau_fraction, std::map<std::string, double>& fig) {
   const std::vector<double> t = read_series(file, "/timeseries/time");
   const std::vector<double> m = read_series(file, "/timeseries/mixing_index");
   if (t.size() < 2 || m.size() != t.size()) return;
   const std::vector<double> dp = read_series(file, "/timeseries/pressure_drop");
+  const std::vector<double> face = read_series(file, "/timeseries/face_pressure_drop");
   const std::vector<double> h = read_series(file, "/timeseries/bed_height");
+  const std::vector<double> mp = read_series(file, "/timeseries/mixing_index_paper");
   const double dt = t[1] - t[0];
   if (t0 >= t.back()) t0 = 0.5 * t.back();
   t1 = std::min(t1, t.back());
-  const double lo = t0 - 0.5 * dt, hi = t1 + 0.5 * dt;
   fig["window_start"] = t0;
   fig["window_end"] = t1;
-  if (dp.size() == t.size()) {
-    const WindowStats w = window_stats(t, dp, lo, hi);
-    fig["window_frames"] = static_cast<double>(w.samples);
-    fig["pressure_drop_mean"] = w.mean;
-    fig["pressure_drop_std"] = w.std_dev;
-    std::vector<double> in;
-    for (std::size_t k = 0; k < t.size(); ++k)
-      if (t[k] >= lo && t[k] <= hi) in.push_back(dp[k]);
-    fig["dominant_frequency"] =
-        welch_spectrum(in, dt, static_cast<std::size_t>(std::max(4.0, std::round(segment / dt)))).dominant;
+  const WindowSeries series{t, dp, face, h, m, mp};
+  const WindowFigures f = window_figures(series, {t0 - 0.5 * dt, t1 + 0.5 * dt, dt, segment, long_segment});
+  fig["window_frames"] = static_cast<double>(f.frames);
+  for (const auto& [name, e] : figure_list(f)) {
+    fig[name] = e.value;
+    fig[name + "_err"] = e.error;
   }
-  if (h.size() == t.size()) {
-    const WindowStats w = window_stats(t, h, lo, hi);
-    fig["bed_height_mean"] = w.mean;
-    fig["bed_height_std"] = w.std_dev;
-  }
-  const double final_m = window_stats(t, m, lo, hi).mean;
   fig["mixing_start"] = m.front();
-  fig["mixing_final"] = final_m;
-  fig["mixing_time"] = final_m - m.front() >= 0.5 ? time_to_reach(t, m, final_m, plateau_fraction) : std::nan("");
+  fig["mixing_time"] = mixing_time(t, m, f.frames, f.mixing_final.value, plateau_fraction);
 }
 
 // Every numeric attribute of an object, by name.
@@ -152,7 +160,7 @@ RunReport read_run_report(const std::string& path) {
   if (H5Lexists(file.get(), "/case", H5P_DEFAULT) <= 0)
     throw h5::Error(path + ": not a wetbed run file (no /case group)");
   double area = 0.0;
-  double t0 = 5.0, t1 = 15.0, segment = 2.0, plateau = 0.95;
+  double t0 = 5.0, t1 = 15.0, segment = 2.0, long_segment = 5.0, plateau = 0.95;
   {
     h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
     const std::string text = h5::read_string_attribute(c.get(), "toml");
@@ -168,6 +176,7 @@ RunReport read_run_report(const std::string& path) {
       t0 = t["analysis"]["average"][0].value_or(t0);
       t1 = t["analysis"]["average"][1].value_or(t1);
       segment = t["analysis"]["spectrum_segment"].value_or(segment);
+      long_segment = t["analysis"]["spectrum_segment_long"].value_or(long_segment);
       plateau = t["analysis"]["mixing_plateau"].value_or(plateau);
     } catch (const toml::parse_error&) {
       throw h5::Error(path + ": /case toml attribute does not parse");
@@ -192,7 +201,7 @@ RunReport read_run_report(const std::string& path) {
     H5Aiterate2(a.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute, &r.figures);
     r.has_analysis = true;
   } else {
-    figures_from_series(file.get(), t0, t1, segment, plateau, r.figures);
+    figures_from_series(file.get(), t0, t1, segment, long_segment, plateau, r.figures);
     r.from_series = !r.figures.empty();
   }
   return r;

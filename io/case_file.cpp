@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "engine/bridge_model.hpp"
 #include "engine/packing.hpp"
 #include "io/case_reader.hpp"
 #include "io/initial_state.hpp"
@@ -194,6 +195,33 @@ void read_liquid(Reader& r, Scene& s) {
   if (auto v = r.choice("liquid.lubrication_radius", std::string("paper"), {"paper", "reduced"}))
     q.lubrication_radius = *v == "reduced" ? LubricationRadius::Reduced : LubricationRadius::Paper;
   if (auto v = r.boolean("liquid.wall_bridges", true)) q.wall_bridges = *v;
+  if (auto v = r.real("liquid.bridge_volume_fraction", 1.0 / 12.0, "")) {
+    q.bridge_volume_fraction = *v;
+    if (!(*v > 0.0 && *v <= 0.5))
+      r.fail("liquid.bridge_volume_fraction",
+             "must lie in (0, 0.5]: the share of a particle's liquid in each of its half-bridges "
+             "(the paper's 1/12; a pair bridge then holds 2 x it of one particle's liquid; got " +
+                 format_number(*v) + ")");
+  }
+}
+
+// A run note where a bridge's rupture distance lies at or below H_min: such bridges
+// exist only at gaps where the force laws are evaluated at H_min (MODEL.md 2).
+void note_short_bridges(const Scene& s, ResolvedCase& out) {
+  const Liquid& q = s.liquid;
+  if (!q.wet() || !(s.diameter > 0.0)) return;
+  const BridgeConstants c = BridgeConstants::from(q);
+  const double radius = 0.5 * s.diameter;
+  const double h_pair = kernels::rupture_distance(q.contact_angle, c.pair_volume(radius, radius));
+  const double h_wall = kernels::rupture_distance(q.contact_angle, c.wall_volume(radius));
+  for (auto [what, h] : {std::pair{"particle-particle", h_pair}, std::pair{"particle-wall", h_wall}}) {
+    if (std::string(what) == "particle-wall" && !q.wall_bridges) continue;
+    if (h <= q.h_min)
+      out.notes.push_back(fmt::format("liquid: the {} rupture distance H_cr = {} m lies at or below "
+                                      "liquid.h_min = {} m: these bridges exist only at gaps below "
+                                      "H_min, where every force law is evaluated at H_min",
+                                      what, format_number(h), format_number(q.h_min)));
+  }
 }
 
 // liquid.lubrication: "explicit", "implicit", or "auto" (implicit exactly when the
@@ -406,6 +434,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   if (auto v = r.real("analysis.spectrum_segment", 2.0, "s")) {
     an.spectrum_segment = *v;
     if (!(*v > 0.0)) r.fail("analysis.spectrum_segment", "must be > 0 s (the Welch segment length)");
+  }
+  if (auto v = r.real("analysis.spectrum_segment_long", 5.0, "s")) {
+    an.spectrum_segment_long = *v;
+    if (!(*v > 0.0))
+      r.fail("analysis.spectrum_segment_long", "must be > 0 s (the fine spectrum's Welch segment length)");
   }
 }
 
@@ -659,6 +692,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
                                        format_number(*v) + ")");
   }
   read_liquid(r, s);
+  if (r.ok()) note_short_bridges(s, out);
   read_gas(r, s, geometry_ok);
   if (s.floor_vibration.amplitude > 0.0 && (s.gas.enabled || s.liquid.wet()))
     r.fail("walls.vibration_amplitude", "a vibrating floor works in dry scenes without gas only (the gas "

@@ -20,11 +20,20 @@ struct Row {
   const char* key;    // the JSON
   std::function<double(const RunReport&)> value;
   const char* format;  // for a finite value
+  // The figure's uncertainty (/analysis <key>_err, scaled as the value), or none.
+  std::function<double(const RunReport&)> error = nullptr;
 };
 
-double figure(const RunReport& r, const char* name) {
+double figure(const RunReport& r, const std::string& name) {
   const auto it = r.figures.find(name);
   return it == r.figures.end() ? std::nan("") : it->second;
+}
+
+// A row of an /analysis figure with its uncertainty, both times `scale`.
+Row estimate(const char* label, const char* key, const char* format, double scale = 1.0) {
+  const std::string name = key;
+  return {label, key, [=](const RunReport& r) { return scale * figure(r, name); }, format,
+          [=](const RunReport& r) { return scale * figure(r, name + "_err"); }};
 }
 
 const std::vector<Row>& rows() {
@@ -34,16 +43,24 @@ const std::vector<Row>& rows() {
       {"simulated (s)", "duration", [](const RunReport& r) { return r.duration; }, "{:.4g}"},
       {"window from (s)", "window_start", [](const RunReport& r) { return figure(r, "window_start"); }, "{:.4g}"},
       {"window to (s)", "window_end", [](const RunReport& r) { return figure(r, "window_end"); }, "{:.4g}"},
-      {"pressure drop (Pa)", "pressure_drop_mean", [](const RunReport& r) { return figure(r, "pressure_drop_mean"); }, "{:.1f}"},
-      {"  std (Pa)", "pressure_drop_std", [](const RunReport& r) { return figure(r, "pressure_drop_std"); }, "{:.1f}"},
+      estimate("pressure drop (Pa)", "pressure_drop_mean", "{:.1f}"),
+      estimate("  std (Pa)", "pressure_drop_std", "{:.1f}"),
       {"  / bed weight per area", "pressure_drop_over_weight",
        [](const RunReport& r) {
          return r.weight_per_area > 0 ? figure(r, "pressure_drop_mean") / r.weight_per_area : std::nan("");
        }, "{:.3f}"},
-      {"bed height (mm)", "bed_height_mean", [](const RunReport& r) { return 1e3 * figure(r, "bed_height_mean"); }, "{:.2f}"},
-      {"  std (mm)", "bed_height_std", [](const RunReport& r) { return 1e3 * figure(r, "bed_height_std"); }, "{:.2f}"},
-      {"dominant frequency (Hz)", "dominant_frequency", [](const RunReport& r) { return figure(r, "dominant_frequency"); }, "{:.3g}"},
-      {"final mixing index", "mixing_final", [](const RunReport& r) { return figure(r, "mixing_final"); }, "{:.3f}"},
+      estimate("distributor dp (Pa)", "face_pressure_drop_mean", "{:.1f}"),
+      estimate("  std (Pa)", "face_pressure_drop_std", "{:.1f}"),
+      {"  / bed weight per area", "face_pressure_drop_over_weight",
+       [](const RunReport& r) {
+         return r.weight_per_area > 0 ? figure(r, "face_pressure_drop_mean") / r.weight_per_area : std::nan("");
+       }, "{:.3f}"},
+      estimate("bed height (mm)", "bed_height_mean", "{:.2f}", 1e3),
+      estimate("  std (mm)", "bed_height_std", "{:.2f}", 1e3),
+      estimate("dominant frequency (Hz)", "dominant_frequency", "{:.3g}"),
+      estimate("  long segments (Hz)", "dominant_frequency_long", "{:.3g}"),
+      estimate("final mixing index", "mixing_final", "{:.3f}"),
+      estimate("  paper's sigma_r", "mixing_final_paper", "{:.3f}"),
       {"mixing time (s)", "mixing_time", [](const RunReport& r) { return figure(r, "mixing_time"); }, "{:.3f}"},
       {"U_mf (m/s)", "u_mf", [](const RunReport& r) { return figure(r, "u_mf"); }, "{:.4f}"},
       {"defluidised at (s)", "defluidisation_time", [](const RunReport& r) { return figure(r, "defluidisation_time"); }, "{:.3f}"},
@@ -55,7 +72,11 @@ const std::vector<Row>& rows() {
 
 std::string cell(const Row& row, const RunReport& r) {
   const double v = row.value(r);
-  return std::isfinite(v) ? fmt::format(fmt::runtime(row.format), v) : std::string("-");
+  if (!std::isfinite(v)) return "-";
+  std::string text = fmt::format(fmt::runtime(row.format), v);
+  if (row.error)
+    if (const double e = row.error(r); std::isfinite(e)) text += " +- " + fmt::format("{:.2g}", e);
+  return text;
 }
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null"; }
@@ -79,14 +100,17 @@ int run_report(const std::vector<std::string>& files, bool json) {
       out += fmt::format("{}\n  {{\"file\": {}, \"name\": {}, \"status\": {}, \"analysis\": {}, "
                          "\"from_series\": {}", k ? "," : "", json_string(r.path), json_string(r.name), json_string(r.status),
                          r.has_analysis ? "true" : "false", r.from_series ? "true" : "false");
-      for (const Row& row : rows()) out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
+      for (const Row& row : rows()) {
+        out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
+        if (row.error) out += fmt::format(", \"{}_err\": {}", row.key, json_number(row.error(r)));
+      }
       out += "}";
     }
     out += "\n]\n";
     fmt::print("{}", out);
     return exit_ok;
   }
-  std::size_t width = 8;
+  std::size_t width = 16;
   for (const RunReport& r : runs) width = std::max(width, r.name.size() + 2);
   fmt::print("{:<26}", "run");
   for (const RunReport& r : runs) fmt::print("{:>{}}", r.name, width);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -62,6 +63,7 @@ const CountColumn wet_event_columns[] = {
 const RealColumn gas_real_columns[] = {
     {"superficial_velocity", "m/s", &Diagnostics::superficial_velocity},
     {"pressure_drop", "Pa", &Diagnostics::pressure_drop},
+    {"face_pressure_drop", "Pa", &Diagnostics::face_pressure_drop},
     {"momentum_residual", "", &Diagnostics::momentum_residual},
     {"pressure_residual", "", &Diagnostics::pressure_residual},
     {"mass_residual", "m/s", &Diagnostics::mass_residual},
@@ -155,7 +157,7 @@ void copy_for_resume(const std::string& path) {
 
 struct RunOutput::Series {
   std::vector<h5::RowSeries> reals, counts, wet_reals, wet_counts, wet_events, gas_reals, gas_counts;
-  h5::RowSeries gas_eps, gas_pressure, gas_velocity, mixing_index;
+  h5::RowSeries gas_eps, gas_pressure, gas_velocity, mixing_index, mixing_index_paper;
   std::vector<std::int64_t> last_events;  // totals at the previous record
   h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity, bridge_count;
 };
@@ -180,8 +182,14 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   const hsize_t keep_snapshots = resume ? static_cast<hsize_t>(resume->snapshots) : 0;
   auto series = [&](hid_t parent, const char* name, hid_t type, std::vector<hsize_t> row, hsize_t chunk,
                     hsize_t keep) {
-    return resume ? h5::RowSeries::open(parent, name, type, keep)
-                  : h5::RowSeries(parent, name, type, std::move(row), chunk);
+    if (!resume) return h5::RowSeries(parent, name, type, std::move(row), chunk);
+    // A scalar column newer than the resumed run's file: NaN for the records before.
+    if (H5Lexists(parent, name, H5P_DEFAULT) <= 0 && row.empty() && H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
+      h5::RowSeries s(parent, name, type, std::move(row), chunk);
+      for (hsize_t k = 0; k < keep; ++k) s.append_value(std::numeric_limits<double>::quiet_NaN());
+      return s;
+    }
+    return h5::RowSeries::open(parent, name, type, keep);
   };
   if (resume) {
     copy_for_resume(h5_path_);
@@ -231,7 +239,10 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
       series_->wet_events.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
     series_->last_events.assign(std::size(wet_event_columns), 0);
   }
-  if (analysis_) series_->mixing_index = series(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024, kr);
+  if (analysis_) {
+    series_->mixing_index = series(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024, kr);
+    series_->mixing_index_paper = series(ts, "mixing_index_paper", H5T_NATIVE_DOUBLE, {}, 1024, kr);
+  }
   if (gas_) {
     for (const RealColumn& col : gas_real_columns)
       series_->gas_reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
@@ -296,8 +307,11 @@ void RunOutput::save_state(Checkpoint& c) const {
 
 RunOutput::~RunOutput() = default;
 
-void RunOutput::record(const Diagnostics& d, double mixing_index) {
-  if (analysis_) series_->mixing_index.append_value(mixing_index);
+void RunOutput::record(const Diagnostics& d, const LaceyIndex& mixing) {
+  if (analysis_) {
+    series_->mixing_index.append_value(mixing.index);
+    series_->mixing_index_paper.append_value(mixing.index_paper);
+  }
   for (std::size_t k = 0; k < std::size(real_columns); ++k)
     series_->reals[k].append_value(d.*real_columns[k].field);
   for (std::size_t k = 0; k < std::size(count_columns); ++k)

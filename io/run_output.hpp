@@ -47,8 +47,9 @@ class RunOutput {
             const std::string& command_line, const Checkpoint* resume = nullptr);
   ~RunOutput();
 
-  // One time-series record; mixing_index is written when the run has analyses.
-  void record(const Diagnostics& d, double mixing_index = 0.0);
+  // One time-series record; the mixing index (both forms) is written when the run has
+  // analyses.
+  void record(const Diagnostics& d, const LaceyIndex& mixing = {});
   void snapshot(const Simulation& sim);
   // Closes the file with the summary and, when given, the analysis results.
   void finish(const RunSummary& summary, const BedResults* analysis = nullptr);

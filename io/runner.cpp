@@ -95,16 +95,26 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
 }
 
 void print_analysis(const BedResults& r, double weight_per_area) {
-  fmt::print("  analysis          averages over {:.3g}-{:.3g} s ({} frames):\n", r.window_start,
-             r.window_end, r.window_frames);
-  fmt::print("    pressure drop   {:.4g} Pa +- {:.3g} (std) = {:.4f} x the bed weight per area\n",
-             r.pressure_drop.mean, r.pressure_drop.std_dev,
-             weight_per_area > 0 ? r.pressure_drop.mean / weight_per_area : 0.0);
-  fmt::print("    bed height      {:.2f} mm +- {:.2f}\n", 1e3 * r.bed_height.mean, 1e3 * r.bed_height.std_dev);
-  fmt::print("    pressure peak   {:.3g} Hz (Welch spectrum of the pressure drop)\n", r.spectrum.dominant);
-  fmt::print("    mixing          Lacey index {:.3f} at the start, {:.3f} over the window; {}\n",
-             r.mixing_start, r.mixing_final,
-             r.mixing_final - r.mixing_start < 0.5 ? std::string("not mixed yet (no mixing time)")
+  const WindowFigures& f = r.figures;
+  fmt::print("  analysis          averages over {:.3g}-{:.3g} s ({} frames; +- the standard error):\n",
+             r.window_start, r.window_end, f.frames);
+  fmt::print("    pressure drop   {:.4g} +- {:.2g} Pa = {:.4f} x the bed weight per area; std {:.3g} +- {:.2g} Pa\n",
+             f.pressure_drop_mean.value, f.pressure_drop_mean.error,
+             weight_per_area > 0 ? f.pressure_drop_mean.value / weight_per_area : 0.0,
+             f.pressure_drop_std.value, f.pressure_drop_std.error);
+  fmt::print("      (distributor) {:.4g} +- {:.2g} Pa = {:.4f} x; std {:.3g} +- {:.2g} Pa\n",
+             f.face_pressure_drop_mean.value, f.face_pressure_drop_mean.error,
+             weight_per_area > 0 ? f.face_pressure_drop_mean.value / weight_per_area : 0.0,
+             f.face_pressure_drop_std.value, f.face_pressure_drop_std.error);
+  fmt::print("    bed height      {:.2f} +- {:.2f} mm; std {:.2f} +- {:.2f} mm\n", 1e3 * f.bed_height_mean.value,
+             1e3 * f.bed_height_mean.error, 1e3 * f.bed_height_std.value, 1e3 * f.bed_height_std.error);
+  fmt::print("    pressure peak   {:.3g} +- {:.2g} Hz (Welch, {:.3g} s segments); {:.3g} +- {:.2g} Hz ({:.3g} s)\n",
+             f.dominant_frequency.value, f.dominant_frequency.error, r.spectrum_segment,
+             f.dominant_frequency_long.value, f.dominant_frequency_long.error, r.spectrum_segment_long);
+  fmt::print("    mixing          Lacey index {:.3f} at the start, {:.3f} +- {:.3f} over the window "
+             "(paper's sigma_r: {:.3f}); {}\n",
+             r.mixing_start, f.mixing_final.value, f.mixing_final.error, f.mixing_final_paper.value,
+             f.mixing_final.value - r.mixing_start < 0.5 ? std::string("not mixed yet (no mixing time)")
              : std::isfinite(r.mixing_time) ? fmt::format("95 % of it reached at {:.3f} s", r.mixing_time)
                                             : std::string("95 % of it never reached"));
   if (r.ramp) {
@@ -161,7 +171,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   }
   RunOutput output(out_dir, rc, *sim, options.command_line, resume);
   auto record = [&](const Diagnostics& d) {
-    output.record(d, analysis ? analysis->observe(sim->particles(), d) : 0.0);
+    output.record(d, analysis ? analysis->observe(sim->particles(), d) : LaceyIndex{});
   };
   const std::int64_t total = std::max<std::int64_t>(1, std::llround(scene.duration / scene.dt));
   const std::int64_t ts_every = steps_for(scene.timeseries_interval, scene.dt);

@@ -68,6 +68,26 @@ TEST(Lacey, RandomlyMixedIsNearOne) {
   }
 }
 
+// The paper's printed sigma_r^2 = P(1 - P)/N takes N, the number of sample cells, where
+// Lacey's takes the particles per cell: on a segregated field both give ~0 (sigma^2 is
+// near sigma_0^2 either way), on a random one the paper's form stays below 1 by about
+// 1/n_bar (sigma^2 ~ sigma_0^2/n_bar while its sigma_r^2 ~ 0).
+TEST(Lacey, PaperFormOnSegregatedAndRandomFields) {
+  const Cloud seg = cloud(true, 1);
+  const LaceyIndex s = lacey_index(lower_cells(), seg.x, seg.y, seg.z, seg.tag);
+  EXPECT_NEAR(s.index_paper, (s.sigma0_2 - s.sigma2) / (s.sigma0_2 * (1.0 - 1.0 / 288.0)), 1e-12);
+  EXPECT_NEAR(s.index_paper, 0.0, 0.005);  // the same N/(N-1) as Lacey's form
+  const double n_bar = 20000.0 / 288.0;
+  for (std::uint64_t seed : {2, 3, 4, 5}) {
+    const Cloud c = cloud(false, seed);
+    const LaceyIndex m = lacey_index(lower_cells(), c.x, c.y, c.z, c.tag);
+    EXPECT_NEAR(m.index_paper, (m.sigma0_2 - m.sigma2) / (m.sigma0_2 * (1.0 - 1.0 / 288.0)), 1e-12);
+    // 1 - 1/n_bar over 1 - 1/N: 0.989, within the 0.12 % spread of sigma^2 (above) x 1/n_bar.
+    EXPECT_NEAR(m.index_paper, (1.0 - 1.0 / n_bar) / (1.0 - 1.0 / 288.0), 0.002) << seed;
+    EXPECT_LT(m.index_paper, m.index);
+  }
+}
+
 TEST(Lacey, SkipsCellsWithFewParticles) {
   Cloud c = cloud(false, 6);
   // Everything in the lower half: the upper 144 cells are empty and not sampled.
@@ -107,6 +127,73 @@ TEST(Spectrum, WelchFindsTheFrequencyUnderNoise) {
   double integral = 0.0;
   for (double v : w.power) integral += v * 0.5;
   EXPECT_NEAR(integral, 1100.0, 0.05 * 1100.0);
+}
+
+// Two tones 1.5 Hz apart, 3.24 Hz (amplitude 20 Pa) and 4.74 Hz (16 Pa), with white noise
+// of 15 Pa, 10 s at 1 ms. The fine spectrum (5 s segments, 0.2 Hz bins; a Hann main lobe
+// of +-0.4 Hz) separates them with a deep valley between and peaks within a bin of each
+// tone; the dominant is the stronger. window_figures reports both estimates.
+TEST(Spectrum, LongSegmentsResolveTwoTonesOneAndAHalfHertzApart) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 15.0);
+  std::vector<double> t, s;
+  for (int k = 0; k < 10000; ++k) {
+    t.push_back(k * 1e-3);
+    s.push_back(180.0 + 20.0 * std::sin(2.0 * std::numbers::pi * 3.24 * t.back()) +
+                16.0 * std::sin(2.0 * std::numbers::pi * 4.74 * t.back() + 1.0) + noise(rng));
+  }
+  const Spectrum fine = welch_spectrum(s, 1e-3, 5000);
+  EXPECT_DOUBLE_EQ(fine.frequency[1], 0.2);
+  auto power_at = [&](double f) { return fine.power[static_cast<std::size_t>(std::lround(f / 0.2))]; };
+  EXPECT_NEAR(fine.dominant, 3.24, 0.2);
+  double second = 0.0, second_f = 0.0;  // the largest peak above 4 Hz
+  for (std::size_t k = 0; k < fine.power.size(); ++k)
+    if (fine.frequency[k] > 4.0 && fine.power[k] > second) second = fine.power[k], second_f = fine.frequency[k];
+  EXPECT_NEAR(second_f, 4.74, 0.2);
+  EXPECT_LT(power_at(4.0), 0.1 * second);  // the valley between the tones
+  const WindowSeries series{t, s, {}, {}, {}, {}};
+  const WindowFigures f = window_figures(series, {0.0, 10.0, 1e-3, 2.0, 5.0});
+  EXPECT_EQ(f.dominant_frequency_long.value, fine.dominant);
+  EXPECT_EQ(f.dominant_frequency.value, welch_spectrum(s, 1e-3, 2000).dominant);
+  // Both halves see the same tone: the error is half a bin of the 5 s spectrum.
+  EXPECT_DOUBLE_EQ(f.dominant_frequency_long.error, 0.1);
+  EXPECT_TRUE(std::isnan(f.face_pressure_drop_mean.value));  // an absent series
+}
+
+// window_figures' uncertainties on series with known answers: the mean of an AR(1) series
+// carries mean_standard_error's error; a standard deviation's error is the spread of the
+// two halves: for white noise its mean over 100 replicates lies within 15 % (three times
+// the 5 % scatter of a mean of 100 half-normal values) of E|a - b|/2 (below).
+TEST(WindowFigures, ErrorsOfMeansAndStandardDeviations) {
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> w(0.0, 1.0);
+  const int n = 4000;
+  const double sigma = 30.0, a = 0.9;
+  double sum_err = 0.0;
+  for (int r = 0; r < 100; ++r) {
+    std::vector<double> t, x, h;
+    double v = w(rng);
+    for (int k = 0; k < n; ++k) {
+      t.push_back(k * 1e-3);
+      v = a * v + std::sqrt(1.0 - a * a) * w(rng);
+      x.push_back(150.0 + sigma * w(rng));
+      h.push_back(0.05 + 0.01 * v);
+    }
+    const WindowFigures f = window_figures({t, x, x, h, {}, {}}, {0.0, 4.0, 1e-3, 2.0, 5.0});
+    ASSERT_EQ(f.frames, n);
+    EXPECT_EQ(f.bed_height_mean.error, mean_standard_error(h).standard_error);
+    EXPECT_EQ(f.face_pressure_drop_std.value, f.pressure_drop_std.value);
+    sum_err += f.pressure_drop_std.error;
+  }
+  // Each half's std has the standard error sigma/sqrt(2 n_half), so a - b has
+  // sigma/sqrt(n_half), and E|a - b|/2 = sigma/(2 sqrt(n_half)) sqrt(2/pi).
+  const double expected = sigma / (2.0 * std::sqrt(n / 2.0)) * std::sqrt(2.0 / std::numbers::pi);
+  EXPECT_NEAR(sum_err / 100.0 / expected, 1.0, 0.15);
+  // NaN samples (frames a resumed run has no value for) are left out.
+  std::vector<double> t{0.0, 1.0, 2.0, 3.0}, x{std::nan(""), 1.0, 2.0, 3.0};
+  const WindowFigures f = window_figures({t, x, {}, {}, {}, {}}, {0.0, 3.0, 1.0, 2.0, 5.0});
+  EXPECT_EQ(f.frames, 3);
+  EXPECT_DOUBLE_EQ(f.pressure_drop_mean.value, 2.0);
 }
 
 TEST(BinStatistics, GranularTemperatureOfAPrescribedField) {

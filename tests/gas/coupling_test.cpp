@@ -178,6 +178,14 @@ TEST(GasCoupling, FixedBedPressureDropFollowsErgun) {
                 "%d gas steps\n", u_in, eps, gradient, ergun, gradient / ergun, steps);
     EXPECT_NEAR(eps, 0.41, 0.02);
     EXPECT_NEAR(gradient / ergun, 1.0, 0.05);
+    // The manometer's reading (distributor face to outlet) spans the whole bed, to 3 %:
+    // the bed's surface lies a particle radius (0.6 mm of 20) above the top centres. The
+    // bottom cell layer's centre misses at least its lowest half cell (2 mm of 20: 10 %).
+    const double whole = gradient * bed, face = g.face_pressure_drop(), centre = g.pressure_drop();
+    std::printf("    across the bed %.2f Pa: distributor face %.2f Pa (%.4f), bottom cell centre %.2f Pa "
+                "(%.4f)\n", whole, face, face / whole, centre, centre / whole);
+    EXPECT_NEAR(face / whole, 1.0, 0.03);
+    EXPECT_LT(centre / whole, 1.0 - 0.5 * grid.h[2] / bed + 0.01);
   }
 }
 

@@ -2,6 +2,8 @@
 // reason; defaults; --set overrides; the resolved case reproduces the scene.
 #include "io/case_file.hpp"
 
+#include "engine/bridge_model.hpp"
+
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -189,6 +191,47 @@ TEST(CaseFile, RefusesNonPhysicalLiquid) {
   expect_refused({"liquid.formation=\"always\""}, "liquid.formation", "must be one of \"paper\", \"contact\"");
   expect_refused({"liquid.lubrication_radius=\"half\""}, "liquid.lubrication_radius",
                  "must be one of \"paper\", \"reduced\"");
+  expect_refused({"liquid.bridge_volume_fraction=0"}, "liquid.bridge_volume_fraction", "must lie in \\(0, 0.5\\]");
+  expect_refused({"liquid.bridge_volume_fraction=0.6"}, "liquid.bridge_volume_fraction", "got 0.6\\)");
+}
+
+// The bridge volume fraction (MODEL.md 9): the paper's 1/12 by default, with the bits of
+// the division by 12 it replaces; LIGGGHTS' 5 % of both particles' liquid as 0.05.
+TEST(CaseFile, BridgeVolumeFractionSetsTheBridgeVolumes) {
+  const ResolvedCase paper = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-4"});
+  EXPECT_EQ(paper.scene.liquid.bridge_volume_fraction, 1.0 / 12.0);
+  const BridgeConstants c = BridgeConstants::from(paper.scene.liquid);
+  const double r = 0.6e-3, v_liq = c.particle_liquid(r);
+  EXPECT_EQ(c.pair_volume(r, r), (v_liq + v_liq) / 12.0);
+  EXPECT_EQ(c.wall_volume(r), v_liq / 12.0);
+  // The resolved case, read again, gives the same bits.
+  const ResolvedCase again = load_case_text(paper.resolved_toml, "resolved.toml");
+  EXPECT_EQ(BridgeConstants::from(again.scene.liquid).pair_volume(r, r), c.pair_volume(r, r));
+  const ResolvedCase ligggths = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-4",
+                                                                       "liquid.bridge_volume_fraction=0.05"});
+  const BridgeConstants l = BridgeConstants::from(ligggths.scene.liquid);
+  EXPECT_NEAR(l.pair_volume(r, r), 0.05 * 2.0 * v_liq, 1e-15 * v_liq);
+  EXPECT_NEAR(l.wall_volume(r), 0.05 * v_liq, 1e-15 * v_liq);
+}
+
+// A run note where H_cr <= H_min (MODEL.md 2): at V* = 1e-5 the wall bridge's rupture
+// distance (V_lb = V_liq/12: H_cr = (pi d^3/6 1e-5 / 12)^(1/3) = 9.1 um) lies below the
+// 10 um H_min, the pair's (11.5 um) above; at V* = 1e-4 both lie above.
+TEST(CaseFile, NotesBridgesThatRuptureInsideHmin) {
+  auto notes_with = [](const std::string& v, const char* what) {
+    const ResolvedCase rc = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=" + v});
+    int n = 0;
+    for (const auto& note : rc.notes)
+      n += note.find(std::string("the ") + what + " rupture distance") != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(notes_with("1e-5", "particle-wall"), 1);
+  EXPECT_EQ(notes_with("1e-5", "particle-particle"), 0);
+  EXPECT_EQ(notes_with("1e-4", "particle-wall"), 0);
+  const ResolvedCase h = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-5", "liquid.h_min=2e-5"});
+  int both = 0;
+  for (const auto& note : h.notes) both += note.find("rupture distance H_cr") != std::string::npos;
+  EXPECT_EQ(both, 2);
 }
 
 TEST(CaseFile, LiquidDefaultsFollowModelMd) {
