@@ -6,6 +6,7 @@ add_library(wetbed_io STATIC
   checkpoint.cpp
   convergence.cpp
   engine_identity.cpp
+  folder_lock.cpp
   hdf5.cpp
   initial_state.cpp
   interrupt.cpp
@@ -13,6 +14,7 @@ add_library(wetbed_io STATIC
   report.cpp
   run_output.cpp
   runner.cpp
+  text_file.cpp
   sweep.cpp
   xdmf.cpp)
 target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,8 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -205,23 +207,51 @@ void read_liquid(Reader& r, Scene& s) {
   }
 }
 
-// A run note where a bridge's rupture distance lies at or below H_min: such bridges
-// exist only at gaps where the force laws are evaluated at H_min (MODEL.md 2).
-void note_short_bridges(const Scene& s, ResolvedCase& out) {
+// The pendular bridge model (eq. 13-20) holds while the bridges on one sphere stay apart:
+// refused where a pair bridge's half-filling angle at contact, phi = (4 V/(pi R^3))^(1/4)
+// (eq. 15 at H -> 0), exceeds 30 degrees (neighbouring bridges of a packed sphere merge
+// there: the funicular regime), warned from 15 degrees (V* ~ 6e-3 with 12 half-bridges).
+constexpr double pendular_limit = std::numbers::pi / 6.0, pendular_warning = std::numbers::pi / 12.0;
+
+// Bridges that the model cannot describe are refused, bridges that rupture inside H_min
+// are noted: they exist only at gaps where the force laws are evaluated at H_min.
+void check_bridges(Reader& r, const Scene& s, ResolvedCase& out) {
   const Liquid& q = s.liquid;
   if (!q.wet() || !(s.diameter > 0.0)) return;
   const BridgeConstants c = BridgeConstants::from(q);
   const double radius = 0.5 * s.diameter;
-  const double h_pair = kernels::rupture_distance(q.contact_angle, c.pair_volume(radius, radius));
-  const double h_wall = kernels::rupture_distance(q.contact_angle, c.wall_volume(radius));
-  for (auto [what, h] : {std::pair{"particle-particle", h_pair}, std::pair{"particle-wall", h_wall}}) {
-    if (std::string(what) == "particle-wall" && !q.wall_bridges) continue;
-    if (h <= q.h_min)
-      out.notes.push_back(fmt::format("liquid: the {} rupture distance H_cr = {} m lies at or below "
-                                      "liquid.h_min = {} m: these bridges exist only at gaps below "
-                                      "H_min, where every force law is evaluated at H_min",
-                                      what, format_number(h), format_number(q.h_min)));
+  const double v_pair = c.pair_volume(radius, radius);
+  const double phi = std::pow(4.0 * v_pair / (std::numbers::pi * std::pow(radius, 3)), 0.25);
+  const double v_limit = q.relative_volume * std::pow(pendular_limit / phi, 4);
+  if (phi > pendular_limit) {
+    r.fail("liquid.relative_volume",
+           fmt::format("V* = {} makes pair bridges with a half-filling angle of {:.0f} degrees at contact; "
+                       "the pendular bridge model holds below {:.0f} degrees, where the bridges on one "
+                       "sphere stay apart (V* < {:.2g} with liquid.bridge_volume_fraction = {})",
+                       format_number(q.relative_volume), phi * 180.0 / std::numbers::pi,
+                       pendular_limit * 180.0 / std::numbers::pi, v_limit,
+                       format_number(q.bridge_volume_fraction)));
+    return;
   }
+  if (phi > pendular_warning)
+    out.warnings.push_back(fmt::format("liquid.relative_volume = {}: pair bridges fill {:.0f} degrees of "
+                                       "the sphere at contact, near the end of the pendular regime "
+                                       "({:.0f} degrees, V* = {:.2g})",
+                                       format_number(q.relative_volume), phi * 180.0 / std::numbers::pi,
+                                       pendular_limit * 180.0 / std::numbers::pi, v_limit));
+  const double h_pair = kernels::rupture_distance(q.contact_angle, v_pair);
+  const double h_wall = kernels::rupture_distance(q.contact_angle, c.wall_volume(radius));
+  if (!(q.h_min < h_pair)) {
+    r.fail("liquid.h_min", fmt::format("{} m is not below the pair bridges' rupture distance H_cr = {} m: "
+                                       "no bridge could act outside the H_min clamp (the paper's 1e-5 m "
+                                       "is a surface roughness)", format_number(q.h_min), format_number(h_pair)));
+    return;
+  }
+  if (q.wall_bridges && h_wall <= q.h_min)
+    out.notes.push_back(fmt::format("liquid: the particle-wall rupture distance H_cr = {} m lies at or "
+                                    "below liquid.h_min = {} m: wall bridges exist only at gaps below "
+                                    "H_min, where every force law is evaluated at H_min",
+                                    format_number(h_wall), format_number(q.h_min)));
 }
 
 // liquid.lubrication: "explicit", "implicit", or "auto" (implicit exactly when the
@@ -469,6 +499,11 @@ void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
   const double ratio = g.dt / s.dt;
   if (s.dt_bound == TimeStepBound::Explicit) {
     const double n = std::round(ratio);
+    if (!(n <= static_cast<double>(std::numeric_limits<int>::max()))) {
+      r.fail("run.dt", fmt::format("{} s makes {:.3g} particle steps per gas step of {} s: more than "
+                                   "any run can make", format_number(s.dt), ratio, format_number(g.dt)));
+      return;
+    }
     if (n < 1.0 || std::abs(ratio - n) > 1e-9 * ratio) {
       r.fail("run.dt", fmt::format("{} s must divide gas.dt = {} s into a whole number of particle "
                                    "steps (it gives {:.6g}); try {} s or \"auto\"",
@@ -477,6 +512,13 @@ void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
       return;
     }
     g.substeps = static_cast<int>(n);
+    return;
+  }
+  // At most 2^31 - 1 particle steps per gas step (an int); far more than any sensible case.
+  if (!(std::ceil(ratio * (1.0 - 1e-12)) <= static_cast<double>(std::numeric_limits<int>::max()))) {
+    r.fail("gas.dt", fmt::format("{} s would take {:.3g} particle steps of {} s each: more than any "
+                                 "run can make (check material.normal_stiffness and run.dt)",
+                                 format_number(g.dt), ratio, format_number(s.dt)));
     return;
   }
   g.substeps = static_cast<int>(std::ceil(ratio * (1.0 - 1e-12)));
@@ -570,6 +612,62 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
       out.warnings.push_back(fmt::format("run.dt = {} s is above t_c/10 = {} s: stable but inaccurate "
                                          "contacts; t_c/20 is recommended",
                                          format_number(*dt), format_number(t_c / 10.0)));
+  }
+}
+
+// What a case asks of the machine, refused before any work where no run could give it.
+// The rate is generous (about 4 x the engine's fastest on 2 cores), so that a refusal
+// is beyond doubt; the memory per particle, neighbour cell and gas cell is an upper
+// bound of the engine's (summary.json's memory_parts: ~460-660 B per particle).
+constexpr double generous_rate = 1e8;             // particle-steps per second
+constexpr double longest_run = 365.0 * 86400.0;   // s of wall time
+constexpr double longest_record = 86400.0;        // s of wall time between records
+constexpr double bytes_per_particle = 1000.0, bytes_per_grid_cell = 32.0, bytes_per_gas_cell = 1000.0;
+
+std::string wall_time_text(double seconds) {
+  if (seconds < 86400.0 * 365.0 * 10.0) return fmt::format("{:.3g} days", seconds / 86400.0);
+  return fmt::format("{:.3g} years", seconds / (86400.0 * 365.0));
+}
+
+void check_resources(Reader& r, const Scene& s) {
+  if (!(s.dt > 0.0) || !std::isfinite(s.dt)) {
+    r.fail("run.dt", fmt::format("the particle time step came out as {} s: it must be a finite number "
+                                 "> 0 (check material.normal_stiffness and the density)", format_number(s.dt)));
+    return;
+  }
+  const double n = std::max(1.0, static_cast<double>(s.particle_count));
+  const double steps = s.duration / s.dt;
+  if (!(steps * n / generous_rate <= longest_run))
+    r.fail("run.duration", fmt::format("{} s takes {:.3g} steps of {} s: {} of wall time for {} particles "
+                                       "even at {:.0e} particle-steps/s",
+                                       format_number(s.duration), steps, format_number(s.dt),
+                                       wall_time_text(steps * n / generous_rate), s.particle_count,
+                                       generous_rate));
+  const double per_record = s.timeseries_interval / s.dt;
+  if (!(per_record * n / generous_rate <= longest_record))
+    r.fail("output.timeseries_interval",
+           fmt::format("{} s is {:.3g} steps of {} s: {} of wall time between records (and checkpoints) "
+                       "even at {:.0e} particle-steps/s", format_number(s.timeseries_interval), per_record,
+                       format_number(s.dt), wall_time_text(per_record * n / generous_rate), generous_rate));
+  // Memory: particles, the neighbour search's cells (at least a diameter plus the skin
+  // wide) and the gas cells, against the machine's memory.
+  double grid_cells = 1.0, gas_cells = 0.0;
+  for (int a = 0; a < 3; ++a) grid_cells *= std::max(1.0, std::floor(s.box[a] / (s.diameter + s.skin)));
+  if (s.gas.enabled) gas_cells = static_cast<double>(s.gas.cells[0]) * s.gas.cells[1] * s.gas.cells[2];
+  const double parts[3] = {n * bytes_per_particle, grid_cells * bytes_per_grid_cell, gas_cells * bytes_per_gas_cell};
+  const double need = parts[0] + parts[1] + parts[2];
+  const double have = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  // The Morton-ordered grid indexes cells by int and by 21 bits per axis.
+  bool grid_too_fine = grid_cells > static_cast<double>(std::numeric_limits<int>::max());
+  for (int a = 0; a < 3; ++a) grid_too_fine |= s.box[a] / (s.diameter + s.skin) > 2097152.0;
+  if (need > have || grid_too_fine) {
+    const char* key = parts[1] >= parts[0] && parts[1] >= parts[2] ? "box.size"
+                      : parts[2] >= parts[0] ? "gas.cells" : "particles.count";
+    r.fail(key, fmt::format("the case needs about {:.3g} GB ({} particles, {:.3g} neighbour-search cells of "
+                            "{} m, {:.3g} gas cells){}; this machine has {:.3g} GB",
+                            need / 1e9, s.particle_count, grid_cells, format_number(s.diameter + s.skin),
+                            gas_cells, grid_too_fine ? ", more cells than the neighbour grid can index" : "",
+                            have / 1e9));
   }
 }
 
@@ -692,7 +790,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
                                        format_number(*v) + ")");
   }
   read_liquid(r, s);
-  if (r.ok()) note_short_bridges(s, out);
+  if (r.ok()) check_bridges(r, s, out);
   read_gas(r, s, geometry_ok);
   if (s.floor_vibration.amplitude > 0.0 && (s.gas.enabled || s.liquid.wet()))
     r.fail("walls.vibration_amplitude", "a vibrating floor works in dry scenes without gas only (the gas "
@@ -717,6 +815,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
     if (!(*v >= 0.0)) r.fail("output.checkpoint_interval", "must be >= 0 s (0: only when interrupted)");
   }
   read_analysis(r, s, out, physics_ok);
+  if (r.ok()) check_resources(r, s);
   r.check_unknown();
   if (!r.ok()) throw CaseError(r.problems());
   std::ostringstream text;

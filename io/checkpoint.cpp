@@ -1,7 +1,16 @@
 #include "io/checkpoint.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "io/hdf5.hpp"
 #include "io/engine_identity.hpp"
@@ -10,16 +19,72 @@ namespace wetbed::io {
 
 namespace {
 constexpr const char* format_name = "wetbed checkpoint 1";
+
+// Integrity: the file's first 512 bytes (an HDF5 user block, which HDF5 skips) hold
+// "wetbed checkpoint digest <hex> bytes <n>\n" and zeros; the digest is 64-bit FNV-1a over
+// every byte after the block. A changed, truncated or extended file fails the check.
+constexpr std::size_t user_block = 512;
+constexpr const char* digest_magic = "wetbed checkpoint digest ";
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(data[k]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
 }
 
-std::string checkpoint_path(const std::string& out_dir, const std::string& case_name) {
-  return (std::filesystem::path(out_dir) / (case_name + ".checkpoint.h5")).string();
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot be read: " + std::strerror(errno));
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": reading failed: " + std::strerror(errno));
+  return bytes;
 }
 
-void write_checkpoint(const std::string& path, const Checkpoint& c) {
-  const std::string tmp = path + ".tmp";
+std::string block_text(std::uint64_t digest, std::size_t bytes) {
+  return fmt::format("{}{:016x} bytes {}\n", digest_magic, digest, bytes);
+}
+
+// Verifies a checkpoint's digest. False for a file written before digests (an HDF5
+// signature at byte 0); throws naming the file when the digest does not hold.
+bool verify_digest(const std::string& path) {
+  const std::string bytes = read_file(path);
+  static const char hdf5_signature[] = "\x89HDF\r\n\x1a\n";
+  if (bytes.compare(0, 8, hdf5_signature, 8) == 0) return false;
+  auto damaged = [&](const std::string& why) {
+    return std::runtime_error(path + ": the checkpoint is damaged (" + why + "); it is refused, and the "
+                              "run's files are left as they are");
+  };
+  if (bytes.size() < user_block || bytes.compare(0, std::strlen(digest_magic), digest_magic) != 0)
+    throw damaged("its integrity block is missing or changed");
+  const std::size_t rest = bytes.size() - user_block;
+  const std::string expect = block_text(fnv1a(bytes.data() + user_block, rest), rest);
+  if (bytes.compare(0, expect.size(), expect) != 0)
+    throw damaged("its contents do not match the digest written with it: changed or truncated since");
+  for (std::size_t k = expect.size(); k < user_block; ++k)
+    if (bytes[k] != '\0') throw damaged("its integrity block is changed");
+  return true;
+}
+
+void write_digest(const std::string& path) {
+  const std::string bytes = read_file(path);
+  if (bytes.size() < user_block) throw std::runtime_error(path + ": shorter than its user block");
+  const std::size_t rest = bytes.size() - user_block;
+  std::string block = block_text(fnv1a(bytes.data() + user_block, rest), rest);
+  block.resize(user_block, '\0');
+  std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
+  out.seekp(0);
+  out.write(block.data(), static_cast<std::streamsize>(block.size()));
+  out.flush();
+  if (!out) throw std::runtime_error(path + ": writing its digest failed: " + std::strerror(errno));
+}
+
+// The checkpoint written to `tmp` with its digest, and verified as it lies on disk.
+void write_verified(const std::string& tmp, const Checkpoint& c) {
   {
-    h5::File f = h5::File::create(tmp);
+    h5::File f = h5::File::create(tmp, user_block);
     const hid_t meta = f.group("/meta");
     h5::write_attribute(meta, "format", std::string(format_name));
     h5::write_attribute(meta, "wetbed_version", std::string(WETBED_VERSION));
@@ -42,12 +107,37 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     f.flush();
     f.close();
   }
+  // The previous checkpoint stays until this one is verified as it lies on disk.
+  write_digest(tmp);
+  if (const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  verify_digest(tmp);
+}
+
+}  // namespace
+
+std::string checkpoint_path(const std::string& out_dir, const std::string& case_name) {
+  return (std::filesystem::path(out_dir) / (case_name + ".checkpoint.h5")).string();
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write_verified(tmp, c);
+  } catch (...) {  // a full disk: no temporary file left behind, the previous one whole
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
   std::filesystem::rename(tmp, path);
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such checkpoint file");
   Checkpoint c;
+  c.verified = verify_digest(path);
   try {
     h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                     "opening " + path + " (not an HDF5 file?)");

@@ -1,7 +1,7 @@
 #pragma once
 // Checkpoints (issue 8): <run>.checkpoint.h5 beside the run's outputs, written at
-// output.checkpoint_interval of simulated time and when a run is interrupted (SIGINT,
-// SIGTERM), always at a time-series record. `wetbed run --resume FILE` continues from one
+// output.checkpoint_interval of simulated time (at a time-series record) and when a run
+// is interrupted (SIGINT, SIGTERM; at the step it stopped). `wetbed run --resume FILE` continues from one
 // and gives the same bytes (particles, gas, time series, snapshots, analyses) as the run
 // never stopped; a sweep resumes its unfinished runs from theirs.
 //
@@ -12,8 +12,10 @@
 //   /state/real/*   the simulation's and the analyses' state (engine StateArchive), and the
 //   /state/int/*    output's (output.frame_times, output.last_events)
 //
-// The file is written under a temporary name and renamed, so a crash while writing leaves
-// the previous checkpoint whole.
+// Integrity: the first 512 bytes (an HDF5 user block) hold a digest of every byte after
+// them; read_checkpoint refuses a file whose digest fails before anything is touched. The
+// file is written under a temporary name, verified as it lies on disk and only then
+// renamed over the previous one, so a crash or a full disk leaves the previous whole.
 #include <cstdint>
 #include <string>
 
@@ -29,6 +31,7 @@ struct Checkpoint {
   double time = 0.0;
   std::int64_t records = 0, snapshots = 0;
   double wall_seconds = 0.0;  // of the run up to the checkpoint
+  bool verified = false;      // its digest held (false: written before digests)
   StateArchive state;
 };
 
@@ -36,7 +39,8 @@ struct Checkpoint {
 std::string checkpoint_path(const std::string& out_dir, const std::string& case_name);
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
-// Throws std::runtime_error naming the file and the reason when it is no checkpoint.
+// Throws std::runtime_error naming the file and the reason when it is no checkpoint or a
+// damaged one. A checkpoint from before digests is read unverified (verified = false).
 Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace wetbed::io

@@ -1,17 +1,31 @@
 #include "io/hdf5.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <numeric>
 
 namespace wetbed::io::h5 {
 
 namespace {
+// The system's reason for a failed call, where it is one a user can act on (the disk
+// full, a file-size limit, no permission); HDF5's own error stack is never printed.
+std::string system_reason() {
+  const int e = errno;
+  switch (e) {
+    case ENOSPC: case EFBIG: case EDQUOT: case EIO: case EROFS: case EACCES: case EPERM:
+      return std::string(": ") + std::strerror(e);
+    default:
+      return "";
+  }
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw Error("HDF5: " + what + " failed");
+  if (status < 0) throw Error("HDF5: " + what + " failed" + system_reason());
 }
 }  // namespace
 
 Handle::Handle(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
-  if (id < 0) throw Error("HDF5: " + what + " failed");
+  if (id < 0) throw Error("HDF5: " + what + " failed" + system_reason());
 }
 
 Handle& Handle::operator=(Handle&& o) noexcept {
@@ -85,13 +99,16 @@ void RowSeries::append(const void* row) {
   ++rows_;
 }
 
-File File::create(const std::string& path) {
+File File::create(const std::string& path, hsize_t userblock) {
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
   check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST),
         "choosing the file format");
+  Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "file creation properties");
+  if (userblock > 0) check(H5Pset_userblock(creation.get(), userblock), "reserving the user block");
   File f;
-  f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
+  f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get()), H5Fclose,
                    "creating " + path);
+  f.path_ = path;
   return f;
 }
 
@@ -101,6 +118,7 @@ File File::open_rw(const std::string& path) {
         "choosing the file format");  // what SWMR needs when writing resumes
   File f;
   f.file_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), H5Fclose, "opening " + path);
+  f.path_ = path;
   return f;
 }
 
@@ -115,7 +133,7 @@ hid_t File::group(const std::string& path) {
 }
 
 void File::start_swmr() { check(H5Fstart_swmr_write(file_.get()), "starting SWMR writing"); }
-void File::flush() { check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), "flushing"); }
+void File::flush() { check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), "writing " + path_ + " (flushing)"); }
 void File::close() {
   groups_.clear();
   file_.reset();

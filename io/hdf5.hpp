@@ -85,7 +85,9 @@ class RowSeries {
 class File {
  public:
   // Create (truncate) a file in the newest format, as SWMR needs.
-  static File create(const std::string& path);
+  // userblock: bytes reserved at the start of the file for the caller (0, or a power of
+  // two >= 512), which HDF5 skips.
+  static File create(const std::string& path, hsize_t userblock = 0);
   // Open an existing file for reading and writing (not SWMR), e.g. to add a summary.
   static File open_rw(const std::string& path);
   hid_t id() const { return file_.get(); }
@@ -96,6 +98,7 @@ class File {
 
  private:
   Handle file_;
+  std::string path_;
   std::vector<std::pair<std::string, Handle>> groups_;
 };
 

@@ -19,7 +19,7 @@ void install_interrupt_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  // SA_RESETHAND: a second Ctrl-C (a run stuck before its next record) kills at once;
+  // SA_RESETHAND: a second Ctrl-C (a run stuck in a step) kills at once;
   // SA_RESTART: system calls the signal interrupts are restarted, not failed with EINTR.
   sa.sa_flags = SA_RESETHAND | SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);

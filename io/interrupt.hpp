@@ -1,6 +1,7 @@
 #pragma once
-// SIGINT / SIGTERM: a run stops at its next time-series record, writes its last snapshot,
-// its analyses and its summary (status "interrupted"), and the command exits 128 + signal.
+// SIGINT / SIGTERM: a run stops between two steps within about a second of wall time,
+// writes a checkpoint there, its last snapshot, its analyses and its summary (status
+// "interrupted"), and the command exits 128 + signal.
 namespace wetbed::io {
 
 // Installs the handlers (idempotent). The handler only sets a flag; a second signal of

@@ -7,6 +7,7 @@
 //   mpirun -np P wetbed sweep SWEEP.toml [--threads N]   runs spread over MPI ranks
 //   wetbed report RUN.h5 [RUN.h5 ...] [--json]
 //   wetbed convergence CASE.toml --vary KEY=V1,V2,... [--set ...] [--out DIR] [--threads N]
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -26,8 +27,11 @@
 #include "io/runner.hpp"
 #include "io/sweep.hpp"
 #include "io/sweep_mpi.hpp"
+#include "io/text_file.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int wetbed_main(int argc, char** argv) {
   using namespace wetbed::io;
   CLI::App app{"wetbed: wet cohesive particles in gas-fluidised beds (CFD-DEM)"};
   app.set_version_flag("--version", std::string(WETBED_VERSION));
@@ -144,6 +148,9 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "wetbed run --resume: {}\n", e.what());
       return exit_bad_input;
     }
+    if (!checkpoint->verified)
+      fmt::print(stderr, "wetbed run --resume: note: {} was written before checkpoints carried a digest; "
+                         "it is continued unverified\n", resume_path);
     if (out_dir.empty()) out_dir = checkpoint->out_dir;
   }
   ResolvedCase rc;
@@ -176,5 +183,32 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {
     fmt::print(stderr, "wetbed: output failed: {}\n", e.what());
     return exit_run_failed;
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "wetbed: output failed: {}\n", e.what());
+    return exit_run_failed;
   }
+}
+
+}  // namespace
+
+// Every failure ends in our message and exit 1 (2 for refused input, from wetbed_main):
+// no exception escapes, std::bad_alloc included, and HDF5 prints no error stack of its
+// own (h5::Error says what failed in our words). A file-size limit (RLIMIT_FSIZE) makes
+// writes fail with EFBIG, as a full disk does, instead of killing the process.
+int main(int argc, char** argv) {
+  // After a failed write (a full disk) HDF5 cannot close the file, and its own exit
+  // handler would crash on it: our handles close every file that can be closed.
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::signal(SIGXFSZ, SIG_IGN);
+  try {
+    return wetbed_main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("wetbed: out of memory: the run needs more memory than the machine could give\n", stderr);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wetbed: failed: %s\n", e.what());
+  } catch (...) {
+    std::fputs("wetbed: failed with an unknown error\n", stderr);
+  }
+  return wetbed::io::exit_run_failed;
 }

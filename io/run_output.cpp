@@ -9,6 +9,7 @@
 #include "io/analysis_output.hpp"
 #include "io/engine_identity.hpp"
 #include "io/json.hpp"
+#include "io/text_file.hpp"
 #include "io/xdmf.hpp"
 
 namespace wetbed::io {
@@ -98,17 +99,6 @@ const std::vector<XdmfArray>& wet_snapshot_arrays() {
   return arrays;
 }
 
-// Write a small file whole: temporary name, then rename.
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 
 // The run file of a checkpointed run, rewritten whole without what its end added
 // (/summary, /analysis): a run killed while writing leaves its file marked open under
@@ -117,7 +107,7 @@ void write_text_file(const std::string& path, const std::string& text) {
 void copy_for_resume(const std::string& path) {
   if (!std::filesystem::exists(path)) throw h5::Error(path + ": the run file of the checkpoint is missing");
   const std::string tmp = path + ".resume.tmp";
-  {
+  try {
     // SWMR reading opens a file whose writer was killed while writing it; a file killed
     // while open without SWMR (in its closing summary) needs its flags cleared first.
     hid_t id = H5I_INVALID_HID;
@@ -149,6 +139,10 @@ void copy_for_resume(const std::string& path) {
         throw h5::Error(path + ": copying /" + name + " to resume the run failed");
     }
     dst.close();
+  } catch (...) {  // a full disk: the run file stays as it was, no temporary copy left
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
   }
   std::filesystem::rename(tmp, path);
 }

@@ -1,6 +1,7 @@
 #include "io/runner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "engine/packing.hpp"
 #include "io/checkpoint.hpp"
 #include "io/initial_state.hpp"
+#include "io/folder_lock.hpp"
 #include "io/interrupt.hpp"
 #include "io/progress.hpp"
 
@@ -142,6 +144,11 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   for (const auto& w : rc.warnings) spdlog::warn("{}", w);
 
   install_interrupt_handlers();
+  FolderLock lock;  // before anything in the folder is touched
+  if (std::string why; !lock.acquire(out_dir, why)) {
+    fmt::print(stderr, "wetbed: run {} refused: {}\n", rc.name, why);
+    return exit_bad_input;
+  }
   const Checkpoint* resume = options.resume;
   std::unique_ptr<Simulation> sim;
   try {
@@ -190,6 +197,7 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
 
   Progress progress(rc.name, static_cast<double>(total) * scene.dt, sim->particles().size(),
                     options.quiet, sim->time());
+  int failed_checkpoints = 0;
   auto write_ckpt = [&] {
     Checkpoint c;
     c.case_toml = rc.resolved_toml;
@@ -205,9 +213,11 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     output.save_state(c);
     try {  // a checkpoint that cannot be written (disk full) must not end a long run
       write_checkpoint(ckpt_path, c);
+      failed_checkpoints = 0;
     } catch (const std::exception& e) {
-      fmt::print(stderr, "wetbed: run {}: the checkpoint at step {} was not written: {}\n", rc.name,
-                 sim->step(), e.what());
+      if (failed_checkpoints++ == 0)  // one message until a checkpoint is written again
+        fmt::print(stderr, "wetbed: run {}: the checkpoint at step {} was not written (the run goes on; "
+                           "the previous checkpoint, if any, stays): {}\n", rc.name, sim->step(), e.what());
     }
   };
   RunSummary summary;
@@ -224,12 +234,26 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
     fmt::print(stderr, "wetbed: resuming {} at step {} (t = {:.6g} s) from {}\n", rc.name, sim->step(),
                sim->time(), options.resume_path);
   }
+  // Steps go in chunks of about a tenth of a second of wall time, so that a signal is
+  // answered within about a second wherever the run is (a record may be hours of steps
+  // away). Chunks do not change the bits: advance(n) is n single steps.
+  std::int64_t chunk = 1;
+  auto advance_to = [&](std::int64_t target) {
+    using Clock = std::chrono::steady_clock;
+    while (sim->step() < target && interrupt_signal() == 0) {
+      const Clock::time_point t0 = Clock::now();
+      sim->advance(std::min(chunk, target - sim->step()));
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (seconds < 0.05) chunk = std::min<std::int64_t>(2 * chunk, std::int64_t{1} << 40);
+      else if (seconds > 0.2) chunk = std::max<std::int64_t>(1, chunk / 2);
+    }
+  };
   try {
     while (sim->step() < total) {
       const std::int64_t s = sim->step();
       const std::int64_t next =
           std::min({total, (s / ts_every + 1) * ts_every, (s / snap_every + 1) * snap_every});
-      sim->advance(next - s);
+      advance_to(next);
       if (sim->step() % ts_every == 0 || sim->step() == total) {
         last = sim->diagnostics();
         record(last);
@@ -244,9 +268,10 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
         output.snapshot(*sim);
         last_snapshot = sim->step();
       }
-      const bool at_record = sim->step() % ts_every == 0;
       if (ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
-      if (const int sig = interrupt_signal(); sig != 0 && at_record && sim->step() < total) {
+      // A signal stops the run at the step it arrived in (a record or not): the checkpoint
+      // there continues it with the same bytes.
+      if (const int sig = interrupt_signal(); sig != 0 && sim->step() < total) {
         stop_signal = sig;
         if (ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
         progress.finish();

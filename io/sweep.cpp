@@ -19,6 +19,7 @@
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/engine_identity.hpp"
+#include "io/folder_lock.hpp"
 #include "io/hdf5.hpp"
 #include "io/interrupt.hpp"
 #include "io/json.hpp"
@@ -306,6 +307,11 @@ int finish_sweep(const SweepPlan& plan, const SweepOptions& options) {
 int run_sweep(const std::string& path, const SweepOptions& options) {
   SweepPlan plan;
   if (!plan_sweep(path, options, plan, true)) return exit_bad_input;
+  FolderLock lock;  // one sweep at a time into its folder (each run also locks its own)
+  if (std::string why; !lock.acquire(plan.out_dir, why)) {
+    fmt::print(stderr, "wetbed sweep {}: refused: {}\n", path, why);
+    return exit_bad_input;
+  }
   std::vector<Entry>& entries = plan.entries;
   const std::vector<std::size_t>& todo = plan.todo;
   const int cores = options.threads > 0 ? options.threads

@@ -5,9 +5,9 @@
 // finishes a run reports it and takes the next. Each run uses its rank's own TBB threads
 // (--threads, or the node's cores shared by the ranks on the node). Results land in the
 // sweep's output folder as with the plain sweep; rank 0 writes sweep.json and the table.
-// A signal stops every rank's running case at its next record with a checkpoint (mpirun and
-// srun forward SIGTERM to every rank, then kill after a grace period: the periodic
-// checkpoints cover a case that does not reach its record in time); running the sweep
+// A signal stops every rank's running case within about a second with a checkpoint
+// (mpirun and srun forward SIGTERM to every rank, then kill after a grace period: the
+// periodic checkpoints cover a case that cannot write its checkpoint in time); running the sweep
 // again resumes them. A signal to rank 0 alone only stops the handing out of runs.
 #include "io/sweep_mpi.hpp"
 

@@ -1,12 +1,12 @@
 #include "io/xdmf.hpp"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+#include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
+
+#include "io/text_file.hpp"
 
 namespace wetbed::io {
 
@@ -37,10 +37,8 @@ std::string data_item(const std::string& h5_name, const XdmfArray& a, std::size_
 void write_particle_xdmf(const std::string& path, const std::string& h5_name, std::size_t n,
                          const std::vector<double>& frame_times,
                          const std::vector<XdmfArray>& arrays) {
-  const std::string tmp = path + ".tmp";
+  std::ostringstream out;
   {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
     const std::size_t frames = frame_times.size();
     out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
            "<Xdmf Version=\"2.0\">\n  <Domain>\n"
@@ -60,18 +58,15 @@ void write_particle_xdmf(const std::string& path, const std::string& h5_name, st
       out << "    </Grid>\n";
     }
     out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  std::filesystem::rename(tmp, path);
+  write_text_file(path, out.str());
 }
 
 void write_gas_xdmf(const std::string& path, const std::string& h5_name,
                     const std::array<int, 3>& cells, const std::array<double, 3>& spacing,
                     const std::vector<double>& frame_times) {
-  const std::string tmp = path + ".tmp";
+  std::ostringstream out;
   {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
     const std::size_t frames = frame_times.size();
     const std::string dims = fmt::format("{} {} {}", cells[2], cells[1], cells[0]);
     auto slab = [&](std::size_t f, const char* name, int comp) {
@@ -108,9 +103,8 @@ void write_gas_xdmf(const std::string& path, const std::string& h5_name,
       out << "    </Grid>\n";
     }
     out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  std::filesystem::rename(tmp, path);
+  write_text_file(path, out.str());
 }
 
 }  // namespace wetbed::io

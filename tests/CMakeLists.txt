@@ -45,6 +45,12 @@ add_test(NAME restart COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/r
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(restart PROPERTIES TIMEOUT 600)
 
+# Hostile input and faults (issue 31): refusals, prompt signals, damaged checkpoints,
+# one writer per folder, a full disk, a fuzz of the shipped cases.
+add_test(NAME faults COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.py
+         --wetbed $<TARGET_FILE:wetbed>)
+set_tests_properties(faults PROPERTIES TIMEOUT 600)
+
 # MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes. Not in
 # the sanitizer build: OpenMPI patches the allocator (its memory hooks) under ASan's
 # interceptors; the MPI path is the plain sweep's code plus messages, tested here in

@@ -214,9 +214,10 @@ TEST(CaseFile, BridgeVolumeFractionSetsTheBridgeVolumes) {
   EXPECT_NEAR(l.wall_volume(r), 0.05 * v_liq, 1e-15 * v_liq);
 }
 
-// A run note where H_cr <= H_min (MODEL.md 2): at V* = 1e-5 the wall bridge's rupture
-// distance (V_lb = V_liq/12: H_cr = (pi d^3/6 1e-5 / 12)^(1/3) = 9.1 um) lies below the
-// 10 um H_min, the pair's (11.5 um) above; at V* = 1e-4 both lie above.
+// A run note where the wall bridges' H_cr <= H_min (MODEL.md 2): at V* = 1e-5 their
+// rupture distance (V_lb = V_liq/12: H_cr = (pi d^3/6 1e-5 / 12)^(1/3) = 9.1 um) lies below
+// the 10 um H_min, the pair's (11.5 um) above; at V* = 1e-4 both lie above. An H_min at or
+// above the pair bridges' H_cr is refused (no bridge would act outside the clamp).
 TEST(CaseFile, NotesBridgesThatRuptureInsideHmin) {
   auto notes_with = [](const std::string& v, const char* what) {
     const ResolvedCase rc = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=" + v});
@@ -228,10 +229,26 @@ TEST(CaseFile, NotesBridgesThatRuptureInsideHmin) {
   EXPECT_EQ(notes_with("1e-5", "particle-wall"), 1);
   EXPECT_EQ(notes_with("1e-5", "particle-particle"), 0);
   EXPECT_EQ(notes_with("1e-4", "particle-wall"), 0);
-  const ResolvedCase h = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-5", "liquid.h_min=2e-5"});
-  int both = 0;
-  for (const auto& note : h.notes) both += note.find("rupture distance H_cr") != std::string::npos;
-  EXPECT_EQ(both, 2);
+  EXPECT_EQ(notes_with("1e-5", "particle-particle"), 0);
+  expect_refused({"liquid.relative_volume=1e-5", "liquid.h_min=2e-5"}, "liquid.h_min",
+                 "not below the pair bridges' rupture distance H_cr = 1.1[0-9]*e-05 m");
+  expect_refused({"liquid.relative_volume=1e-4", "liquid.h_min=1e300"}, "liquid.h_min", "1e\\+300 m is not below");
+}
+
+// The pendular bridge model's bound (MODEL.md 2): a half-filling angle at contact
+// phi = (4 V/(pi R^3))^(1/4) = (8 V*/9)^(1/4) with 12 half-bridges, refused above 30
+// degrees (V* > 9/8 (pi/6)^4 = 0.0847), warned above 15 degrees (V* > 0.0053).
+TEST(CaseFile, RefusesBridgesBeyondThePendularRegime) {
+  expect_refused({"liquid.relative_volume=0.999"}, "liquid.relative_volume",
+                 "half-filling angle of 56 degrees.*below 30 degrees.*V\\* < 0.085");
+  expect_refused({"liquid.relative_volume=0.086"}, "liquid.relative_volume", "of 30 degrees");
+  EXPECT_TRUE(problems(valid_case, {"liquid.relative_volume=0.084"}).empty());
+  const ResolvedCase big = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=0.01"});
+  ASSERT_EQ(big.warnings.size(), 1u);
+  EXPECT_THAT(big.warnings[0], testing::HasSubstr("fill 18 degrees"));
+  EXPECT_TRUE(load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=0.005"}).warnings.empty());
+  // With half the liquid per bridge the bound doubles.
+  EXPECT_TRUE(problems(valid_case, {"liquid.relative_volume=0.15", "liquid.bridge_volume_fraction=0.04"}).empty());
 }
 
 TEST(CaseFile, LiquidDefaultsFollowModelMd) {

@@ -1,0 +1,28 @@
+#pragma once
+// One writer per output folder: a run (and a sweep, and `wetbed run --resume`) holds an
+// flock on <folder>/.wetbed.lock, which names its pid, for as long as it writes there. A
+// second writer is refused before it touches anything; the lock of a process that died
+// is gone with it (the kernel releases flocks), so a stale file never blocks.
+#include <string>
+
+namespace wetbed::io {
+
+class FolderLock {
+ public:
+  FolderLock() = default;
+  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  FolderLock& operator=(FolderLock&& o) noexcept;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock();
+
+  // Creates the folder if needed and locks it. False, with `why` naming the folder and
+  // the holder's pid (or the system's reason), when that cannot be done.
+  bool acquire(const std::string& folder, std::string& why);
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace wetbed::io
