@@ -36,6 +36,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # MPI sweeps (io/sweep_mpi.cpp, the mpi test): found here so that io/ and tests/ both see it.
 if(WETBED_MPI)

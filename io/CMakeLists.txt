@@ -21,7 +21,7 @@ target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}"
   WETBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(wetbed_io PUBLIC wetbed_engine tomlplusplus::tomlplusplus fmt::fmt
-  spdlog::spdlog HDF5::HDF5 CLI11::CLI11 wetbed_flags)
+  spdlog::spdlog HDF5::HDF5 CLI11::CLI11 nlohmann_json::nlohmann_json wetbed_flags)
 
 add_executable(wetbed main.cpp)
 target_link_libraries(wetbed PRIVATE wetbed_io)

@@ -251,21 +251,26 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
   std::string csv = "setting,wall_seconds";
   for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
   csv += ",pressure_drop_mean_standard_error,pressure_drop_mean_noise\n";
-  std::string json = fmt::format("{{\n  \"case\": {},\n  \"key\": {},\n  \"reference\": {},\n  \"runs\": [",
-                                 json_string(case_path), json_string(key), json_string(ref.text));
+  Json json;
+  json["case"] = case_path;
+  json["key"] = key;
+  json["reference"] = ref.text;
+  json["runs"] = Json::array();
   fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
              settings.size(), key, ref.text);
   fmt::print("  {:>14} {:>10}", key, "wall (s)");
   for (const auto& n : names) fmt::print(" {:>26}", n + " err (order)");
   if (dp_index < static_cast<std::ptrdiff_t>(names.size())) fmt::print(" {:>22}", "pressure_drop noise");
   fmt::print("\n");
-  auto js = [](double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); };
   for (std::size_t k = 0; k < settings.size(); ++k) {
     const Setting& s = settings[k];
     fmt::print("  {:>14} {:>10.2f}", s.text + (s.earlier ? "*" : ""), s.wall);
     csv += fmt::format("{},{:.6g}", s.text, s.wall);
-    json += fmt::format("{}\n    {{\"setting\": {}, \"fineness\": {:.9g}, \"status\": \"{}\", \"wall_seconds\": {:.6g}",
-                        k ? "," : "", json_string(s.text), s.fineness, s.ok ? "completed" : "failed", s.wall);
+    Json run;
+    run["setting"] = s.text;
+    run["fineness"] = json_number(s.fineness);
+    run["status"] = s.ok ? "completed" : "failed";
+    run["wall_seconds"] = json_number(s.wall);
     for (std::size_t q = 0; q < names.size(); ++q) {
       const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
       const double o = order(k, q);
@@ -273,30 +278,32 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
                                    : fmt::format("{}{} ({})", below_noise(k, q) ? "~" : "", number(err[k][q]),
                                                  number(o)));
       csv += fmt::format(",{},{},{}", number(value), number(err[k][q]), number(o));
-      json += fmt::format(", \"{}\": {}, \"{}_error\": {}, \"{}_order\": {}", names[q], js(value), names[q],
-                          js(err[k][q]), names[q], js(o));
+      run[names[q]] = json_number(value);
+      run[names[q] + "_error"] = json_number(err[k][q]);
+      run[names[q] + "_order"] = json_number(o);
     }
     if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
       fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(noise[k]));
     fmt::print("\n");
     csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(noise[k]));
-    json += fmt::format(", \"pressure_drop_mean_standard_error\": {}, \"pressure_drop_mean_noise\": {}, "
-                        "\"done_earlier\": {}}}", js(s.pressure_drop_se), js(noise[k]), s.earlier ? "true" : "false");
+    run["pressure_drop_mean_standard_error"] = json_number(s.pressure_drop_se);
+    run["pressure_drop_mean_noise"] = json_number(noise[k]);
+    run["done_earlier"] = s.earlier;
+    json["runs"].push_back(std::move(run));
   }
-  json += "\n  ],\n  \"fitted_order\": {";
+  json["fitted_order"] = Json::object();
   fmt::print("  fitted order (least squares of log error on log h, all settings but the reference):");
   for (std::size_t q = 0; q < names.size(); ++q) {
     int used = 0;
     const double p = fitted_order(q, used);
     fmt::print("{} {} {} ({} points)", q ? ";" : "", names[q], number(p), used);
-    json += fmt::format("{}\"{}\": {}", q ? ", " : "", names[q], std::isfinite(p) ? fmt::format("{:.6g}", p) : "null");
+    json["fitted_order"][names[q]] = json_number(p);
   }
   fmt::print("\n");
-  json += "}\n}\n";
   const std::string json_path = (fs::path(out) / "convergence.json").string();
   {
     std::ofstream(fs::path(out) / "convergence.csv") << csv;
-    std::ofstream(json_path) << json;
+    std::ofstream(json_path) << json_text(json);
   }
   fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
   if (dp_index < static_cast<std::ptrdiff_t>(names.size()))

@@ -1,31 +1,20 @@
 #pragma once
-// JSON text for the files and --json outputs wetbed writes by hand (summary.json,
-// sweep.json, convergence.json, wetbed report --json): one escaper for every string.
-#include <cstdio>
+// JSON through nlohmann::json (Debian's nlohmann-json3-dev): every file and --json output
+// wetbed writes (summary.json, sweep.json, convergence.json, wetbed report --json) and
+// reads (summary.json when a sweep resumes). Keys keep the order they are set in.
+#include <cmath>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace wetbed::io {
 
-// s as a JSON string literal, quotes included: ", \ and control characters escaped.
-inline std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+using Json = nlohmann::ordered_json;
+
+// A number, or null where it is not finite (JSON has no NaN).
+inline Json json_number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// The text of a JSON document as wetbed writes it: two-space indents, a final newline.
+inline std::string json_text(const Json& j) { return j.dump(2) + "\n"; }
 
 }  // namespace wetbed::io

@@ -79,8 +79,6 @@ std::string cell(const Row& row, const RunReport& r) {
   return text;
 }
 
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null"; }
-
 }  // namespace
 
 int run_report(const std::vector<std::string>& files, bool json) {
@@ -94,20 +92,21 @@ int run_report(const std::vector<std::string>& files, bool json) {
     }
   }
   if (json) {
-    std::string out = "[";
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      const RunReport& r = runs[k];
-      out += fmt::format("{}\n  {{\"file\": {}, \"name\": {}, \"status\": {}, \"analysis\": {}, "
-                         "\"from_series\": {}", k ? "," : "", json_string(r.path), json_string(r.name), json_string(r.status),
-                         r.has_analysis ? "true" : "false", r.from_series ? "true" : "false");
+    Json out = Json::array();
+    for (const RunReport& r : runs) {
+      Json j;
+      j["file"] = r.path;
+      j["name"] = r.name;
+      j["status"] = r.status;
+      j["analysis"] = r.has_analysis;
+      j["from_series"] = r.from_series;
       for (const Row& row : rows()) {
-        out += fmt::format(", \"{}\": {}", row.key, json_number(row.value(r)));
-        if (row.error) out += fmt::format(", \"{}_err\": {}", row.key, json_number(row.error(r)));
+        j[row.key] = json_number(row.value(r));
+        if (row.error) j[std::string(row.key) + "_err"] = json_number(row.error(r));
       }
-      out += "}";
+      out.push_back(std::move(j));
     }
-    out += "\n]\n";
-    fmt::print("{}", out);
+    fmt::print("{}", json_text(out));
     return exit_ok;
   }
   std::size_t width = 16;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -412,36 +413,40 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   if (analysis) write_analysis(f.id(), *analysis);
   f.close();
 
-  std::string json = "{\n";
-  json += fmt::format("  \"status\": {},\n  \"message\": {},\n", json_string(s.status), json_string(s.message));
-  json += fmt::format("  \"h5\": {},\n", json_string(h5_path_));
-  json += fmt::format("  \"engine\": {},\n", json_string(engine_identity()));
-  json += fmt::format("  \"wall_seconds\": {:.6g},\n  \"steps\": {},\n", s.wall_seconds, s.steps);
-  json += fmt::format("  \"particle_steps_per_second\": {:.6g},\n  \"threads\": {},\n",
-                      s.particle_steps_per_second, s.threads);
-  json += fmt::format("  \"particles\": {},\n  \"weight\": {:.9g},\n  \"memory_bytes\": {}", particles_,
-                      s.weight, s.memory_bytes);
-  json += ",\n  \"memory_parts\": {";
-  for (std::size_t i = 0; i < s.memory_parts.size(); ++i)
-    json += fmt::format("{}\n    {}: {}", i ? "," : "", json_string(s.memory_parts[i].first), s.memory_parts[i].second);
-  json += s.memory_parts.empty() ? "}" : "\n  }";
-  json += ",\n  \"phase_seconds\": {";
-  for (std::size_t i = 0; i < s.phase_seconds.size(); ++i)
-    json += fmt::format("{}\n    {}: {:.6g}", i ? "," : "", json_string(s.phase_seconds[i].first), s.phase_seconds[i].second);
-  json += s.phase_seconds.empty() ? "}" : "\n  }";
-  for (const RealColumn& col : real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
-  for (const CountColumn& col : count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+  Json j;
+  j["status"] = s.status;
+  j["message"] = s.message;
+  j["h5"] = h5_path_;
+  j["engine"] = engine_identity();
+  j["wall_seconds"] = json_number(s.wall_seconds);
+  j["steps"] = s.steps;
+  j["particle_steps_per_second"] = json_number(s.particle_steps_per_second);
+  j["threads"] = s.threads;
+  j["particles"] = particles_;
+  j["weight"] = json_number(s.weight);
+  j["memory_bytes"] = s.memory_bytes;
+  j["memory_parts"] = Json::object();
+  for (const auto& [part, bytes] : s.memory_parts) j["memory_parts"][part] = bytes;
+  j["phase_seconds"] = Json::object();
+  for (const auto& [part, seconds] : s.phase_seconds) j["phase_seconds"][part] = json_number(seconds);
+  auto reals = [&](std::span<const RealColumn> cols) {
+    for (const RealColumn& col : cols) j[col.name] = json_number(d.*col.field);
+  };
+  auto counts = [&](std::span<const CountColumn> cols) {
+    for (const CountColumn& col : cols) j[col.name] = d.*col.field;
+  };
+  reals(real_columns);
+  counts(count_columns);
   if (wet_) {
-    for (const RealColumn& col : wet_real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
-    for (const CountColumn& col : wet_count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
-    for (const CountColumn& col : wet_event_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+    reals(wet_real_columns);
+    counts(wet_count_columns);
+    counts(wet_event_columns);
   }
   if (gas_) {
-    for (const RealColumn& col : gas_real_columns) json += fmt::format(",\n  \"{}\": {:.9g}", col.name, d.*col.field);
-    for (const CountColumn& col : gas_count_columns) json += fmt::format(",\n  \"{}\": {}", col.name, d.*col.field);
+    reals(gas_real_columns);
+    counts(gas_count_columns);
   }
-  json += "\n}\n";
-  write_text_file(json_path_, json);
+  write_text_file(json_path_, json_text(j));
 }
 
 }  // namespace wetbed::io

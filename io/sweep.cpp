@@ -23,6 +23,7 @@
 #include "io/hdf5.hpp"
 #include "io/interrupt.hpp"
 #include "io/json.hpp"
+#include "io/text_file.hpp"
 #include "io/progress.hpp"
 #include "io/runner.hpp"
 
@@ -66,16 +67,12 @@ bool completed_before(Entry& e, bool other_builds) {
   const fs::path dir(e.out_dir);
   const fs::path json = dir / (e.name + ".summary.json"), toml_file = dir / (e.name + ".resolved.toml");
   if (!fs::exists(json) || !fs::exists(toml_file)) return false;
-  const std::string summary = read_text(json);
-  if (summary.find("\"status\": \"completed\"") == std::string::npos) return false;
+  const Json summary = Json::parse(read_text(json), nullptr, false);  // discarded: not JSON
+  if (!summary.is_object() || summary.value("status", std::string()) != "completed") return false;
   if (read_text(toml_file) != e.rc.resolved_toml) return false;
   if (other_builds) return true;
-  // The build that finished it (summaries before session 13 do not say).
-  const std::string key = "\"engine\": \"";
-  const std::size_t at = summary.find(key);
-  const std::string earlier =
-      at == std::string::npos ? std::string("an unrecorded build")
-                              : summary.substr(at + key.size(), summary.find('"', at + key.size()) - at - key.size());
+  // The build that finished it (older summaries do not say).
+  const std::string earlier = summary.value("engine", std::string("an unrecorded build"));
   if (earlier == engine_identity()) return true;
   e.note = fmt::format("completed earlier by another build of wetbed ({}; this is {}): run again", earlier,
                        engine_identity());
@@ -106,8 +103,9 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
     if (k.str() != "sweep") problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
   for (auto&& [k, v] : *s) {
     const std::string key(k.str());
-    if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "set" && key != "out")
-      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, set, out)", path, key));
+    if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "runs" && key != "set" &&
+        key != "out")
+      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, runs, set, out)", path, key));
   }
   std::vector<std::string> common;
   if (const toml::node* n = s->get("set")) {
@@ -148,6 +146,41 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
       entries.push_back(std::move(e));
     }
     if (!a || a->empty()) problems.push_back(path + ": sweep.cases: must be a non-empty array of case files");
+  } else if (s->contains("runs")) {
+    // One case under named sets of overrides: runs = [{name = "...", set = ["k=v", ...]}, ...].
+    auto c = (*s)["case"].value<std::string>();
+    const toml::array* runs = (*s)["runs"].as_array();
+    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
+    if (s->contains("key") || s->contains("values"))
+      problems.push_back(path + ": sweep: give either key and values or runs with sweep.case, not both");
+    if (!runs || runs->empty())
+      problems.push_back(path + ": sweep.runs: must be a non-empty array of {name = \"...\", set = [...]} tables");
+    if (!c || !runs) return entries;
+    for (std::size_t k = 0; k < runs->size(); ++k) {
+      const toml::table* r = runs->get(k)->as_table();
+      const std::optional<std::string> name = r ? (*r)["name"].value<std::string>() : std::nullopt;
+      if (!name || name->empty() || safe_word(*name) != *name) {
+        problems.push_back(fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
+                                       "and '_' (its output directory)", path, k));
+        continue;
+      }
+      Entry e;
+      e.case_path = (base / *c).lexically_normal().string();
+      e.name = *name;
+      e.overrides = common;
+      for (auto&& [rk, rv] : *r)
+        if (rk.str() != "name" && rk.str() != "set")
+          problems.push_back(fmt::format("{}: sweep.runs: run {}: unknown key {} (name, set)", path, *name, rk.str()));
+      if (const toml::node* set = r->get("set")) {
+        const toml::array* a = set->as_array();
+        for (std::size_t q = 0; a && q < a->size(); ++q)
+          if (auto text = a->get(q)->value<std::string>()) e.overrides.push_back(*text);
+          else a = nullptr;
+        if (!a) problems.push_back(fmt::format("{}: sweep.runs: run {}: set must be an array of \"key=value\" "
+                                               "strings", path, *name));
+      }
+      entries.push_back(std::move(e));
+    }
   } else {
     auto c = (*s)["case"].value<std::string>();
     auto key = (*s)["key"].value<std::string>();
@@ -268,19 +301,20 @@ int finish_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const std::vector<Entry>& entries = plan.entries;
   // The sweep's own record: every run, its status and where its output is.
   fs::create_directories(plan.out_dir);
-  std::string json = "{\n  \"sweep\": " + json_string(plan.path) + ",\n  \"runs\": [";
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    const Entry& e = entries[k];
-    json += fmt::format("{}\n    {{\"name\": {}, \"case\": {}, \"status\": {}, \"h5\": {}, \"wall_seconds\": {:.6g}{}}}",
-                        k ? "," : "", json_string(e.name), json_string(e.case_path), json_string(e.status),
-                        json_string((fs::path(e.out_dir) / (e.name + ".h5")).string()), e.wall,
-                        e.rank >= 0 ? fmt::format(", \"rank\": {}", e.rank) : std::string());
+  Json j;
+  j["sweep"] = plan.path;
+  j["runs"] = Json::array();
+  for (const Entry& e : entries) {
+    Json r;
+    r["name"] = e.name;
+    r["case"] = e.case_path;
+    r["status"] = e.status;
+    r["h5"] = (fs::path(e.out_dir) / (e.name + ".h5")).string();
+    r["wall_seconds"] = json_number(e.wall);
+    if (e.rank >= 0) r["rank"] = e.rank;
+    j["runs"].push_back(std::move(r));
   }
-  json += "\n  ]\n}\n";
-  {
-    std::ofstream out(fs::path(plan.out_dir) / "sweep.json");
-    out << json;
-  }
+  write_text_file((fs::path(plan.out_dir) / "sweep.json").string(), json_text(j));
   auto count = [&](const char* status) {
     return std::count_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.status == status; });
   };

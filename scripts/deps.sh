@@ -2,20 +2,24 @@
 # Install the Debian 12 packages wetbed needs to build, test and benchmark.
 # Installs only what is missing, so a second run is a no-op. Needs root or sudo.
 #   scripts/deps.sh --peers   also LIGGGHTS 3.8, the peer of bench/peers/liggghts.py
+#   scripts/deps.sh --viz     also ParaView's pvpython (tests/cli/paraview_test.py,
+#                             scripts/render.py) and ffmpeg (scripts/animate.py's MP4)
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libtbb-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
-  libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   hdf5-tools python3 python3-numpy python3-h5py python3-matplotlib
   libopenmpi-dev openmpi-bin libbenchmark-tools python3-scipy
 )
-case "${1:-}" in
-  "") ;;
-  --peers) packages+=(liggghts) ;;
-  *) echo "deps: unknown option '$1' (scripts/deps.sh [--peers])" >&2; exit 2 ;;
-esac
+for option in "$@"; do
+  case "$option" in
+    --peers) packages+=(liggghts) ;;
+    --viz) packages+=(python3-paraview ffmpeg) ;;
+    *) echo "deps: unknown option '$option' (scripts/deps.sh [--peers] [--viz])" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -51,6 +51,11 @@ add_test(NAME faults COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fa
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(faults PROPERTIES TIMEOUT 600)
 
+# ParaView's own XDMF reader opens every output (issue 32); skipped without pvpython.
+add_test(NAME paraview COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/paraview_test.py
+         --wetbed $<TARGET_FILE:wetbed>)
+set_tests_properties(paraview PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes. Not in
 # the sanitizer build: OpenMPI patches the allocator (its memory hooks) under ASan's
 # interceptors; the MPI path is the plain sweep's code plus messages, tested here in

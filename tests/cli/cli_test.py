@@ -13,6 +13,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 import unittest
 import xml.etree.ElementTree as ET
 
@@ -373,6 +374,36 @@ class Failures(unittest.TestCase):
 SMALL_WET_BED = open(os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml")).read()
 
 
+class ReportJson(unittest.TestCase):
+    """`wetbed report --json` through nlohmann::json gives the keys and values the hand-written
+    writer gave (issue 32): tests/cli/fixtures/report_small_wet_bed.json is that writer's
+    output (9 significant digits) for the smoke case over 20 ms, a deterministic run. Every
+    key of it is still there with its value (run-only keys aside); new keys may be added.
+    Should the engine's bits change, regenerate the fixture from the same command with the
+    report of the commit before."""
+
+    def test_same_keys_and_values_as_the_hand_written_json(self):
+        with open(os.path.join(ROOT, "tests", "cli", "fixtures", "report_small_wet_bed.json")) as f:
+            before = json.load(f)[0]
+        with tempfile.TemporaryDirectory() as tmp:
+            proc = run(["run", os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml"), "--out", tmp, "--quiet",
+                        "--threads", "1", "--set", "run.duration=0.02", "--set", "analysis.average=[0.01,0.02]"])
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            rep = run(["report", "--json", os.path.join(tmp, "small_wet_bed.h5")])
+            self.assertEqual(rep.returncode, 0, rep.stderr)
+            after = json.loads(rep.stdout)[0]
+        run_only = {"file", "wall_seconds", "particle_steps_per_second"}
+        for key, value in before.items():
+            self.assertIn(key, after)
+            if key in run_only:
+                continue
+            if isinstance(value, float):
+                self.assertAlmostEqual(after[key], value, delta=1e-8 * abs(value), msg=key)
+            else:
+                self.assertEqual(after[key], value, key)
+        self.assertIn("pressure_drop_std_err", after)  # and the new figures beside them
+
+
 class GasCflLimit(unittest.TestCase):
     """A gas step longer than gas.max_cfl allows is solved in sub-steps, counted and said."""
 
@@ -550,6 +581,30 @@ class Sweep(unittest.TestCase):
         self.assertEqual(proc.returncode, 2)
         self.assertIn("liquid.relative_volume", proc.stderr)
         self.assertIn("bed-relative_volume-2.0", proc.stderr)
+
+    def test_named_runs_of_one_case(self):
+        """sweep.runs: one case under named sets of overrides (the sensitivity study's
+        form), each run in <out>/<name>/<name>.h5 with its own overrides."""
+        named = os.path.join(self.tmp.name, "named.sweep.toml")
+        with open(named, "w") as f:
+            f.write('[sweep]\ncase = "bed.toml"\nout = "named"\nset = ["run.duration=0.004"]\n'
+                    'runs = [{name = "base"}, {name = "thin", set = ["liquid.viscosity=1e-4"]}]\n')
+        proc = run(["sweep", named, "--jobs", "2", "--quiet"])
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        for name, mu in (("base", 1e-3), ("thin", 1e-4)):
+            with h5py.File(os.path.join(self.tmp.name, "named", name, name + ".h5"), "r") as f:
+                text = f["case"].attrs["toml"]
+                case = tomllib.loads(text.decode() if isinstance(text, bytes) else text)
+                self.assertEqual(case["liquid"]["viscosity"], mu)
+                self.assertAlmostEqual(float(f["summary"].attrs["time"]), 0.004, places=9)
+        with open(named, "w") as f:
+            f.write('[sweep]\ncase = "bed.toml"\nout = "named"\n'
+                    'runs = [{name = "a b"}, {name = "c", set = [1]}, {name = "d", sett = []}]\n')
+        bad = run(["sweep", named])
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("sweep.runs: element 0 needs a name", bad.stderr)
+        self.assertIn("run c: set must be an array", bad.stderr)
+        self.assertIn("run d: unknown key sett", bad.stderr)
 
 
 class Convergence(unittest.TestCase):

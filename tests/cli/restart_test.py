@@ -56,6 +56,20 @@ def datasets(path):
     return out, attrs
 
 
+def reseal(path):
+    """A checkpoint edited on purpose, sealed again: its first 512 bytes hold
+    "wetbed checkpoint digest <16 hex> bytes <n>\\n" and zeros, the 64-bit FNV-1a of every
+    byte after them (io/checkpoint.hpp)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    h = 0xCBF29CE484222325
+    for b in data[512:]:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    block = f"wetbed checkpoint digest {h:016x} bytes {len(data) - 512}\n".encode().ljust(512, b"\0")
+    with open(path, "r+b") as f:
+        f.write(block)
+
+
 def records(path):
     try:
         with h5py.File(path, "r", swmr=True) as f:
@@ -183,7 +197,9 @@ class Restart(unittest.TestCase):
                 if other is not None:
                     f["meta"].attrs["wetbed_build"] = other
                 b = f["meta"].attrs["wetbed_build"]
-                return b.decode() if isinstance(b, bytes) else b
+            if other is not None:
+                reseal(path)  # an edit on purpose, not damage
+            return b.decode() if isinstance(b, bytes) else b
         self.assertRegex(build_of(checkpoint), r"^\d+\.\d+\.\d+ exe:[0-9a-f]{16}$")
         other = "0.0.1 exe:0000000000000000"
 
