@@ -3,7 +3,7 @@
 # Installs only what is missing, so a second run is a no-op. Needs root or sudo.
 #   scripts/deps.sh --peers   also LIGGGHTS 3.8, the peer of bench/peers/liggghts.py
 #   scripts/deps.sh --viz     also ParaView's pvpython (tests/cli/paraview_test.py,
-#                             scripts/render.py) and ffmpeg (scripts/animate.py's MP4)
+#                             scripts/render.py under xvfb-run) and ffmpeg (scripts/animate.py's MP4)
 set -euo pipefail
 
 packages=(
@@ -16,7 +16,7 @@ packages=(
 for option in "$@"; do
   case "$option" in
     --peers) packages+=(liggghts) ;;
-    --viz) packages+=(python3-paraview ffmpeg) ;;
+    --viz) packages+=(python3-paraview ffmpeg xvfb xauth) ;;
     *) echo "deps: unknown option '$option' (scripts/deps.sh [--peers] [--viz])" >&2; exit 2 ;;
   esac
 done

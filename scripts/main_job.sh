@@ -10,7 +10,8 @@
 #   scripts/main_job.sh --threads 1     (any other option goes to `wetbed run`)
 #
 # Outputs: runs/settle/ (the initial bed), runs/wet_1e-4/ (the run: .h5, .xdmf for
-# ParaView, .summary.json) and runs/wet_1e-4/plots/*.png.
+# ParaView, .summary.json), runs/wet_1e-4/plots/*.png and the film runs/wet_1e-4/plots/bed.mp4
+# (a GIF without ffmpeg: scripts/deps.sh --viz installs it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 wetbed=build/release/wetbed
@@ -32,10 +33,13 @@ if ! { grep -q '"status": "completed"' runs/settle/settle.summary.json 2>/dev/nu
 fi
 
 set_duration=()
-[[ -n "$duration" ]] && set_duration=(--set "run.duration=$duration")
+# A snapshot every 10 ms for the film (the case's 0.1 s for the full run).
+[[ -n "$duration" ]] && set_duration=(--set "run.duration=$duration" --set "output.snapshot_interval=0.01")
 echo "== the wet Müller bed, V* = 1e-4, U = 0.9 m/s (cases/muller/wet_1e-4.toml${duration:+, $duration s})"
 "$wetbed" run cases/muller/wet_1e-4.toml "${set_duration[@]}" "${args[@]}"
 echo "== report"
 "$wetbed" report runs/wet_1e-4/wet_1e-4.h5
 echo "== plots"
 /usr/bin/python3 scripts/plot_paper.py runs/wet_1e-4/wet_1e-4.h5 -o runs/wet_1e-4/plots
+echo "== film"
+/usr/bin/python3 scripts/animate.py runs/wet_1e-4/wet_1e-4.h5 -o runs/wet_1e-4/plots/bed.mp4

@@ -8,6 +8,7 @@ import argparse
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -402,6 +403,32 @@ class ReportJson(unittest.TestCase):
             else:
                 self.assertEqual(after[key], value, key)
         self.assertIn("pressure_drop_std_err", after)  # and the new figures beside them
+
+
+class Film(unittest.TestCase):
+    """scripts/animate.py renders a run's snapshots as a film (issue 32): three frames of a
+    small wet gas run, as MP4 where ffmpeg is installed and as GIF always."""
+
+    def test_three_frames(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            proc = run(["run", os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml"), "--out", tmp, "--quiet",
+                        "--set", "run.duration=0.01", "--set", "output.snapshot_interval=0.005"])
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            script = os.path.join(ROOT, "scripts", "animate.py")
+            h5 = os.path.join(tmp, "small_wet_bed.h5")
+            films = [("bed.gif", b"GIF89a", 0)]
+            if shutil.which("ffmpeg"):
+                films.append(("bed.mp4", b"ftyp", 4))
+            for name, magic, at in films:
+                out = os.path.join(tmp, name)
+                p = subprocess.run(["/usr/bin/python3", script, h5, "-o", out, "--dpi", "50"],
+                                   capture_output=True, text=True, timeout=300)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertIn("animate: 3 frames", p.stdout)
+                with open(out, "rb") as f:
+                    head = f.read(16)
+                self.assertEqual(head[at:at + len(magic)], magic, name)
+                self.assertGreater(os.path.getsize(out), 2000, name)
 
 
 class GasCflLimit(unittest.TestCase):
