@@ -18,6 +18,10 @@ values, |a - b|/2 (for the dominant frequency at least half a bin, as `wetbed re
                 > 0 is the dry bed's central up-core, < 0 the reversed circulation
   asym_10/...   the antisymmetric part of the profile, mean over x of |v(x) - v(L - x)|/2,
                 mm/s: small against |cw| for a symmetric profile
+  odd mode      per 1 s block of the window, the mean over x of v_z(x) sign(x - L/2) in the
+                slab 5-35 mm, mm/s: a one-sided circulation (up on one side, down on the
+                other) and how it wanders; its sign flipping between blocks means the
+                window is too short to tell a symmetric bed from an antisymmetric one
 The v_z profiles come from the run's snapshots (2 mm slabs, 2 mm bins across x, averaged
 over y; every frame's bin means averaged over the frames, eq. 26-27), so runs for this
 table are made with output.snapshot_interval = 0.02 s. Needs Debian's python3-h5py.
@@ -89,6 +93,7 @@ class Run:
             frames = np.nonzero((snap_t >= t0 - 1e-9) & (snap_t <= t1 + 1e-9))[0]
             self.snapshot_frames = len(frames)
             h = len(frames) // 2
+            self.odd_blocks = self.odd_mode(f, frames, snap_t)
             self.profiles = {}
             parts = [frames, frames[:h], frames[h:]]
             profs = [self.profile(f, p) for p in parts]
@@ -122,6 +127,23 @@ class Run:
                 counts[k][occupied] += 1
         return [1e3 * np.where(c > 0, s / np.maximum(c, 1), np.nan) for s, c in zip(sums, counts)]
 
+    def odd_mode(self, f, frames, snap_t):
+        """The one-sided circulation's strength per 1 s block (mm/s)."""
+        nx = max(1, round(self.box[0] / BIN))
+        xc = (np.arange(nx) + 0.5) * self.box[0] / nx
+        odd = np.sign(xc - 0.5 * self.box[0])
+        blocks = {}
+        pos, vel = f["snapshots/position"], f["snapshots/velocity"]
+        for fr in frames:
+            x, vz = pos[fr], vel[fr][:, 2]
+            inside = (x[:, 2] > 5e-3) & (x[:, 2] < 35e-3)
+            b = np.clip(np.floor(x[inside, 0] / (self.box[0] / nx)).astype(int), 0, nx - 1)
+            n = np.bincount(b, minlength=nx)
+            s = np.bincount(b, weights=vz[inside], minlength=nx)
+            v = np.where(n > 0, s / np.maximum(n, 1), 0.0)
+            blocks.setdefault(int(np.floor(snap_t[fr] - self.window[0] + 1e-9)), []).append(1e3 * np.mean(v * odd))
+        return [float(np.mean(blocks[k])) for k in sorted(blocks) if len(blocks[k]) > 1]
+
     def centre_minus_wall(self, v):
         nx = len(v)
         x = (np.arange(nx) + 0.5) * self.box[0] / nx
@@ -138,7 +160,7 @@ class Run:
              "frames": self.frames, "snapshot_frames": self.snapshot_frames,
              "pressure_drop_mean": self.dp_mean, "pressure_drop_std": list(self.dp_std),
              "dominant_frequency": list(self.f_dom), "bed_height_mean_mm": list(self.h_bed),
-             "mixing_final": self.mix_final, "mixing_time": self.mix_t}
+             "mixing_final": self.mix_final, "mixing_time": self.mix_t, "odd_mode_blocks": self.odd_blocks}
         for key, p in self.profiles.items():
             r[f"centre_minus_wall_{key}mm"] = list(p["cw"])
             r[f"asymmetry_{key}mm"] = list(p["asym"])
@@ -166,7 +188,8 @@ def main():
             ap.error(f"'{spec}': give LABEL=RUN.h5")
         runs.append(Run(label, path, a.window))
     head = ("| run | window (s) | dp std (Pa) | f_dom (Hz) | bed height (mm) | mixing time (s) | "
-            "centre - wall v_z at 10 / 20 / 30 mm (mm/s) | antisymmetric part at 10 / 20 / 30 mm (mm/s) |")
+            "centre - wall v_z at 10 / 20 / 30 mm (mm/s) | antisymmetric part at 10 / 20 / 30 mm (mm/s) | "
+            "odd mode by 1 s block (mm/s) |")
     print(head)
     print("|" + "---|" * head.count(" | ") + "---|")
     for r in runs:
@@ -174,7 +197,7 @@ def main():
         asym = " / ".join(pm(r.profiles[k]["asym"], "{:.0f}") for k in (10, 20, 30))
         mix = f"{r.mix_t:.2f}" if math.isfinite(r.mix_t) else "-"
         print(f"| {r.label} | {r.window[0]:g}-{r.window[1]:g} | {pm(r.dp_std)} | {pm(r.f_dom, '{:.2f}')} | "
-              f"{pm(r.h_bed)} | {mix} | {cw} | {asym} |")
+              f"{pm(r.h_bed)} | {mix} | {cw} | {asym} | {' '.join(f'{v:+.0f}' for v in r.odd_blocks)} |")
     if a.json:
         with open(a.json, "w") as out:
             json.dump([r.record() for r in runs], out, indent=1)

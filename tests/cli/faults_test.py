@@ -35,6 +35,17 @@ def run(args, timeout=600, **kw):
     return subprocess.run([WETBED] + args, capture_output=True, text=True, timeout=timeout, **kw)
 
 
+def start(case, out, extra=()):
+    """A run in the background, returned once its run file exists."""
+    proc = subprocess.Popen([WETBED, "run", case, "--out", out, "--quiet", "--threads", "1", *extra],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    h5 = os.path.join(out, "bed.h5")
+    deadline = time.time() + 120
+    while proc.poll() is None and not os.path.exists(h5) and time.time() < deadline:
+        time.sleep(0.02)
+    return proc
+
+
 def folder_hashes(folder):
     out = {}
     for path in sorted(glob.glob(os.path.join(folder, "**"), recursive=True)):
@@ -106,12 +117,8 @@ class Faults(unittest.TestCase):
         straight = run(["run", self.case, "--out", ref, "--quiet", "--threads", "1"] + self.TINY)
         self.assertEqual(straight.returncode, 0, straight.stderr)
         out = os.path.join(self.tmp.name, "tiny")
-        proc = subprocess.Popen([WETBED, "run", self.case, "--out", out, "--quiet", "--threads", "1"] + self.TINY,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        proc = start(self.case, out, self.TINY)
         h5 = os.path.join(out, "bed.h5")
-        deadline = time.time() + 120
-        while proc.poll() is None and not os.path.exists(h5) and time.time() < deadline:
-            time.sleep(0.05)
         time.sleep(1.0)  # into the first record interval (10 000 gas solves)
         sent = time.time()
         proc.send_signal(signal.SIGTERM)
@@ -143,12 +150,7 @@ class Faults(unittest.TestCase):
         out = os.path.join(self.tmp.name, "ck")
         if os.path.exists(os.path.join(out, "bed.checkpoint.h5")):
             return out
-        proc = subprocess.Popen([WETBED, "run", self.case, "--out", out, "--quiet", "--threads", "1"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        h5 = os.path.join(out, "bed.h5")
-        deadline = time.time() + 120
-        while proc.poll() is None and not os.path.exists(h5) and time.time() < deadline:
-            time.sleep(0.02)
+        proc = start(self.case, out)
         time.sleep(0.5)
         proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=60)
@@ -189,12 +191,8 @@ class Faults(unittest.TestCase):
     # --- one writer per folder -----------------------------------------------------------
     def test_a_second_run_into_a_folder_in_use_is_refused(self):
         out = os.path.join(self.tmp.name, "busy")
-        first = subprocess.Popen([WETBED, "run", self.case, "--out", out, "--quiet", "--threads", "1"],
-                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        first = start(self.case, out)
         h5 = os.path.join(out, "bed.h5")
-        deadline = time.time() + 120
-        while first.poll() is None and not os.path.exists(h5) and time.time() < deadline:
-            time.sleep(0.02)
         second = run(["run", self.case, "--out", out, "--quiet"], timeout=120)
         sweep = os.path.join(self.tmp.name, "busy.sweep.toml")
         with open(sweep, "w") as f:
