@@ -76,8 +76,8 @@ def share_protocol_bed(new_binary, new_cache, base_cache, new_env):
     The protocol bed's cache key names the protocol, not the engine, so each side would
     otherwise keep the bed its own engine (or an older one) settled. Beds settled by
     engines whose bits differ are different beds, and the vib and kick segments that
-    follow them do different work (session 19: 1543 against 1059 contacts at the end of
-    vib; the pair pass read 5 % slower for code that had not changed)."""
+    follow them do different work (1543 against 1059 contacts at the end of vib were
+    measured; the pair pass read 5 % slower for code that had not changed)."""
     for name in ("protocol_settled.h5", "protocol_settled_smoke.h5"):
         mine = os.path.join(new_cache, name)
         if name == "protocol_settled.h5" and not os.path.isfile(mine):

@@ -67,7 +67,7 @@ void BM_Rebuild(benchmark::State& state) {
 }
 
 // Rebuilds per step over the timed loop, so that a step figure says whether it holds
-// rebuilds (0 in the settled bed, session 7).
+// rebuilds (0 in the settled bed).
 void set_rebuild_rate(benchmark::State& state, const Simulation& sim, std::int64_t before) {
   state.counters["rebuilds_per_step"] = benchmark::Counter(
       static_cast<double>(sim.rebuilds() - before) / static_cast<double>(state.iterations()));

@@ -255,8 +255,8 @@ void BM_Size(benchmark::State& state) {
   const std::int64_t steps = smoke() ? 20 : 200;
   // A bed of n particles is timed over `copies` fresh beds in turn (each its own 100
   // steps untimed, then 200 timed), so that every size times the same 2e8 particle-steps:
-  // one 1e4 bed's 200 steps take about 0.1 s, which the VM's slow phases swamp (identical
-  // code read 56-82 ns per particle-step there in session 17).
+  // one 1e4 bed's 200 steps take about 0.1 s, which the machine's slow phases swamp
+  // (identical code read 56-82 ns per particle-step).
   const std::int64_t copies = smoke() ? 1 : std::max<std::int64_t>(1, 1000000 / n);
   std::size_t bytes = 0;
   std::vector<std::pair<std::string, std::size_t>> parts;

@@ -363,7 +363,7 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
   const std::vector<double> dp = in_window(s.time, s.pressure_drop, w.t0, w.t1);
   const std::vector<double> face = in_window(s.time, s.face_pressure_drop, w.t0, w.t1);
   const std::vector<double> h = in_window(s.time, s.bed_height, w.t0, w.t1);
-  f.frames = static_cast<std::int64_t>(dp.size());
+  for (const double t : s.time) f.frames += t >= w.t0 && t <= w.t1;
   f.pressure_drop_mean = mean_estimate(dp);
   f.pressure_drop_std = with_halves(dp, sample_std);
   f.face_pressure_drop_mean = mean_estimate(face);
@@ -377,7 +377,7 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
   auto frequency = [&](double seconds, Spectrum& whole) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Estimate e{nan, nan};
-    if (dp.size() < 8 || !(w.frame_dt > 0.0)) return e;
+    if (dp.size() < 4 || !(w.frame_dt > 0.0)) return e;
     const auto samples = [&](std::size_t limit) {
       return std::clamp<std::size_t>(static_cast<std::size_t>(std::max(4.0, std::round(seconds / w.frame_dt))),
                                      4, limit);

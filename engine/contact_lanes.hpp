@@ -50,7 +50,7 @@ inline constexpr std::size_t contact_lanes_chunk = 64;
 // How far ahead in the list (half a chunk). On a bed of 1e6 particles, where second
 // members miss every cache (the Morton curve's far neighbours, each in up to ten
 // arrays), the requests made the pair pass 1.13-1.15 x faster and the step 1.05 x; 64
-// ahead was no better (session 17, docs/performance.md).
+// ahead was no better (docs/performance.md).
 inline constexpr std::size_t contact_lanes_fetch_ahead = 32;
 
 // The results of one chunk, lane c for pair k[c].

@@ -27,7 +27,7 @@ namespace wetbed {
 // streams, and the gather's reverse loop reads them out of order. Each member receives the
 // same rounded value with opposite signs, so momentum stays exactly conserved; the
 // rounding (relative 6e-8 per pair and step) is far below the time step's error
-// (session 18, docs/performance.md).
+// (docs/performance.md).
 struct PairForce {
   float fx, fy, fz, tx, ty, tz;
   PairForce() = default;

@@ -85,7 +85,7 @@ namespace {
 
 // column := spare with entry k = column[from[k]] (or zero), then the two swap. Without a
 // branch: in a packed bed live and dead pairs alternate unpredictably, and a branch per
-// entry cost more than the loads (session 18).
+// entry cost more than the loads.
 template <class T, class A>
 void gather_column(std::vector<T, A>& column, std::vector<T, A>& spare,
                    const AlignedVector<std::int32_t>& from) {

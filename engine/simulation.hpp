@@ -164,7 +164,7 @@ class Simulation {
   // (ContactLaneArgs::fetch_ahead): by default (automatic) for beds of at least
   // fetch_ahead_min_particles, whose state outgrows the caches; on and off for tests and
   // for A/B benchmarks in one binary. The same bits in every mode. The threshold lies
-  // between the beds measured (session 17): at 1e4 particles (about 5 MB of state, in
+  // between the beds measured: at 1e4 particles (about 5 MB of state, in
   // the caches) the requests cost the 1-thread protocol bed 1-8 %; at 1e5 (50 MB) they
   // make the pair pass 1.05 x faster, at 1e6 1.13-1.15 x.
   enum class FetchAhead { automatic, on, off };

@@ -210,7 +210,7 @@ void read_liquid(Reader& r, Scene& s) {
 // The pendular bridge model (eq. 13-20) holds while the bridges on one sphere stay apart:
 // refused where a pair bridge's half-filling angle at contact, phi = (4 V/(pi R^3))^(1/4)
 // (eq. 15 at H -> 0), exceeds 30 degrees (neighbouring bridges of a packed sphere merge
-// there: the funicular regime), warned from 15 degrees (V* ~ 6e-3 with 12 half-bridges).
+// there: the funicular regime), warned from 15 degrees (V* = 5.3e-3 with 12 half-bridges).
 constexpr double pendular_limit = std::numbers::pi / 6.0, pendular_warning = std::numbers::pi / 12.0;
 
 // Bridges that the model cannot describe are refused, bridges that rupture inside H_min
@@ -244,7 +244,8 @@ void check_bridges(Reader& r, const Scene& s, ResolvedCase& out) {
   if (!(q.h_min < h_pair)) {
     r.fail("liquid.h_min", fmt::format("{} m is not below the pair bridges' rupture distance H_cr = {} m: "
                                        "no bridge could act outside the H_min clamp (the paper's 1e-5 m "
-                                       "is a surface roughness)", format_number(q.h_min), format_number(h_pair)));
+                                       "is a surface roughness; give a smaller liquid.h_min)",
+                                       format_number(q.h_min), format_number(h_pair)));
     return;
   }
   if (q.wall_bridges && h_wall <= q.h_min)
@@ -656,7 +657,13 @@ void check_resources(Reader& r, const Scene& s) {
   if (s.gas.enabled) gas_cells = static_cast<double>(s.gas.cells[0]) * s.gas.cells[1] * s.gas.cells[2];
   const double parts[3] = {n * bytes_per_particle, grid_cells * bytes_per_grid_cell, gas_cells * bytes_per_gas_cell};
   const double need = parts[0] + parts[1] + parts[2];
-  const double have = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  double have = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  // A container's or a batch job's limit, where it is lower (cgroup v2, then v1).
+  for (const char* limit : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(limit);
+    double bytes = 0.0;
+    if (in >> bytes && bytes > 0.0) have = std::min(have, bytes);
+  }
   // The Morton-ordered grid indexes cells by int and by 21 bits per axis.
   bool grid_too_fine = grid_cells > static_cast<double>(std::numeric_limits<int>::max());
   for (int a = 0; a < 3; ++a) grid_too_fine |= s.box[a] / (s.diameter + s.skin) > 2097152.0;

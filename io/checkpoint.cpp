@@ -4,8 +4,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
+#include <vector>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -26,21 +26,34 @@ constexpr const char* format_name = "wetbed checkpoint 1";
 constexpr std::size_t user_block = 512;
 constexpr const char* digest_magic = "wetbed checkpoint digest ";
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
+// FNV-1a over the bytes of `path` from `offset` on, read in blocks; the byte count too.
+std::uint64_t file_digest(const std::string& path, std::size_t offset, std::size_t& bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot be read: " + std::strerror(errno));
+  in.seekg(static_cast<std::streamoff>(offset));
   std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t k = 0; k < n; ++k) {
-    h ^= static_cast<unsigned char>(data[k]);
-    h *= 0x100000001b3ULL;
+  std::vector<char> buf(1 << 20);
+  bytes = 0;
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const std::size_t n = static_cast<std::size_t>(in.gcount());
+    for (std::size_t k = 0; k < n; ++k) {
+      h ^= static_cast<unsigned char>(buf[k]);
+      h *= 0x100000001b3ULL;
+    }
+    bytes += n;
   }
+  if (in.bad()) throw std::runtime_error(path + ": reading failed: " + std::strerror(errno));
   return h;
 }
 
-std::string read_file(const std::string& path) {
+std::string read_head(const std::string& path, std::size_t n) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot be read: " + std::strerror(errno));
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(path + ": reading failed: " + std::strerror(errno));
-  return bytes;
+  std::string head(n, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(n));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
 }
 
 std::string block_text(std::uint64_t digest, std::size_t bytes) {
@@ -50,29 +63,29 @@ std::string block_text(std::uint64_t digest, std::size_t bytes) {
 // Verifies a checkpoint's digest. False for a file written before digests (an HDF5
 // signature at byte 0); throws naming the file when the digest does not hold.
 bool verify_digest(const std::string& path) {
-  const std::string bytes = read_file(path);
+  const std::string head = read_head(path, user_block);
   static const char hdf5_signature[] = "\x89HDF\r\n\x1a\n";
-  if (bytes.compare(0, 8, hdf5_signature, 8) == 0) return false;
+  if (head.compare(0, 8, hdf5_signature, 8) == 0) return false;
   auto damaged = [&](const std::string& why) {
     return std::runtime_error(path + ": the checkpoint is damaged (" + why + "); it is refused, and the "
                               "run's files are left as they are");
   };
-  if (bytes.size() < user_block || bytes.compare(0, std::strlen(digest_magic), digest_magic) != 0)
+  if (head.size() < user_block || head.compare(0, std::strlen(digest_magic), digest_magic) != 0)
     throw damaged("its integrity block is missing or changed");
-  const std::size_t rest = bytes.size() - user_block;
-  const std::string expect = block_text(fnv1a(bytes.data() + user_block, rest), rest);
-  if (bytes.compare(0, expect.size(), expect) != 0)
+  std::size_t rest = 0;
+  const std::uint64_t digest = file_digest(path, user_block, rest);
+  const std::string expect = block_text(digest, rest);
+  if (head.compare(0, expect.size(), expect) != 0)
     throw damaged("its contents do not match the digest written with it: changed or truncated since");
   for (std::size_t k = expect.size(); k < user_block; ++k)
-    if (bytes[k] != '\0') throw damaged("its integrity block is changed");
+    if (head[k] != '\0') throw damaged("its integrity block is changed");
   return true;
 }
 
 void write_digest(const std::string& path) {
-  const std::string bytes = read_file(path);
-  if (bytes.size() < user_block) throw std::runtime_error(path + ": shorter than its user block");
-  const std::size_t rest = bytes.size() - user_block;
-  std::string block = block_text(fnv1a(bytes.data() + user_block, rest), rest);
+  std::size_t rest = 0;
+  const std::uint64_t digest = file_digest(path, user_block, rest);
+  std::string block = block_text(digest, rest);
   block.resize(user_block, '\0');
   std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
   out.seekp(0);
@@ -107,13 +120,16 @@ void write_verified(const std::string& tmp, const Checkpoint& c) {
     f.flush();
     f.close();
   }
-  // The previous checkpoint stays until this one is verified as it lies on disk.
+  // The previous checkpoint stays until this one is verified as it lies on disk: its
+  // digest, its bytes on the device (fsync), and HDF5 opening it.
   write_digest(tmp);
-  if (const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw std::runtime_error(tmp + ": writing it to disk failed: " + std::strerror(err));
   verify_digest(tmp);
+  h5::Handle check(H5Fopen(tmp.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + tmp + " to verify it");
 }
 
 }  // namespace
@@ -126,12 +142,12 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   const std::string tmp = path + ".tmp";
   try {
     write_verified(tmp, c);
+    std::filesystem::rename(tmp, path);
   } catch (...) {  // a full disk: no temporary file left behind, the previous one whole
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
     throw;
   }
-  std::filesystem::rename(tmp, path);
 }
 
 Checkpoint read_checkpoint(const std::string& path) {

@@ -25,7 +25,7 @@ namespace wetbed::io {
 
 struct Checkpoint {
   std::string case_toml, case_name, case_source, out_dir, command_line;
-  // The build of wetbed that wrote it (io/engine_identity.hpp; "" before session 13).
+  // The build of wetbed that wrote it (io/engine_identity.hpp; "" in the oldest checkpoints).
   std::string engine;
   std::int64_t step = 0;
   double time = 0.0;

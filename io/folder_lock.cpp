@@ -16,6 +16,7 @@ FolderLock& FolderLock::operator=(FolderLock&& o) noexcept {
   if (this != &o) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = o.fd_;
+    unlocked_ = o.unlocked_;
     o.fd_ = -1;
   }
   return *this;
@@ -40,6 +41,16 @@ bool FolderLock::acquire(const std::string& folder, std::string& why) {
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
+    if (err == ENOLCK || err == ENOSYS || err == EOPNOTSUPP || err == EINVAL) {
+      // A filesystem without locks (some network and FUSE mounts): the run goes on
+      // unguarded rather than not at all.
+      why = fmt::format("{}: the filesystem cannot lock {} ({}): a second run into this folder "
+                        "would not be refused", folder, path, std::strerror(err));
+      unlocked_ = true;
+      if (fd_ >= 0) ::close(fd_);
+      fd_ = fd;
+      return true;
+    }
     char buf[32] = {};
     const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
     ::close(fd);

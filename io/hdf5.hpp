@@ -17,6 +17,10 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// HDF5 prints its error stack by default, per thread in a thread-safe build: every thread
+// that works with files calls this first; we report failures in our own words.
+inline void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
 // HDF5 prints its error stack by default; while probing a file we report the reason
 // ourselves, then restore the default.
 class QuietErrors {

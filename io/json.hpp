@@ -15,6 +15,9 @@ using Json = nlohmann::ordered_json;
 inline Json json_number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 // The text of a JSON document as wetbed writes it: two-space indents, a final newline.
-inline std::string json_text(const Json& j) { return j.dump(2) + "\n"; }
+// Text that is not UTF-8 (a Latin-1 path) is written with U+FFFD where it fails, not refused.
+inline std::string json_text(const Json& j) {
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
 
 }  // namespace wetbed::io

@@ -277,18 +277,18 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
     if (wet_) resume->state.get_ints("output.last_events", series_->last_events);
     if (frame_times_.size() != keep_snapshots)
       throw h5::Error(h5_path_ + ": the checkpoint's snapshot times do not match its snapshot count");
-  } else {
-    // Units as attributes on each dataset are created before SWMR starts.
-    auto unit = [&](const RealColumn& col) {
-      h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
-      h5::write_attribute(ds.get(), "unit", std::string(col.unit));
-    };
-    for (const RealColumn& col : real_columns) unit(col);
-    if (wet_)
-      for (const RealColumn& col : wet_real_columns) unit(col);
-    if (gas_)
-      for (const RealColumn& col : gas_real_columns) unit(col);
   }
+  // Units as attributes on each dataset, created before SWMR starts (on resume, for the
+  // columns newer than the run file).
+  auto unit = [&](const RealColumn& col) {
+    h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
+    if (H5Aexists(ds.get(), "unit") <= 0) h5::write_attribute(ds.get(), "unit", std::string(col.unit));
+  };
+  for (const RealColumn& col : real_columns) unit(col);
+  if (wet_)
+    for (const RealColumn& col : wet_real_columns) unit(col);
+  if (gas_)
+    for (const RealColumn& col : gas_real_columns) unit(col);
   file_.start_swmr();
   file_.flush();
 }

@@ -23,8 +23,11 @@ namespace wetbed::io {
 
 namespace {
 
+// Steps per interval, at least 1; an interval longer than any run counts as 2^62 steps.
 std::int64_t steps_for(double interval, double dt) {
-  return std::max<std::int64_t>(1, std::llround(interval / dt));
+  const double steps = interval / dt;
+  if (!(steps < 4.6e18)) return std::int64_t{1} << 62;
+  return std::max<std::int64_t>(1, std::llround(steps));
 }
 
 void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::string& h5) {
@@ -144,10 +147,13 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   for (const auto& w : rc.warnings) spdlog::warn("{}", w);
 
   install_interrupt_handlers();
+  h5::silence_errors();  // in this thread too (a sweep's runs have threads of their own)
   FolderLock lock;  // before anything in the folder is touched
   if (std::string why; !lock.acquire(out_dir, why)) {
     fmt::print(stderr, "wetbed: run {} refused: {}\n", rc.name, why);
     return exit_bad_input;
+  } else if (lock.unguarded()) {
+    spdlog::warn("{}", why);
   }
   const Checkpoint* resume = options.resume;
   std::unique_ptr<Simulation> sim;
@@ -254,7 +260,10 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
       const std::int64_t next =
           std::min({total, (s / ts_every + 1) * ts_every, (s / snap_every + 1) * snap_every});
       advance_to(next);
-      if (sim->step() % ts_every == 0 || sim->step() == total) {
+      // A signal before any step of this stretch: straight to the stop (the record and
+      // snapshot of this step were written when it was reached).
+      const bool moved = sim->step() != s;
+      if (moved && (sim->step() % ts_every == 0 || sim->step() == total)) {
         last = sim->diagnostics();
         record(last);
         if (options.on_progress) options.on_progress(sim->time(), sim->step());
@@ -264,16 +273,16 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
                                     last.gas ? fmt::format("  dp {:.1f} Pa", last.pressure_drop) : "",
                                     last.kinetic_energy));
       }
-      if (sim->step() % snap_every == 0 || sim->step() == total) {
+      if (moved && (sim->step() % snap_every == 0 || sim->step() == total)) {
         output.snapshot(*sim);
         last_snapshot = sim->step();
       }
-      if (ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
+      if (moved && ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
       // A signal stops the run at the step it arrived in (a record or not): the checkpoint
       // there continues it with the same bytes.
       if (const int sig = interrupt_signal(); sig != 0 && sim->step() < total) {
         stop_signal = sig;
-        if (ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
+        if (!moved || ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
         progress.finish();
         summary.status = "interrupted";
         summary.message = fmt::format("stopped by {} at step {} (t = {:.6g} s); continue with "
@@ -304,10 +313,6 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   }
   progress.finish();
   summary.wall_seconds = prior_wall + progress.elapsed();
-  if (summary.status == "completed") {
-    std::error_code ignored;  // a finished run needs no checkpoint
-    std::filesystem::remove(ckpt_path, ignored);
-  }
   summary.steps = sim->step();
   summary.particle_steps_per_second =
       summary.wall_seconds > 0
@@ -321,6 +326,10 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   std::optional<BedResults> results;
   if (analysis) results = analysis->results();
   output.finish(summary, results ? &*results : nullptr);
+  if (summary.status == "completed") {
+    std::error_code ignored;  // a finished run, its outputs written, needs no checkpoint
+    std::filesystem::remove(ckpt_path, ignored);
+  }
   if (!options.quiet) {
     print_summary(rc, summary, output.h5_path());
     if (results) print_analysis(*results, weight / (scene.box.x() * scene.box.y()));

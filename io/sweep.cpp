@@ -68,11 +68,15 @@ bool completed_before(Entry& e, bool other_builds) {
   const fs::path json = dir / (e.name + ".summary.json"), toml_file = dir / (e.name + ".resolved.toml");
   if (!fs::exists(json) || !fs::exists(toml_file)) return false;
   const Json summary = Json::parse(read_text(json), nullptr, false);  // discarded: not JSON
-  if (!summary.is_object() || summary.value("status", std::string()) != "completed") return false;
+  auto text = [&](const char* key, const std::string& otherwise) {
+    const auto it = summary.is_object() ? summary.find(key) : summary.end();
+    return it != summary.end() && it->is_string() ? it->get<std::string>() : otherwise;
+  };
+  if (text("status", "") != "completed") return false;
   if (read_text(toml_file) != e.rc.resolved_toml) return false;
   if (other_builds) return true;
   // The build that finished it (older summaries do not say).
-  const std::string earlier = summary.value("engine", std::string("an unrecorded build"));
+  const std::string earlier = text("engine", "an unrecorded build");
   if (earlier == engine_identity()) return true;
   e.note = fmt::format("completed earlier by another build of wetbed ({}; this is {}): run again", earlier,
                        engine_identity());
@@ -127,6 +131,10 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
     out_dir = "runs/" + default_name;
   }
   const bool list = s->contains("cases"), one = s->contains("case");
+  if (list && s->contains("runs")) {
+    problems.push_back(path + ": sweep.runs: goes with sweep.case (one case under named overrides), not sweep.cases");
+    return entries;
+  }
   if (list == one) {
     problems.push_back(path + ": sweep: give either cases = [...] or case = \"...\" with key and values");
     return entries;
@@ -159,7 +167,7 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
     for (std::size_t k = 0; k < runs->size(); ++k) {
       const toml::table* r = runs->get(k)->as_table();
       const std::optional<std::string> name = r ? (*r)["name"].value<std::string>() : std::nullopt;
-      if (!name || name->empty() || safe_word(*name) != *name) {
+      if (!name || name->empty() || safe_word(*name) != *name || *name == "." || *name == "..") {
         problems.push_back(fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
                                        "and '_' (its output directory)", path, k));
         continue;
@@ -250,6 +258,7 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
 
 int run_entry(Entry& e, int threads, const SweepOptions& options,
               const std::function<void(double, std::int64_t)>& on_progress) {
+  h5::silence_errors();  // HDF5's error stack is per thread
   RunOptions ro;
   ro.out_dir = e.out_dir;
   ro.threads = threads;
@@ -269,7 +278,11 @@ int run_entry(Entry& e, int threads, const SweepOptions& options,
         ckpt.reset();
       }
     } catch (const std::exception& err) {
-      fmt::print(stderr, "\nwetbed: run {}: its checkpoint is unreadable, starting afresh: {}\n", e.name, err.what());
+      // Not started afresh: that would overwrite the run's outputs so far.
+      fmt::print(stderr, "\nwetbed: run {}: not continued: {}; remove {} to run it afresh\n", e.name, err.what(),
+                 ckpt_file);
+      e.status = "failed";
+      return exit_run_failed;
     }
   }
   const std::int64_t base = ckpt ? ckpt->step : 0;  // rates count this process's steps only
@@ -345,6 +358,8 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   if (std::string why; !lock.acquire(plan.out_dir, why)) {
     fmt::print(stderr, "wetbed sweep {}: refused: {}\n", path, why);
     return exit_bad_input;
+  } else if (lock.unguarded()) {
+    fmt::print(stderr, "wetbed sweep {}: warning: {}\n", path, why);
   }
   std::vector<Entry>& entries = plan.entries;
   const std::vector<std::size_t>& todo = plan.todo;

@@ -626,12 +626,13 @@ class Sweep(unittest.TestCase):
                 self.assertAlmostEqual(float(f["summary"].attrs["time"]), 0.004, places=9)
         with open(named, "w") as f:
             f.write('[sweep]\ncase = "bed.toml"\nout = "named"\n'
-                    'runs = [{name = "a b"}, {name = "c", set = [1]}, {name = "d", sett = []}]\n')
+                    'runs = [{name = "a b"}, {name = "c", set = [1]}, {name = "d", sett = []}, {name = ".."}]\n')
         bad = run(["sweep", named])
         self.assertEqual(bad.returncode, 2)
         self.assertIn("sweep.runs: element 0 needs a name", bad.stderr)
         self.assertIn("run c: set must be an array", bad.stderr)
         self.assertIn("run d: unknown key sett", bad.stderr)
+        self.assertIn("sweep.runs: element 3 needs a name", bad.stderr)  # not outside the sweep's folder
 
 
 class Convergence(unittest.TestCase):

@@ -189,10 +189,11 @@ TEST(WindowFigures, ErrorsOfMeansAndStandardDeviations) {
   // sigma/sqrt(n_half), and E|a - b|/2 = sigma/(2 sqrt(n_half)) sqrt(2/pi).
   const double expected = sigma / (2.0 * std::sqrt(n / 2.0)) * std::sqrt(2.0 / std::numbers::pi);
   EXPECT_NEAR(sum_err / 100.0 / expected, 1.0, 0.15);
-  // NaN samples (frames a resumed run has no value for) are left out.
+  // NaN samples (frames a resumed run has no value for) are left out of the figures; the
+  // window still counts every frame.
   std::vector<double> t{0.0, 1.0, 2.0, 3.0}, x{std::nan(""), 1.0, 2.0, 3.0};
   const WindowFigures f = window_figures({t, x, {}, {}, {}, {}}, {0.0, 3.0, 1.0, 2.0, 5.0});
-  EXPECT_EQ(f.frames, 3);
+  EXPECT_EQ(f.frames, 4);
   EXPECT_DOUBLE_EQ(f.pressure_drop_mean.value, 2.0);
 }
 
