@@ -142,7 +142,8 @@ class Run:
             s = np.bincount(b, weights=vz[inside], minlength=nx)
             v = np.where(n > 0, s / np.maximum(n, 1), 0.0)
             blocks.setdefault(int(np.floor(snap_t[fr] - self.window[0] + 1e-9)), []).append(1e3 * np.mean(v * odd))
-        return [float(np.mean(blocks[k])) for k in sorted(blocks) if len(blocks[k]) > 1]
+        whole = int(np.floor(self.window[1] - self.window[0] + 1e-9))  # whole blocks only
+        return [float(np.mean(blocks[k])) for k in sorted(blocks) if k < whole and len(blocks[k]) > 1]
 
     def centre_minus_wall(self, v):
         nx = len(v)

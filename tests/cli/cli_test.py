@@ -431,6 +431,33 @@ class Film(unittest.TestCase):
                 self.assertGreater(os.path.getsize(out), 2000, name)
 
 
+class SensitivityTable(unittest.TestCase):
+    """scripts/sensitivity.py on a small run: the table row and the JSON record, each figure
+    with the spread of the window's halves (issue 28)."""
+
+    def test_table_and_json(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            proc = run(["run", os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml"), "--out", tmp, "--quiet",
+                        "--set", "run.duration=0.04", "--set", "output.snapshot_interval=0.002",
+                        "--set", "analysis.average=[0.0,0.04]"])
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            out = os.path.join(tmp, "s.json")
+            p = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "sensitivity.py"),
+                                "small=" + os.path.join(tmp, "small_wet_bed.h5"), "--json", out],
+                               capture_output=True, text=True, timeout=300)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertRegex(p.stdout, r"\| small \| 0-0.04 \| [0-9.]+ ± [0-9.]+ \|")
+            with open(out) as f:
+                r = json.load(f)[0]
+            with h5py.File(os.path.join(tmp, "small_wet_bed.h5"), "r") as f:
+                dp = f["timeseries/pressure_drop"][:]
+            # The whole window's pressure std is the series' own (every record in 0-0.04 s).
+            self.assertAlmostEqual(r["pressure_drop_std"][0], float(np.std(dp, ddof=1)), delta=1e-9)
+            self.assertEqual(r["snapshot_frames"], 21)
+            self.assertEqual(len(r["vz_20mm"]), 10)  # the smoke box is 20 mm wide: 2 mm bins
+            self.assertEqual(len(r["odd_mode_blocks"]), 0)  # no whole 1 s block in 40 ms
+
+
 class GasCflLimit(unittest.TestCase):
     """A gas step longer than gas.max_cfl allows is solved in sub-steps, counted and said."""
 
