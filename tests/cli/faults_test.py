@@ -300,8 +300,18 @@ class Faults(unittest.TestCase):
                 accepted.append(k)
                 ran += 1
         elapsed = time.time() - start
-        print(f"\n  300 mutations in {elapsed:.1f} s, {ran} of the accepted run", file=sys.stderr)
-        self.assertLess(elapsed, 120)
+        # The bound scales with this binary's own speed (a sanitizer build starts ~10 x
+        # slower): no mutation may cost more than 3 checks of a valid case, plus 5 s for
+        # each sampled run. In Release that is under a minute (300 checks take ~10 s).
+        base = []
+        for _ in range(3):
+            t0 = time.time()
+            run(["check", SMOKE], timeout=30)
+            base.append(time.time() - t0)
+        bound = 3.0 * 300 * sorted(base)[1] + 5.0 * ran
+        print(f"\n  300 mutations in {elapsed:.1f} s (bound {bound:.1f} s), {ran} of the accepted run",
+              file=sys.stderr)
+        self.assertLess(elapsed, bound)
 
 
 if __name__ == "__main__":
