@@ -307,7 +307,9 @@ void RunOutput::record(const Diagnostics& d, const LaceyIndex& mixing) {
     series_->mixing_index.append_value(mixing.index);
     series_->mixing_index_paper.append_value(mixing.index_paper);
   }
-  for (std::size_t k = 0; k < std::size(real_columns); ++k)
+  // Column 0 (time) is the record's index: it grows last, after a flush of the others, so a
+  // reader of a killed file never sees a time without its record's values.
+  for (std::size_t k = 1; k < std::size(real_columns); ++k)
     series_->reals[k].append_value(d.*real_columns[k].field);
   for (std::size_t k = 0; k < std::size(count_columns); ++k)
     series_->counts[k].append_value(d.*count_columns[k].field);
@@ -328,6 +330,8 @@ void RunOutput::record(const Diagnostics& d, const LaceyIndex& mixing) {
     for (std::size_t k = 0; k < std::size(gas_count_columns); ++k)
       series_->gas_counts[k].append_value(d.*gas_count_columns[k].field);
   }
+  file_.flush();
+  series_->reals[0].append_value(d.*real_columns[0].field);
   file_.flush();
 }
 
@@ -376,8 +380,11 @@ void RunOutput::snapshot(const Simulation& sim) {
         }
     series_->gas_velocity.append(buffer_.data());
   }
-  series_->frame_time.append_value(sim.time());
+  // The frame's time is its index: it grows last, after the frame's arrays are flushed, so a
+  // run killed mid-frame leaves /snapshots/time counting complete frames only.
   series_->frame_step.append_value(static_cast<std::int64_t>(sim.step()));
+  file_.flush();
+  series_->frame_time.append_value(sim.time());
   file_.flush();
   frame_times_.push_back(sim.time());
   write_particle_xdmf(xdmf_path_, h5_name_, particles_, frame_times_,

@@ -361,14 +361,21 @@ class Failures(unittest.TestCase):
             proc.wait()
             self.assertGreaterEqual(frames, 3, "the run did not write 3 snapshots in 120 s")
             # After SIGKILL the file still opens (read-only SWMR) and every record
-            # written before the kill is there.
+            # written before the kill is there. The time columns are the indexes: they grow
+            # only after the rest of their record is flushed, so wherever the kill fell
+            # (even mid-frame) every other array holds at least as many rows.
             with h5py.File(path, "r", swmr=True) as f:
                 n = f["snapshots/time"].shape[0]
                 self.assertGreaterEqual(n, frames)
+                for name in ("position", "velocity", "angular_velocity", "step"):
+                    self.assertGreaterEqual(f["snapshots/" + name].shape[0], n, name)
                 pos = f["snapshots/position"][n - 1]
                 self.assertEqual(pos.shape, (2000, 3))
                 self.assertTrue(np.all(np.isfinite(pos)))
-                self.assertGreater(len(f["timeseries/time"]), 3)
+                records = len(f["timeseries/time"])
+                self.assertGreater(records, 3)
+                for name, column in f["timeseries"].items():
+                    self.assertGreaterEqual(column.shape[0], records, name)
                 self.assertNotIn("summary", f)
 
 
