@@ -38,7 +38,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# MPI sweeps (io/sweep_mpi.cpp, the mpi test): found here so that io/ and tests/ both see it.
+# MPI sweeps (io/app/sweep_mpi.cpp, the mpi test): found here so that io/ and tests/ both see it.
 if(WETBED_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()

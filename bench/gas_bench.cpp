@@ -7,7 +7,7 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "engine/gas_coupling.hpp"
+#include "engine/gas/gas_coupling.hpp"
 #include "settled_bed.hpp"
 
 namespace wetbed::bench {

@@ -8,9 +8,9 @@
 #include <sstream>
 #include <string>
 
-#include "engine/analysis.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/errors.hpp"
-#include "engine/packing.hpp"
+#include "engine/dem/packing.hpp"
 #include "engine/parallel.hpp"
 #include "kernels/bridge.hpp"
 

@@ -20,17 +20,17 @@
 #include <tbb/task_arena.h>
 
 #include "engine/aligned.hpp"
-#include "engine/bridge_model.hpp"
-#include "engine/cell_grid.hpp"
-#include "engine/contact_model.hpp"
+#include "engine/liquid/bridge_model.hpp"
+#include "engine/dem/cell_grid.hpp"
+#include "engine/dem/contact_model.hpp"
 #include "engine/diagnostics.hpp"
-#include "engine/gas_coupling.hpp"
-#include "engine/pair_list.hpp"
-#include "engine/pair_table.hpp"
+#include "engine/gas/gas_coupling.hpp"
+#include "engine/dem/pair_list.hpp"
+#include "engine/dem/pair_table.hpp"
 #include "engine/parallel.hpp"
-#include "engine/particle_store.hpp"
+#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
-#include "engine/state_archive.hpp"
+#include "engine/state/state_archive.hpp"
 
 namespace wetbed {
 
@@ -147,7 +147,7 @@ class Simulation {
   // rebuilds: a reordering that the pair state survives (tests scramble the store so).
   void rebuild_reordered(std::span<const std::int32_t> order);
   void pair_pass(double spring_dt);
-  // The pair pass runs the contact law as vector code (engine/contact_lanes.hpp) unless
+  // The pair pass runs the contact law as vector code (engine/dem/contact_lanes.hpp) unless
   // this is off; off, it is the scalar law pair by pair, which the vector code matches to
   // the bit (a reference for tests and for A/B benchmarks in one binary).
   void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }

@@ -11,7 +11,7 @@
 #include <immintrin.h>
 #endif
 
-#include "engine/contact_lanes.hpp"
+#include "engine/dem/contact_lanes.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/bridge.hpp"
@@ -48,7 +48,7 @@ bool Simulation::fetch_ahead_active() const {
   return p_.size() >= fetch_ahead_min_particles;
 }
 
-// The contact law as vector code (engine/contact_lanes.hpp); the per-pair epilogue stores
+// The contact law as vector code (engine/dem/contact_lanes.hpp); the per-pair epilogue stores
 // it, and wet adds the liquid bridge in the scalar pass's order of operations.
 template <bool Wet>
 void Simulation::vector_pair_pass(double spring_dt) {

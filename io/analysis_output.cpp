@@ -6,7 +6,7 @@
 
 #include <toml++/toml.h>
 
-#include "engine/analysis.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "io/hdf5.hpp"
 
 namespace wetbed::io {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/bed_analysis.hpp"
+#include "engine/analysis/bed_analysis.hpp"
 
 namespace wetbed::io {
 

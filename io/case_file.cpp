@@ -17,8 +17,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "engine/bridge_model.hpp"
-#include "engine/packing.hpp"
+#include "engine/liquid/bridge_model.hpp"
+#include "engine/dem/packing.hpp"
 #include "io/case_reader.hpp"
 #include "io/initial_state.hpp"
 #include "kernels/bridge.hpp"

@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/state_archive.hpp"
+#include "engine/state/state_archive.hpp"
 
 namespace wetbed::io {
 

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/packing.hpp"
+#include "engine/dem/packing.hpp"
 #include "io/hdf5.hpp"
 
 namespace wetbed::io {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/particle_store.hpp"
+#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
 
 namespace wetbed::io {

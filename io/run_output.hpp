@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/bed_analysis.hpp"
+#include "engine/analysis/bed_analysis.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/simulation.hpp"
 #include "io/case_file.hpp"

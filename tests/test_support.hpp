@@ -5,7 +5,7 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/packing.hpp"
+#include "engine/dem/packing.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/contact.hpp"

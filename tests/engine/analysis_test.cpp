@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/analysis.hpp"
+#include "engine/analysis/analysis.hpp"
 
 namespace wetbed {
 namespace {

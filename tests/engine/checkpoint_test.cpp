@@ -9,7 +9,7 @@
 
 #include <tbb/global_control.h>
 
-#include "engine/bed_analysis.hpp"
+#include "engine/analysis/bed_analysis.hpp"
 #include "test_support.hpp"
 
 namespace wetbed {

@@ -1,4 +1,4 @@
-// engine/contact_lanes.hpp driven directly, on pairs placed by hand: the paths a bed
+// engine/dem/contact_lanes.hpp driven directly, on pairs placed by hand: the paths a bed
 // reaches rarely or cannot be shown to reach (Determinism.VectorPairPassGivesTheScalar-
 // LawsBits covers the common ones on whole beds). Each touching pair's results must be
 // the bits of kernels/contact.hpp's scalar law, written as the scalar pair pass writes it.
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "engine/contact_lanes.hpp"
+#include "engine/dem/contact_lanes.hpp"
 #include "kernels/contact.hpp"
 
 namespace wetbed {

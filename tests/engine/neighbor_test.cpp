@@ -5,10 +5,10 @@
 #include <cmath>
 #include <set>
 
-#include "engine/cell_grid.hpp"
-#include "engine/pair_list.hpp"
+#include "engine/dem/cell_grid.hpp"
+#include "engine/dem/pair_list.hpp"
 #include "engine/random.hpp"
-#include "engine/packing.hpp"
+#include "engine/dem/packing.hpp"
 #include "engine/simulation.hpp"
 #include "test_support.hpp"
 

@@ -1,4 +1,4 @@
-// The pair-force records are single precision (engine/pair_list.hpp PairForce): the law
+// The pair-force records are single precision (engine/dem/pair_list.hpp PairForce): the law
 // runs in doubles and each record is rounded once. This checks the rounding's size and
 // that both members receive the same rounded value.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // PairTable and PairCarry: pair state carried over by stable ids, and history that
 // survives a neighbour rebuild and a Morton reordering of the particles.
-#include "engine/pair_table.hpp"
+#include "engine/dem/pair_table.hpp"
 
 #include <gtest/gtest.h>
 

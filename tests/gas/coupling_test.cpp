@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/packing.hpp"
+#include "engine/dem/packing.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/drag.hpp"
 #include "test_support.hpp"

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/gas_solver.hpp"
+#include "engine/gas/gas_solver.hpp"
 
 namespace wetbed {
 namespace {

@@ -2,7 +2,7 @@
 // reason; defaults; --set overrides; the resolved case reproduces the scene.
 #include "io/case_file.hpp"
 
-#include "engine/bridge_model.hpp"
+#include "engine/liquid/bridge_model.hpp"
 
 #include <numbers>
 

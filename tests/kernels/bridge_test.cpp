@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/bridge_model.hpp"
+#include "engine/liquid/bridge_model.hpp"
 #include "kernels/bridge.hpp"
 
 namespace wetbed {

@@ -1,0 +1,62 @@
+#pragma once
+// Uniform cells over the box, numbered in Morton order, with particles binned by a
+// counting sort (count -> scan -> place). Per cell it keeps only its rank by linear index
+// and its first particle (8 bytes; a bed's box has more cells than particles). Cells are at least as wide as the largest
+// interaction distance, so every partner of a particle lies in the 27 cells around it.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/state/particle_store.hpp"
+
+namespace wetbed {
+
+class CellGrid {
+ public:
+  // Lay cells over [0, box] no narrower than min_width.
+  void configure(const Vec3& box, double min_width);
+
+  // Bin every particle (stable: within a cell, particles keep their index order).
+  void bin(const ParticleStore& particles);
+
+  // The cell (Morton rank) of a point, clamped into the box, and its coordinates (the
+  // cell's place along each axis).
+  std::int32_t cell_of_point(double px, double py, double pz) const {
+    const std::array<int, 3> c = coords_of_point(px, py, pz);
+    return rank_of_linear_[(c[2] * n_[1] + c[1]) * n_[0] + c[0]];
+  }
+  std::array<int, 3> coords_of_point(double px, double py, double pz) const;
+
+  std::int32_t cell_count() const { return static_cast<std::int32_t>(cell_start_.size()) - 1; }
+  std::array<int, 3> dims() const { return {n_[0], n_[1], n_[2]}; }
+  Vec3 cell_size() const { return size_; }
+  // Morton rank of cell (ix, iy, iz), or -1 outside the grid.
+  std::int32_t rank(int ix, int iy, int iz) const {
+    if (ix < 0 || iy < 0 || iz < 0 || ix >= n_[0] || iy >= n_[1] || iz >= n_[2]) return -1;
+    return rank_of_linear_[(iz * n_[1] + iy) * n_[0] + ix];
+  }
+
+  // Particles of cell `rank` are cell_particles()[cell_start(rank) .. cell_start(rank+1)).
+  std::int32_t cell_start(std::int32_t rank) const { return cell_start_[rank]; }
+  const std::vector<std::int32_t>& cell_particles() const { return cell_particles_; }
+  // Bytes held by the grid's arrays (capacity).
+  std::size_t memory_bytes() const {
+    return (rank_of_linear_.capacity() + cell_start_.capacity() + cell_particles_.capacity()) *
+           sizeof(std::int32_t);
+  }
+
+  // True when particle indices already run in cell order (cell_particles is 0, 1, 2...),
+  // as after a Morton reordering of the store. Explicit state, never assumed.
+  bool particles_sorted() const { return sorted_; }
+
+ private:
+  int n_[3] = {1, 1, 1};
+  Vec3 size_ = Vec3::Ones();
+  Vec3 inv_size_ = Vec3::Ones();
+  std::vector<std::int32_t> rank_of_linear_;
+  std::vector<std::int32_t> cell_start_;
+  std::vector<std::int32_t> cell_particles_;
+  bool sorted_ = false;
+};
+
+}  // namespace wetbed

@@ -1,0 +1,289 @@
+#include "engine/gas/gas_coupling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/parallel.hpp"
+#include "kernels/cic.hpp"
+#include "kernels/drag.hpp"
+
+namespace wetbed {
+
+namespace {
+constexpr std::size_t particle_block = 512;
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+}  // namespace
+
+GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
+    : scene_(scene), grid_(scene.box, scene.gas.cells), solver_(grid_, scene.gas, scene.gravity) {
+  c_p_.assign(particle_count, 0.0);
+  eps_p_.assign(particle_count, 1.0);
+  solid_volume_.assign(static_cast<std::size_t>(grid_.cell_count()), 0.0);
+  block_drag_.assign(block_count(particle_count, particle_block), Vec3::Zero());
+  for (int a = 0; a < 3; ++a) {
+    const auto d = grid_.face_dims(a);
+    face_stride_[a] = {1, d[0], d[0] * d[1]};
+    inv_h_[a] = 1.0 / grid_.h[a];
+  }
+}
+
+inline GasCoupling::Stencil GasCoupling::stencil(double x, double y, double z) const {
+  const double q[3] = {x, y, z};
+  const bool centroid = scene_.gas.void_fraction == VoidFraction::Centroid;
+  Stencil s;
+  for (int b = 0; b < 3; ++b) {
+    const double u = q[b] * inv_h_[b];
+    s.cell[b] = kernels::axis_weights(u, 0.5, 0, grid_.n[b] - 1);
+    s.face[b] = kernels::axis_weights(u, 0.0, grid_.first_free(b), grid_.last_free(b));
+    s.eps[b] = centroid ? kernels::nearest_weights(u, 0.5, 0, grid_.n[b] - 1) : s.cell[b];
+  }
+  return s;
+}
+
+// The faces of component a around the point: its own axis on the free faces, the other
+// two at cell centres. The weights sum to 1.
+template <class F>
+void GasCoupling::for_faces(const Stencil& s, int a, F&& f) const {
+  const kernels::AxisWeights* w[3];
+  for (int b = 0; b < 3; ++b) w[b] = b == a ? &s.face[b] : &s.cell[b];
+  const std::array<int, 3>& st = face_stride_[a];
+  for (int k = 0; k < 2; ++k) {
+    const int fk = (k ? w[2]->m1 : w[2]->m0) * st[2];
+    const double wk = k ? w[2]->w1 : w[2]->w0;
+    for (int j = 0; j < 2; ++j) {
+      const int fj = fk + (j ? w[1]->m1 : w[1]->m0) * st[1];
+      const double wj = wk * (j ? w[1]->w1 : w[1]->w0);
+      f(fj + w[0]->m0 * st[0], wj * w[0]->w0);
+      f(fj + w[0]->m1 * st[0], wj * w[0]->w1);
+    }
+  }
+}
+
+template <class F>
+void GasCoupling::for_cells(const Stencil& s, F&& f) const {
+  const int nx = grid_.n[0], nxy = grid_.n[0] * grid_.n[1];
+  for (int k = 0; k < 2; ++k) {
+    const int ck = (k ? s.eps[2].m1 : s.eps[2].m0) * nxy;
+    const double wk = k ? s.eps[2].w1 : s.eps[2].w0;
+    for (int j = 0; j < 2; ++j) {
+      const int cj = ck + (j ? s.eps[1].m1 : s.eps[1].m0) * nx;
+      const double wj = wk * (j ? s.eps[1].w1 : s.eps[1].w0);
+      f(cj + s.eps[0].m0, wj * s.eps[0].w0);
+      f(cj + s.eps[0].m1, wj * s.eps[0].w1);
+    }
+  }
+}
+
+void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
+  std::fill(solid_volume_.begin(), solid_volume_.end(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v = sphere_volume(p.radius[i]);
+    for_cells(stencil(p.x[i], p.y[i], p.z[i]), [&](int c, double w) {
+      solid_volume_[static_cast<std::size_t>(c)] += w * v;
+    });
+  }
+  const double vc = grid_.cell_volume();
+  std::vector<double>& eps = solver_.eps;
+  report_.min_eps = 1.0;
+  report_.max_eps = 0.0;
+  for (std::size_t c = 0; c < eps.size(); ++c) {
+    eps[c] = 1.0 - solid_volume_[c] / vc;
+    if (eps[c] < scene_.gas.eps_min) {
+      eps[c] = scene_.gas.eps_min;
+      ++report_.eps_clamps;
+    }
+    report_.min_eps = std::min(report_.min_eps, eps[c]);
+    report_.max_eps = std::max(report_.max_eps, eps[c]);
+  }
+}
+
+void GasCoupling::step(ParticleStore& p, double t, double dt) {
+  const Gas& gas = scene_.gas;
+  const double u_in = gas.superficial_velocity(t);
+  solver_.eps_old = solver_.eps;
+  deposit_void_fraction(p);
+  if (!started_) {
+    solver_.start(u_in);  // eps_old = eps: the particles were not moving before t = 0
+    started_ = true;
+  }
+  const std::size_t n = p.size();
+  // 2. eps, slip and drag coefficient of each particle with the current gas field.
+  const auto& uf = solver_.u;
+  const std::vector<double>& eps = solver_.eps;
+  const bool blend = gas.drag == DragLaw::Blend;
+  for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+      double e = 0.0;
+      for_cells(st, [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
+      e = std::clamp(e, gas.eps_min, 1.0 - 1e-12);
+      Vec3 ug = Vec3::Zero();
+      for (int a = 0; a < 3; ++a)
+        for_faces(st, a, [&](int f, double w) { ug[a] += w * uf[a][static_cast<std::size_t>(f)]; });
+      const double slip = (ug - p.velocity(i)).norm();
+      const double d = 2.0 * p.radius[i];
+      const double beta = blend ? kernels::beta_blend(gas.density, gas.viscosity, e, d, slip)
+                                : kernels::beta_paper(gas.density, gas.viscosity, e, d, slip);
+      eps_p_[i] = e;
+      c_p_[i] = sphere_volume(p.radius[i]) * beta / (1.0 - e);
+    }
+  });
+  // 3. The drag as A u - B on the faces (serial: a fixed summation order).
+  for (int a = 0; a < 3; ++a) {
+    std::fill(solver_.drag_a[a].begin(), solver_.drag_a[a].end(), 0.0);
+    std::fill(solver_.drag_b[a].begin(), solver_.drag_b[a].end(), 0.0);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+    const double c = c_p_[i];
+    const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
+    for (int a = 0; a < 3; ++a) {
+      double* da = solver_.drag_a[a].data();
+      double* db = solver_.drag_b[a].data();
+      const double cv = c * v[a];
+      for_faces(st, a, [&](int f, double w) {
+        da[f] += w * c;
+        db[f] += w * cv;
+      });
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double>& da = solver_.drag_a[a];
+    std::vector<double>& db = solver_.drag_b[a];
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      const int m = idx[a];
+      const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
+      da[static_cast<std::size_t>(f)] *= inv_v;
+      db[static_cast<std::size_t>(f)] *= inv_v;
+    });
+  }
+  // 4. The gas step.
+  const FaceFields* u_felt = nullptr;
+  const FaceFields* gp_felt = nullptr;
+  solve(t, dt, u_felt, gp_felt);
+  report_.time = t;
+  report_.superficial_velocity = u_in;
+  report_.pressure_drop = solver_.pressure_drop();
+  report_.face_pressure_drop = solver_.face_pressure_drop();
+  ++report_.steps;
+  // 5. The gas force on each particle, fixed until the next gas step.
+  const FaceFields& ufelt = *u_felt;
+  const FaceFields& gp = *gp_felt;
+  for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    Vec3 drag_sum = Vec3::Zero();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+      Vec3 ug = Vec3::Zero(), grad = Vec3::Zero();
+      for (int a = 0; a < 3; ++a)
+        for_faces(st, a, [&](int f, double w) {
+          ug[a] += w * ufelt[a][static_cast<std::size_t>(f)];
+          grad[a] += w * gp[a][static_cast<std::size_t>(f)];
+        });
+      const Vec3 drag = c_p_[i] * (ug - p.velocity(i));
+      const Vec3 force = drag - sphere_volume(p.radius[i]) * grad;
+      drag_sum += drag;
+      p.gas_fx[i] = force.x();
+      p.gas_fy[i] = force.y();
+      p.gas_fz[i] = force.z();
+    }
+    block_drag_[b] = drag_sum;
+  });
+  report_.drag_on_particles = Vec3::Zero();
+  for (const Vec3& d : block_drag_) report_.drag_on_particles += d;
+  report_.drag_on_gas = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    double sum = 0.0;
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (!grid_.free_face(a, idx[a])) return;
+      const std::size_t fs = static_cast<std::size_t>(f);
+      sum += grid_.face_volume(a, idx[a]) * (solver_.drag_a[a][fs] * ufelt[a][fs] - solver_.drag_b[a][fs]);
+    });
+    report_.drag_on_gas[a] = sum;
+  }
+}
+
+void GasCoupling::solve(double t, double dt, const FaceFields*& u, const FaceFields*& grad_p) {
+  GasSolver& g = solver_;
+  u = &g.u;
+  grad_p = &g.grad_p;
+  // The CFL number this step would take with the velocities it starts from (the inflow
+  // face is among them, so a first step at rest sees U / eps there).
+  const double limit = scene_.gas.max_cfl;
+  int n = 1;
+  if (limit > 0.0) {
+    double cfl = 0.0;
+    for (int a = 0; a < 3; ++a)
+      for (const double v : g.u[a]) cfl = std::max(cfl, std::abs(v) * dt / grid_.h[a]);
+    if (cfl > limit) n = static_cast<int>(std::min(std::ceil(cfl / limit), 1000.0));
+  }
+  report_.last_substeps = n;
+  report_.solves += n;
+  const Gas& gas = scene_.gas;
+  if (n == 1) {
+    report_.solve = g.step(dt, gas.superficial_velocity(t));
+    return;
+  }
+  ++report_.cfl_substepped;
+  eps_start_ = g.eps_old;
+  eps_end_ = g.eps;
+  for (int a = 0; a < 3; ++a) {
+    u_mean_[a].assign(g.u[a].size(), 0.0);
+    grad_p_mean_[a].assign(g.grad_p[a].size(), 0.0);
+  }
+  const double h = dt / n;
+  GasStepStats total;
+  for (int k = 0; k < n; ++k) {
+    const double s0 = static_cast<double>(k) / n, s1 = static_cast<double>(k + 1) / n;
+    for (std::size_t c = 0; c < eps_end_.size(); ++c) {
+      const double de = eps_end_[c] - eps_start_[c];
+      g.eps_old[c] = k == 0 ? eps_start_[c] : eps_start_[c] + s0 * de;
+      g.eps[c] = k + 1 == n ? eps_end_[c] : eps_start_[c] + s1 * de;
+    }
+    const GasStepStats st = g.step(h, gas.superficial_velocity(t + k * h));
+    total.converged = total.converged && st.converged;
+    total.momentum_iterations += st.momentum_iterations;
+    total.pressure_iterations += st.pressure_iterations;
+    total.momentum_residual = std::max(total.momentum_residual, st.momentum_residual);
+    total.pressure_residual = std::max(total.pressure_residual, st.pressure_residual);
+    total.mass_residual = std::max(total.mass_residual, st.mass_residual);
+    total.cfl = std::max(total.cfl, st.cfl);
+    for (int a = 0; a < 3; ++a) {
+      for (std::size_t f = 0; f < g.u[a].size(); ++f) u_mean_[a][f] += g.u[a][f];
+      for (std::size_t f = 0; f < g.grad_p[a].size(); ++f) grad_p_mean_[a][f] += g.grad_p[a][f];
+    }
+  }
+  // eps_old back to the step's start: the solver's state is as after one step of dt.
+  g.eps_old = eps_start_;
+  const double inv = 1.0 / n;
+  for (int a = 0; a < 3; ++a) {
+    for (double& v : u_mean_[a]) v *= inv;
+    for (double& v : grad_p_mean_[a]) v *= inv;
+  }
+  report_.solve = total;
+  u = &u_mean_;
+  grad_p = &grad_p_mean_;
+}
+
+Vec3 GasCoupling::gas_velocity_at(const Vec3& x) const {
+  Vec3 u = Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
+  return u;
+}
+
+Vec3 GasCoupling::pressure_gradient_at(const Vec3& x) const {
+  Vec3 g = Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
+  return g;
+}
+
+double GasCoupling::void_fraction_at(const Vec3& x) const {
+  double e = 0.0;
+  for_cells(stencil(x.x(), x.y(), x.z()), [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
+  return e;
+}
+
+}  // namespace wetbed

@@ -1,0 +1,315 @@
+#include "engine/gas/gas_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wetbed {
+
+namespace {
+// Above this, Jacobi-preconditioned CG beats refactoring LDL^T every step (BM_GasSolve:
+// 864 cells LDL^T 0.8 ms vs CG 1.2 ms; 6912 cells 36 ms vs 18 ms).
+constexpr int direct_solver_max_cells = 3000;
+}  // namespace
+
+GasSolver::GasSolver(const GasGrid& grid, const Gas& gas, const Vec3& gravity)
+    : grid_(grid), gas_(gas), gravity_(gravity) {
+  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
+  eps.assign(cells, 1.0);
+  eps_old.assign(cells, 1.0);
+  p.assign(cells, 0.0);
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t faces = static_cast<std::size_t>(grid_.face_count(a));
+    u[a].assign(faces, 0.0);
+    drag_a[a].assign(faces, 0.0);
+    drag_b[a].assign(faces, 0.0);
+    grad_p[a].assign(faces, 0.0);
+    momentum_diag_[a].assign(faces, 0.0);
+  }
+  direct_ = gas_.solver == GasSolverKind::Cholesky ||
+            (gas_.solver == GasSolverKind::Auto && grid_.cell_count() <= direct_solver_max_cells);
+  build_patterns();
+}
+
+void GasSolver::build_patterns() {
+  for (int a = 0; a < 3; ++a) {
+    row_of_face_[a].assign(static_cast<std::size_t>(grid_.face_count(a)), -1);
+    face_of_row_[a].clear();
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (!grid_.free_face(a, idx[a])) return;
+      row_of_face_[a][static_cast<std::size_t>(f)] = static_cast<int>(face_of_row_[a].size());
+      face_of_row_[a].push_back(f);
+    });
+    std::vector<std::pair<int, int>> edges;
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      const int r = row_of_face_[a][static_cast<std::size_t>(f)];
+      if (r < 0) return;
+      for (int b = 0; b < 3; ++b) {
+        std::array<int, 3> nb = idx;
+        ++nb[b];
+        const bool exists = b == a ? nb[a] <= grid_.last_free(a) : nb[b] < grid_.n[b];
+        if (exists) edges.emplace_back(r, row_of_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]);
+      }
+    });
+    // The velocity rows are dominated by rho eps/dt + A: Jacobi-preconditioned CG needs a
+    // handful of iterations, far cheaper than a factorisation (forced by solver = cholesky).
+    momentum_[a].set_pattern(static_cast<int>(face_of_row_[a].size()), std::move(edges),
+                             gas_.solver == GasSolverKind::Cholesky);
+  }
+  std::vector<std::pair<int, int>> edges;
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
+    for (int a = 0; a < 3; ++a) {
+      std::array<int, 3> nb = idx;
+      if (++nb[a] < grid_.n[a]) edges.emplace_back(c, grid_.cell(nb[0], nb[1], nb[2]));
+    }
+  });
+  // Jacobi beats incomplete Cholesky here: Eigen refactors the latter every step and its
+  // triangular solves cost more than the iterations they save (bench: BM_GasSolve).
+  pressure_.set_pattern(grid_.cell_count(), std::move(edges), direct_);
+  phi_ = SparseSpd::Vector::Zero(grid_.cell_count());
+}
+
+double GasSolver::face_eps(const std::vector<double>& e, int a, const std::array<int, 3>& idx) const {
+  std::array<int, 3> lo = idx, hi = idx;
+  lo[a] = std::max(idx[a] - 1, 0);
+  hi[a] = std::min(idx[a], grid_.n[a] - 1);
+  return 0.5 * (e[static_cast<std::size_t>(grid_.cell(lo[0], lo[1], lo[2]))] +
+                e[static_cast<std::size_t>(grid_.cell(hi[0], hi[1], hi[2]))]);
+}
+
+void GasSolver::set_inflow(double superficial_velocity) {
+  const auto dims = grid_.face_dims(2);
+  for (int j = 0; j < dims[1]; ++j)
+    for (int i = 0; i < dims[0]; ++i)
+      u[2][static_cast<std::size_t>(grid_.face(2, i, j, 0))] =
+          superficial_velocity / face_eps(eps, 2, {i, j, 0});
+}
+
+void GasSolver::start(double superficial_velocity) {
+  eps_old = eps;
+  set_inflow(superficial_velocity);
+  update_pressure_gradient();
+}
+
+// The velocity of component a one face away from idx along b (s = +-1), with the ghost
+// values of the boundaries: no-slip walls and the inlet plane mirror (-self), free-slip
+// walls and the outlet copy (self). Fixed faces hold their fixed values.
+double GasSolver::face_value(int a, std::array<int, 3> idx, int b, int s, double self) const {
+  idx[b] += s;
+  const int upper = b == a ? grid_.n[a] : grid_.n[b] - 1;
+  if (idx[b] >= 0 && idx[b] <= upper)
+    return u[a][static_cast<std::size_t>(grid_.face(a, idx[0], idx[1], idx[2]))];
+  if (b == a) return self;  // beyond the outlet face: zero gradient
+  const bool no_slip = b == 0 || (b == 1 && !gas_.free_slip_y) || (b == 2 && s < 0);
+  return no_slip ? -self : self;
+}
+
+void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
+  const double rho = gas_.density, mu = gas_.viscosity;
+  const auto& n = grid_.n;
+  const auto& h = grid_.h;
+  SparseSpd& m = momentum_[a];
+  std::vector<double>& diag = m.diag();
+  std::vector<double>& coef = m.coef();
+  const std::size_t rows = face_of_row_[a].size();
+  rhs_.resize(static_cast<Eigen::Index>(rows));
+  x_.resize(static_cast<Eigen::Index>(rows));
+  std::size_t e = 0;
+  grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+    const int r = row_of_face_[a][static_cast<std::size_t>(f)];
+    if (r < 0) return;
+    const std::size_t fs = static_cast<std::size_t>(f);
+    const double ef = face_eps(eps, a, idx);
+    const double uf = u[a][fs];
+    // The pressure correction uses the part of the row that is diagonal by nature (time
+    // and drag); with the viscous diagonal in it the correction overshoots (SIMPLE
+    // without relaxation) once dt exceeds the viscous time of a cell.
+    momentum_diag_[a][fs] = rho * ef / dt + drag_a[a][fs];
+    double d = momentum_diag_[a][fs];
+    double rhs = rho * ef * uf / dt + drag_b[a][fs] + ef * rho * gravity_[a] - ef * grad_p[a][fs];
+
+    // Convection, explicit first-order upwind: the velocity of axis b at this face is the
+    // mean of the four b-faces around it.
+    double adv = 0.0;
+    for (int b = 0; b < 3; ++b) {
+      double vel = uf;
+      if (b != a) {
+        vel = 0.0;
+        for (int ca : {std::max(idx[a] - 1, 0), std::min(idx[a], n[a] - 1)})
+          for (int cb : {idx[b], idx[b] + 1}) {
+            std::array<int, 3> q = idx;
+            q[a] = ca;
+            q[b] = cb;
+            vel += 0.25 * u[b][static_cast<std::size_t>(grid_.face(b, q[0], q[1], q[2]))];
+          }
+      }
+      if (vel > 0.0) adv += vel * (uf - face_value(a, idx, b, -1, uf)) / h[b];
+      else if (vel < 0.0) adv += vel * (face_value(a, idx, b, +1, uf) - uf) / h[b];
+    }
+    rhs -= rho * ef * adv;
+
+    // Viscous term mu div(eps grad u), implicit.
+    for (int s : {+1, -1})
+      for (int b = 0; b < 3; ++b) {
+        std::array<int, 3> nb = idx;
+        nb[b] += s;
+        const double h2 = h[b] * h[b];
+        if (b == a) {
+          if (nb[a] > n[a]) continue;  // beyond the outlet: zero gradient
+          std::array<int, 3> c = idx;
+          c[a] = s > 0 ? idx[a] : idx[a] - 1;
+          const double k = mu * eps[static_cast<std::size_t>(grid_.cell(c[0], c[1], c[2]))] / h2;
+          d += k;
+          if (grid_.free_face(a, nb[a])) {
+            if (s > 0) coef[e++] = k;
+          } else {
+            rhs += k * u[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))];
+          }
+        } else if (nb[b] >= 0 && nb[b] < n[b]) {
+          const double k = mu * 0.5 * (ef + face_eps(eps, a, nb)) / h2;
+          d += k;
+          if (s > 0) coef[e++] = k;
+        } else {
+          const bool no_slip = b == 0 || (b == 1 && !gas_.free_slip_y) || (b == 2 && s < 0);
+          if (no_slip) d += 2.0 * mu * ef / h2;
+        }
+      }
+    diag[static_cast<std::size_t>(r)] = d;
+    rhs_[r] = rhs;
+    x_[r] = uf;
+  });
+  ok = m.solve(rhs_, x_, gas_.tolerance, gas_.max_iterations, stats) && ok;
+  u_star_[a] = u[a];  // fixed faces keep their values
+  for (std::size_t r = 0; r < rows; ++r)
+    u_star_[a][static_cast<std::size_t>(face_of_row_[a][r])] = x_[static_cast<Eigen::Index>(r)];
+}
+
+std::vector<double> GasSolver::continuity_residual(double dt, double superficial_velocity) const {
+  std::vector<double> res(static_cast<std::size_t>(grid_.cell_count()));
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
+    const std::size_t cs = static_cast<std::size_t>(c);
+    double r = (eps[cs] - eps_old[cs]) / dt;
+    for (int a = 0; a < 3; ++a)
+      for (int side : {0, 1}) {
+        std::array<int, 3> q = idx;
+        q[a] += side;
+        double flux = 0.0;
+        if (grid_.free_face(a, q[a]))
+          flux = face_eps(eps, a, q) * u[a][static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]))];
+        else if (a == 2 && q[a] == 0)
+          flux = superficial_velocity;
+        r += (side ? flux : -flux) / grid_.h[a];
+      }
+    res[cs] = r;
+  });
+  return res;
+}
+
+void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats& stats, bool& ok) {
+  const auto& n = grid_.n;
+  const auto& h = grid_.h;
+  const std::vector<double> div = continuity_residual(dt, superficial_velocity);
+  std::vector<double>& diag = pressure_.diag();
+  std::vector<double>& coef = pressure_.coef();
+  SparseSpd::Vector rhs(grid_.cell_count());
+  std::size_t e = 0;
+  // K = eps^2/D on a free face: how much the face flux eps u answers to grad phi.
+  auto conductance = [&](int a, const std::array<int, 3>& q) {
+    const std::size_t f = static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]));
+    const double ef = face_eps(eps, a, q);
+    return ef * ef / momentum_diag_[a][f];
+  };
+  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
+    double d = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      std::array<int, 3> up = idx;
+      ++up[a];
+      if (grid_.free_face(a, up[a])) {
+        const double k = conductance(a, up) / (h[a] * h[a]);
+        if (up[a] < n[a]) {
+          d += k;
+          coef[e++] = k;
+        } else {
+          d += 2.0 * k;  // the outlet: phi = 0 half a cell away
+        }
+      }
+      if (grid_.free_face(a, idx[a])) d += conductance(a, idx) / (h[a] * h[a]);
+    }
+    diag[static_cast<std::size_t>(c)] = d;
+    rhs[c] = -div[static_cast<std::size_t>(c)];
+  });
+  phi_.setZero();
+  ok = pressure_.solve(rhs, phi_, gas_.tolerance, gas_.max_iterations, stats) && ok;
+  for (int a = 0; a < 3; ++a)
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (!grid_.free_face(a, idx[a])) return;
+      std::array<int, 3> lo = idx;
+      --lo[a];
+      const double phi_lo = phi_[grid_.cell(lo[0], lo[1], lo[2])];
+      const double grad = idx[a] < n[a]
+                              ? (phi_[grid_.cell(idx[0], idx[1], idx[2])] - phi_lo) / h[a]
+                              : -phi_lo / (0.5 * h[a]);
+      const std::size_t fs = static_cast<std::size_t>(f);
+      u[a][fs] -= face_eps(eps, a, idx) / momentum_diag_[a][fs] * grad;
+    });
+  for (std::size_t c = 0; c < p.size(); ++c) p[c] += phi_[static_cast<Eigen::Index>(c)];
+}
+
+void GasSolver::update_pressure_gradient() {
+  const auto& n = grid_.n;
+  for (int a = 0; a < 3; ++a)
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (!grid_.free_face(a, idx[a])) return;
+      std::array<int, 3> lo = idx;
+      --lo[a];
+      const double p_lo = p[static_cast<std::size_t>(grid_.cell(lo[0], lo[1], lo[2]))];
+      grad_p[a][static_cast<std::size_t>(f)] =
+          idx[a] < n[a] ? (p[static_cast<std::size_t>(grid_.cell(idx[0], idx[1], idx[2]))] - p_lo) / grid_.h[a]
+                        : -p_lo / (0.5 * grid_.h[a]);
+    });
+}
+
+GasStepStats GasSolver::step(double dt, double superficial_velocity) {
+  GasStepStats st;
+  set_inflow(superficial_velocity);
+  // Every component's convection sees u^n: the predictions go to u_star_ and replace u
+  // once all three are solved.
+  for (int a = 0; a < 3; ++a) {
+    LinearSolveStats ls;
+    predict(a, dt, ls, st.converged);
+    st.momentum_iterations += ls.iterations;
+    st.momentum_residual = std::max(st.momentum_residual, ls.residual);
+  }
+  for (int a = 0; a < 3; ++a) u[a].swap(u_star_[a]);
+  LinearSolveStats ls;
+  project(dt, superficial_velocity, ls, st.converged);
+  st.pressure_iterations = ls.iterations;
+  st.pressure_residual = ls.residual;
+  update_pressure_gradient();
+  const std::vector<double> res = continuity_residual(dt, superficial_velocity);
+  for (const double r : res) st.mass_residual = std::max(st.mass_residual, std::abs(r) * grid_.h[2]);
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t f = 0; f < u[a].size(); ++f)
+      st.cfl = std::max(st.cfl, std::abs(u[a][f]) * dt / grid_.h[a]);
+  return st;
+}
+
+double GasSolver::pressure_drop() const {
+  const int layer = grid_.n[0] * grid_.n[1];
+  double bottom = 0.0, top = 0.0;
+  const std::size_t top_start = static_cast<std::size_t>(grid_.cell_count() - layer);
+  for (int c = 0; c < layer; ++c) {
+    bottom += p[static_cast<std::size_t>(c)];
+    top += p[top_start + static_cast<std::size_t>(c)];
+  }
+  return (bottom - top) / layer;
+}
+
+double GasSolver::face_pressure_drop() const {
+  const std::size_t layer = static_cast<std::size_t>(grid_.n[0] * grid_.n[1]);
+  if (grid_.n[2] < 2 || p.size() < 2 * layer) return 0.0;
+  double face = 0.0;
+  for (std::size_t c = 0; c < layer; ++c) face += 1.5 * p[c] - 0.5 * p[layer + c];
+  return face / static_cast<double>(layer);
+}
+
+}  // namespace wetbed

@@ -1,0 +1,85 @@
+#include "engine/gas/sparse_spd.hpp"
+
+#include <cmath>
+
+namespace wetbed {
+
+namespace {
+// Position of entry (r, c) in the compressed value array.
+int entry_position(const SparseSpd::Matrix& a, int r, int c) {
+  const int* inner = a.innerIndexPtr();
+  const int begin = a.outerIndexPtr()[c], end = a.outerIndexPtr()[c + 1];
+  for (int q = begin; q < end; ++q)
+    if (inner[q] == r) return q;
+  return -1;
+}
+}  // namespace
+
+void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct) {
+  rows_ = rows;
+  direct_ = direct;
+  edges_ = std::move(edges);
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(static_cast<std::size_t>(rows) + 2 * edges_.size());
+  for (int r = 0; r < rows; ++r) t.emplace_back(r, r, 1.0);
+  for (const auto& [r, c] : edges_) {
+    t.emplace_back(r, c, 0.0);
+    t.emplace_back(c, r, 0.0);
+  }
+  a_.resize(rows, rows);
+  a_.setFromTriplets(t.begin(), t.end());
+  a_.makeCompressed();
+  diag_.assign(static_cast<std::size_t>(rows), 1.0);
+  coef_.assign(edges_.size(), 0.0);
+  diag_pos_.resize(static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; ++r) diag_pos_[static_cast<std::size_t>(r)] = entry_position(a_, r, r);
+  edge_pos_rc_.resize(edges_.size());
+  edge_pos_cr_.resize(edges_.size());
+  for (std::size_t e = 0; e < edges_.size(); ++e) {
+    edge_pos_rc_[e] = entry_position(a_, edges_[e].first, edges_[e].second);
+    edge_pos_cr_[e] = entry_position(a_, edges_[e].second, edges_[e].first);
+  }
+  ldlt_.reset();
+  cg_.reset();
+  if (direct_) {
+    ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix>>();
+    ldlt_->analyzePattern(a_);
+  } else {
+    cg_ = std::make_unique<std::remove_reference_t<decltype(*cg_)>>();
+  }
+}
+
+void SparseSpd::refill() {
+  double* v = a_.valuePtr();
+  for (std::size_t r = 0; r < diag_pos_.size(); ++r) v[diag_pos_[r]] = diag_[r];
+  for (std::size_t e = 0; e < edges_.size(); ++e) {
+    v[edge_pos_rc_[e]] = -coef_[e];
+    v[edge_pos_cr_[e]] = -coef_[e];
+  }
+}
+
+bool SparseSpd::solve(const Vector& b, Vector& x, double tolerance, int max_iterations,
+                      LinearSolveStats& stats) {
+  refill();
+  stats = LinearSolveStats{};
+  const double b_norm = b.norm();
+  if (b_norm == 0.0) {
+    x.setZero();
+    return true;
+  }
+  if (direct_) {
+    ldlt_->factorize(a_);
+    if (ldlt_->info() != Eigen::Success) return false;
+    x = ldlt_->solve(b);
+  } else {
+    cg_->setTolerance(tolerance);
+    cg_->setMaxIterations(max_iterations);
+    cg_->compute(a_);
+    x = cg_->solveWithGuess(b, x);
+    stats.iterations = static_cast<int>(cg_->iterations());
+  }
+  stats.residual = (b - a_ * x).norm() / b_norm;
+  return std::isfinite(stats.residual) && (direct_ || stats.residual <= 10.0 * tolerance);
+}
+
+}  // namespace wetbed

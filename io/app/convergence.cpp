@@ -1,0 +1,330 @@
+#include "io/app/convergence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "engine/analysis/analysis.hpp"
+#include "io/analysis_output.hpp"
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/app/interrupt.hpp"
+#include "io/json.hpp"
+#include "io/app/runner.hpp"
+#include "io/app/sweep_plan.hpp"
+
+namespace wetbed::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Setting {
+  std::string text;        // as given, e.g. 1e-6 or 12x3x24
+  std::string toml_value;  // for --set
+  double fineness = 0.0;   // larger is finer
+  std::string out_dir, h5;
+  double wall = 0.0;
+  bool ok = false;
+  bool earlier = false;    // completed by an earlier study with the same resolved case
+  std::vector<std::pair<std::string, double>> observables;  // name, value or NaN
+  std::vector<double> profile;                              // v_z at ~20 mm
+  double pressure_drop_se = std::nan("");  // standard error of the windowed mean, Pa
+};
+
+std::vector<std::string> split(const std::string& s, char c) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, c);)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+void observe(Setting& s, int particles) {
+  const RunReport r = read_run_report(s.h5);
+  if (particles <= 2) {
+    const Array v = read_array(s.h5, "/snapshots/velocity");
+    double vz = std::nan("");
+    if (v.shape.size() == 3 && v.shape[0] > 0) vz = v.data[(v.shape[0] - 1) * v.shape[1] * 3 + 2];
+    s.observables.emplace_back("final_vz_particle_0", vz);
+  }
+  if (r.has_analysis) {
+    auto fig = [&](const char* k) {
+      const auto it = r.figures.find(k);
+      return it == r.figures.end() ? std::nan("") : it->second;
+    };
+    s.observables.emplace_back("pressure_drop_mean", fig("pressure_drop_mean"));
+    s.observables.emplace_back("mixing_time", fig("mixing_time"));
+    // The sampling noise of the windowed mean: a bubbling bed's pressure drop is
+    // correlated over a bubble period, so the mean of a short window is uncertain.
+    const Array t = read_array(s.h5, "/timeseries/time");
+    const Array dp = read_array(s.h5, "/timeseries/pressure_drop");
+    const double t0 = fig("window_start"), t1 = fig("window_end");
+    if (t.data.size() == dp.data.size() && t.data.size() > 1 && std::isfinite(t0) && std::isfinite(t1)) {
+      const double slack = 0.5 * (t.data[1] - t.data[0]);
+      std::vector<double> in;
+      for (std::size_t k = 0; k < t.data.size(); ++k)
+        if (t.data[k] >= t0 - slack && t.data[k] <= t1 + slack) in.push_back(dp.data[k]);
+      s.pressure_drop_se = mean_standard_error(in).standard_error;
+    }
+    const Array h = read_array(s.h5, "/analysis/profiles/heights");
+    const Array vz = read_array(s.h5, "/analysis/profiles/vz");
+    if (!h.data.empty() && vz.shape.size() == 2) {
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < h.data.size(); ++k)
+        if (std::abs(h.data[k] - 0.02) < std::abs(h.data[best] - 0.02)) best = k;
+      s.profile.assign(vz.data.begin() + static_cast<std::ptrdiff_t>(best * vz.shape[1]),
+                       vz.data.begin() + static_cast<std::ptrdiff_t>((best + 1) * vz.shape[1]));
+    }
+  }
+}
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "-"; }
+
+}  // namespace
+
+int run_convergence(const std::string& case_path, const ConvergenceOptions& options) {
+  if (options.vary.size() != 1) {
+    fmt::print(stderr, "wetbed convergence: give exactly one --vary KEY=V1,V2,... (got {})\n", options.vary.size());
+    return exit_bad_input;
+  }
+  const std::string& spec = options.vary[0];
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    fmt::print(stderr, "wetbed convergence: --vary {}: expected KEY=V1,V2,...\n", spec);
+    return exit_bad_input;
+  }
+  std::string key = spec.substr(0, eq);
+  const bool grid = key == "grid";
+  if (key == "dt") key = "run.dt";
+  if (grid) key = "gas.cells";
+  std::vector<Setting> settings;
+  for (const std::string& v : split(spec.substr(eq + 1), ',')) {
+    Setting s;
+    s.text = v;
+    if (grid) {
+      const auto n = split(v, 'x');
+      if (n.size() != 3) {
+        fmt::print(stderr, "wetbed convergence: --vary grid: {} is not AxBxC\n", v);
+        return exit_bad_input;
+      }
+      s.toml_value = fmt::format("[{}, {}, {}]", n[0], n[1], n[2]);
+      s.fineness = std::atof(n[0].c_str()) * std::atof(n[1].c_str()) * std::atof(n[2].c_str());
+    } else {
+      s.toml_value = v;
+      const double x = std::atof(v.c_str());
+      s.fineness = x > 0 ? 1.0 / x : 0.0;
+    }
+    settings.push_back(s);
+  }
+  if (settings.size() < 3) {
+    fmt::print(stderr, "wetbed convergence: --vary needs at least three values (a reference and two to compare)\n");
+    return exit_bad_input;
+  }
+  std::sort(settings.begin(), settings.end(), [](const Setting& a, const Setting& b) { return a.fineness > b.fineness; });
+  // Every setting is checked before any runs.
+  std::vector<Entry> entries;
+  const std::string stem = fs::path(case_path).stem().string();
+  const std::string out = options.out_dir.empty() ? "runs/" + stem + "-convergence" : options.out_dir;
+  std::vector<std::string> problems;
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    std::vector<std::string> o = options.overrides;
+    o.push_back(key + "=" + settings[k].toml_value);
+    try {
+      Entry e;
+      e.rc = load_case(case_path, o);
+      e.name = e.rc.name = fmt::format("{}-{}", stem, k);
+      e.case_path = case_path;
+      e.overrides = o;
+      e.out_dir = settings[k].out_dir = (fs::path(out) / e.name).string();
+      settings[k].h5 = (fs::path(e.out_dir) / (e.name + ".h5")).string();
+      e.done = completed_before(e, false);
+      if (!e.note.empty()) fmt::print(stderr, "[convergence] {}: {}\n", e.name, e.note);
+      entries.push_back(std::move(e));
+    } catch (const CaseError& e) {
+      for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, key, settings[k].text));
+    }
+  }
+  if (!problems.empty()) {
+    fmt::print(stderr, "wetbed: the convergence study was refused:\n");
+    for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
+    return exit_bad_input;
+  }
+  const int particles = entries.front().rc.scene.particle_count;
+  SweepOptions so;
+  so.command_line = options.command_line;
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    Setting& s = settings[k];
+    Entry& e = entries[k];
+    // A study run again reuses the runs it completed and continues an interrupted one from
+    // its checkpoint: each setting is a run of its own.
+    if (e.done) {
+      s.ok = s.earlier = true;
+      s.wall = read_run_report(s.h5).wall_seconds;
+      if (!options.quiet)
+        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", key, s.text, k + 1,
+                   settings.size(), s.wall);
+    } else {
+      if (!options.quiet) fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", key, s.text, k + 1, settings.size());
+      s.ok = run_entry(e, options.threads, so, nullptr) == exit_ok;
+      s.wall = e.resumed_from > 0.0 ? read_run_report(s.h5).wall_seconds : e.wall;
+    }
+    if (s.ok) observe(s, particles);
+    if (interrupt_signal() != 0) {  // Ctrl-C stops the study, not just the current run
+      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()), key, s.text);
+      return 128 + interrupt_signal();
+    }
+  }
+  const Setting& ref = settings.front();
+  if (!ref.ok) {
+    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", key, ref.text);
+    return exit_run_failed;
+  }
+  // Errors against the reference: |x - x_ref| for scalars, relative L2 for the profile.
+  std::vector<std::string> names;
+  for (const auto& [n, v] : ref.observables) names.push_back(n);
+  const bool profile = !ref.profile.empty();
+  if (profile) names.push_back("profile_vz_20mm_rel_l2");
+  std::vector<std::vector<double>> err(settings.size(), std::vector<double>(names.size(), std::nan("")));
+  for (std::size_t k = 1; k < settings.size(); ++k) {
+    const Setting& s = settings[k];
+    if (!s.ok) continue;
+    for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q)
+      err[k][q] = std::abs(s.observables[q].second - ref.observables[q].second);
+    if (profile && s.profile.size() == ref.profile.size()) {
+      double num = 0.0, den = 0.0;
+      for (std::size_t b = 0; b < ref.profile.size(); ++b)
+        if (std::isfinite(ref.profile[b]) && std::isfinite(s.profile[b])) {
+          num += (s.profile[b] - ref.profile[b]) * (s.profile[b] - ref.profile[b]);
+          den += ref.profile[b] * ref.profile[b];
+        }
+      err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
+    }
+  }
+  // What a difference of two windowed means can resolve: twice the standard error of the
+  // difference (the two runs' bubbles are independent draws).
+  std::vector<double> noise(settings.size(), std::nan(""));
+  for (std::size_t k = 1; k < settings.size(); ++k)
+    noise[k] = 2.0 * std::hypot(ref.pressure_drop_se, settings[k].pressure_drop_se);
+  const auto dp_index = std::find(names.begin(), names.end(), "pressure_drop_mean") - names.begin();
+  auto below_noise = [&](std::size_t k, std::size_t q) {
+    return static_cast<std::ptrdiff_t>(q) == dp_index && std::isfinite(noise[k]) && err[k][q] <= noise[k];
+  };
+  // Observed order between successive settings: log(e_coarse/e_fine)/log(h_coarse/h_fine).
+  auto order = [&](std::size_t k, std::size_t q) {
+    if (k + 1 >= settings.size() || k < 1) return std::nan("");
+    const double a = err[k][q], b = err[k + 1][q];
+    if (!(a > 0) || !(b > 0)) return std::nan("");
+    const double ratio = settings[k].fineness / settings[k + 1].fineness;  // > 1
+    const double spacing = grid ? std::cbrt(ratio) : ratio;                // h ratio
+    return std::log(b / a) / std::log(spacing);
+  };
+  // The fitted order: least squares of log(error) on log(h) over every setting but the
+  // reference with an error above zero (h relative to the reference's).
+  auto fitted_order = [&](std::size_t q, int& used) {
+    std::vector<std::pair<double, double>> pts;
+    for (std::size_t k = 1; k < settings.size(); ++k)
+      if (err[k][q] > 0.0) {
+        const double ratio = settings[0].fineness / settings[k].fineness;
+        pts.emplace_back(std::log(grid ? std::cbrt(ratio) : ratio), std::log(err[k][q]));
+      }
+    used = static_cast<int>(pts.size());
+    if (pts.size() < 2) return std::nan("");
+    double mx = 0.0, my = 0.0;
+    for (const auto& [x, y] : pts) mx += x, my += y;
+    mx /= static_cast<double>(pts.size());
+    my /= static_cast<double>(pts.size());
+    double sxy = 0.0, sxx = 0.0;
+    for (const auto& [x, y] : pts) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
+    return sxx > 0.0 ? sxy / sxx : std::nan("");
+  };
+
+  fs::create_directories(out);
+  std::string csv = "setting,wall_seconds";
+  for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
+  csv += ",pressure_drop_mean_standard_error,pressure_drop_mean_noise\n";
+  Json json;
+  json["case"] = case_path;
+  json["key"] = key;
+  json["reference"] = ref.text;
+  json["runs"] = Json::array();
+  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
+             settings.size(), key, ref.text);
+  fmt::print("  {:>14} {:>10}", key, "wall (s)");
+  for (const auto& n : names) fmt::print(" {:>26}", n + " err (order)");
+  if (dp_index < static_cast<std::ptrdiff_t>(names.size())) fmt::print(" {:>22}", "pressure_drop noise");
+  fmt::print("\n");
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    const Setting& s = settings[k];
+    fmt::print("  {:>14} {:>10.2f}", s.text + (s.earlier ? "*" : ""), s.wall);
+    csv += fmt::format("{},{:.6g}", s.text, s.wall);
+    Json run;
+    run["setting"] = s.text;
+    run["fineness"] = json_number(s.fineness);
+    run["status"] = s.ok ? "completed" : "failed";
+    run["wall_seconds"] = json_number(s.wall);
+    for (std::size_t q = 0; q < names.size(); ++q) {
+      const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
+      const double o = order(k, q);
+      fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
+                                   : fmt::format("{}{} ({})", below_noise(k, q) ? "~" : "", number(err[k][q]),
+                                                 number(o)));
+      csv += fmt::format(",{},{},{}", number(value), number(err[k][q]), number(o));
+      run[names[q]] = json_number(value);
+      run[names[q] + "_error"] = json_number(err[k][q]);
+      run[names[q] + "_order"] = json_number(o);
+    }
+    if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
+      fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(noise[k]));
+    fmt::print("\n");
+    csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(noise[k]));
+    run["pressure_drop_mean_standard_error"] = json_number(s.pressure_drop_se);
+    run["pressure_drop_mean_noise"] = json_number(noise[k]);
+    run["done_earlier"] = s.earlier;
+    json["runs"].push_back(std::move(run));
+  }
+  json["fitted_order"] = Json::object();
+  fmt::print("  fitted order (least squares of log error on log h, all settings but the reference):");
+  for (std::size_t q = 0; q < names.size(); ++q) {
+    int used = 0;
+    const double p = fitted_order(q, used);
+    fmt::print("{} {} {} ({} points)", q ? ";" : "", names[q], number(p), used);
+    json["fitted_order"][names[q]] = json_number(p);
+  }
+  fmt::print("\n");
+  const std::string json_path = (fs::path(out) / "convergence.json").string();
+  {
+    std::ofstream(fs::path(out) / "convergence.csv") << csv;
+    std::ofstream(json_path) << json_text(json);
+  }
+  fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
+  if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
+    fmt::print("  ~: below the noise, twice the standard error of the difference of two independent windowed "
+               "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
+               "order means nothing; an error far below it says the runs have not yet decorrelated from "
+               "their common start, not that they converged\n");
+  if (std::any_of(settings.begin(), settings.end(), [](const Setting& s) { return s.earlier; }))
+    fmt::print("  *: completed by an earlier study with the same resolved case, reused (its wall time as recorded)\n");
+  fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
+  // The work-precision diagram, when python3 with matplotlib is there.
+  const std::string script = std::string(WETBED_SOURCE_DIR) + "/scripts/plot_convergence.py";
+  const std::string png = (fs::path(out) / "convergence.png").string();
+  if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
+    if (std::system(cmd.c_str()) == 0) fmt::print("  diagram {}\n", png);
+    else fmt::print("  diagram not drawn ({} failed; needs python3-matplotlib)\n", script);
+  }
+  bool all = true;
+  for (const Setting& s : settings) all = all && s.ok;
+  return all ? exit_ok : exit_run_failed;
+}
+
+}  // namespace wetbed::io
