@@ -51,8 +51,7 @@ void Simulation::initialise() {
 
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
-  h_cr_max_ = wet_ ? kernels::rupture_distance(bridge_.theta, bridge_.pair_volume(r_max, r_max))
-                   : 0.0;
+  h_cr_max_ = wet_ ? bridge_.pair_reach(r_max) : 0.0;
   reach_ = h_cr_max_ + scene_.skin;
   grid_.configure(scene_.box, 2.0 * r_max + reach_);
   const std::size_t nb = block_count(p_.size(), particle_block);

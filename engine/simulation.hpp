@@ -21,53 +21,20 @@
 
 #include "engine/aligned.hpp"
 #include "engine/liquid/bridge_model.hpp"
+#include "engine/liquid/bridge_tally.hpp"
 #include "engine/dem/cell_grid.hpp"
 #include "engine/dem/contact_model.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/gas/gas_coupling.hpp"
 #include "engine/dem/pair_list.hpp"
 #include "engine/dem/pair_table.hpp"
+#include "engine/dem/wall_contact.hpp"
 #include "engine/parallel.hpp"
 #include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
 #include "engine/state/state_archive.hpp"
 
 namespace wetbed {
-
-// Liquid-bridge events and energies of a block of pairs or particles. The work terms are
-// energy taken out of the relative motion (J): viscous >= 0; capillary is the net work
-// against the attraction, which a bridge that forms and ruptures at the same gap returns.
-struct BridgeTally {
-  std::int64_t formed = 0, ruptured = 0;
-  std::int64_t alive = 0;        // at the last step (not summed over steps)
-  std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
-  std::int64_t h_min_clamps = 0; // evaluations at a gap below H_min (forces use H_min)
-  double capillary_work = 0.0, viscous_work = 0.0;
-
-  // One bridge force acting for dt.
-  void add(const BridgeForce& bf, double dt) {
-    capillary_work += dt * bf.capillary_power;
-    viscous_work += dt * bf.viscous_power;
-    ++evaluations;
-  }
-  // One more step of the same block: events and work add up, `alive` is replaced.
-  void add_step(const BridgeTally& t) {
-    const std::int64_t now = t.alive;
-    *this += t;
-    alive = now;
-  }
-  // Blocks side by side: everything adds up.
-  BridgeTally& operator+=(const BridgeTally& t) {
-    formed += t.formed;
-    ruptured += t.ruptured;
-    alive += t.alive;
-    evaluations += t.evaluations;
-    h_min_clamps += t.h_min_clamps;
-    capillary_work += t.capillary_work;
-    viscous_work += t.viscous_work;
-    return *this;
-  }
-};
 
 // Wall seconds spent in each part of advance(), summed since the simulation was made (or
 // since reset_phase_seconds()): where the time of a run goes, for the run's summary and
@@ -263,10 +230,6 @@ class Simulation {
   std::vector<std::int64_t> block_carried_;  // pair states carried at a rebuild, per block
   // Largest overlap / smaller radius of each pair block (and the pair) and of each
   // particle block against the walls (and the particle, axis), for the overlap guard.
-  struct WorstOverlap {
-    double fraction = 0.0;
-    std::int64_t where = -1;  // pair index, or particle index * 3 + axis
-  };
   std::vector<WorstOverlap> pair_overlap_, wall_overlap_;
   // Wet scenes only: per pair block (folded into the total at each rebuild, when the
   // blocks change) and per particle block.

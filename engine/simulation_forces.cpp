@@ -12,6 +12,7 @@
 #endif
 
 #include "engine/dem/contact_lanes.hpp"
+#include "engine/dem/wall_contact.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/bridge.hpp"
@@ -85,7 +86,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
         return;
       }
       force[k] = PairForce{0, 0, 0, 0, 0, 0};
-      if constexpr (Wet) tally.ruptured += (flags[k] & pair_flag::bridge) != 0;
+      if constexpr (Wet) tally.count((flags[k] & pair_flag::bridge) != 0, false);
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
@@ -103,31 +104,20 @@ void Simulation::vector_pair_pass(double spring_dt) {
       PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
       std::uint8_t fl = touch ? pair_flag::contact : 0;
       if constexpr (Wet) {
-        const bool before = flags[k] & pair_flag::bridge;
         // Within reach (contact_lanes' apart() takes the others).
-        double volume = 0.0, h_cr = 0.0;
-        bc.pair_geometry(L.r_i[c], L.r_j[c], volume, h_cr);
-        const bool bridged = bc.exists(L.gap[c], h_cr, before);
-        tally.formed += bridged && !before;
-        tally.alive += bridged;
-        tally.ruptured += before && !bridged;
-        if (bridged) {
-          const double r_i = L.r_i[c], r_j = L.r_j[c], gap = L.gap[c];
+        double volume = 0.0;
+        if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
+                               tally, volume)) {
           const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
           const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
-          const double r_b = kernels::bridge_radius(r_i, r_j);
-          const double r_lub = bc.reduced_lubrication ? r_i * r_j / (r_i + r_j) : r_b;
-          const BridgeForce bf =
-              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt)
-                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, L.v_rn[c], v_rt);
+          const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
+                                                   L.v_rn[c], v_rt, spring_dt, tally);
           if (implicit) {
             lub_cn_[k] = bf.c_n;
             lub_ct_[k] = bf.c_t;
           }
           const double f_n = L.f_n[c] + bf.f_n;
           const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
-          tally.add(bf, spring_dt);
-          tally.h_min_clamps += gap < bc.h_min;
           fl |= pair_flag::bridge;
           const Vec3 fv = -f_n * n + f_t;
           const Vec3 t = n.cross(f_t);
@@ -218,7 +208,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double reach = Wet ? r_sum + h_cr_max : r_sum;
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
-        if constexpr (Wet) tally.ruptured += bridged_before;
+        if constexpr (Wet) tally.count(bridged_before, false);
         pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
@@ -227,14 +217,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double gap = l - r_sum;
       bool bridged = false;
       double volume = 0.0;
-      if constexpr (Wet) {
-        double h_cr = 0.0;
-        bc.pair_geometry(r_i, r_j, volume, h_cr);
-        bridged = bc.exists(gap, h_cr, bridged_before);
-        tally.formed += bridged && !bridged_before;
-        tally.ruptured += bridged_before && !bridged;
-        tally.alive += bridged;
-      }
+      if constexpr (Wet) bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, tally, volume);
       if (gap >= 0.0 && !bridged) {
         pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
@@ -275,19 +258,14 @@ void Simulation::pair_pass_impl(double spring_dt) {
       }
       if constexpr (Wet) {
         if (bridged) {
-          const double r_b = kernels::bridge_radius(r_i, r_j);
-          const double r_lub = bc.reduced_lubrication ? r_i * r_j / r_sum : r_b;
           const BridgeForce bf =
-              implicit ? bridge_force<false, false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt)
-                       : bridge_force<false>(bc, gap, r_b, r_lub, volume, v_rn, v_rt);
+              pair_bridge_force(bc, implicit, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt, tally);
           if (implicit) {
             lub_cn_[k] = bf.c_n;
             lub_ct_[k] = bf.c_t;
           }
           f_n += bf.f_n;
           f_t += bf.f_t;
-          tally.add(bf, spring_dt);
-          tally.h_min_clamps += gap < bc.h_min;
           flags |= pair_flag::bridge;
         }
       }
@@ -441,10 +419,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const bool rotation = scene_.rotation;
   const Vec3 g = scene_.gravity + Vec3::Zero();  // a -0 component made +0 (see gather())
   const Vec3 box = scene_.box;
-  const ContactConstants c = pw_;
-  const BridgeConstants bc = bridge_;
   const double spring_dt = kick ? scene_.dt : 0.0;
-  [[maybe_unused]] const bool implicit = implicit_lubrication_;
   // The floor at the time of these positions (after the drift when kicking).
   const double t_walls = time() + (kick ? scene_.dt : 0.0);
   const double floor_z = scene_.floor_vibration.height(t_walls);
@@ -459,6 +434,8 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const double zero_band_z =
       full_wall_sweep_ ? everywhere : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   full_wall_sweep_ = false;
+  const WallPass wall_pass{box, pw_, bridge_, spring_dt, implicit_lubrication_, floor_z, floor_vz,
+                           zero_band_xy, zero_band_z};
   [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
   [[maybe_unused]] const std::uint8_t* const live_particle = live_particle_.data();
   // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
@@ -477,7 +454,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
   if constexpr (WallBridges) {
     auto bridged_reach = [&](double band_reach) {
-      return uniform_radius_ > 0.0 ? std::max(band_reach, bc.uniform_wall_h_cr) : everywhere;
+      return uniform_radius_ > 0.0 ? std::max(band_reach, bridge_.uniform_wall_h_cr) : everywhere;
     };
     reach_xy = bridged_reach(reach_xy);
     reach_z = bridged_reach(reach_z);
@@ -485,94 +462,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                    std::size_t b) {
-    double floor_force = 0.0;
-    Vec3 wall_force = Vec3::Zero();
-    std::int32_t wall_contacts = 0;
-    std::int64_t clamps = 0;
-    BridgeTally tally;
-    WorstOverlap worst;
-    // The walls of particle i on the axes with their bit set in `axes`, adding to its
-    // force f and torque t. On each axis the particle can touch only the nearer wall.
-    auto walls = [&](std::size_t i, std::int64_t axes, Vec3& f, Vec3& t) {
-      const double r = p.radius[i];
-      const Vec3 pos = p.position(i);
-      const Vec3 v = p.velocity(i);
-      const Vec3 w = p.angular_velocity(i);
-      [[maybe_unused]] double wall_volume = 0.0, wall_h_cr = 0.0;
-      if constexpr (WallBridges) {
-        bc.wall_geometry(r, wall_volume, wall_h_cr);
-      }
-      // Each axis with its number known at compile time (the spring's in-plane axes).
-      auto wall = [&]<int a>() __attribute__((always_inline)) {
-        const bool low = pos[a] < 0.5 * box[a];
-        const bool floor = a == 2 && low;
-        const double gap = (low ? pos[a] - (floor ? floor_z : 0.0) : box[a] - pos[a]) - r;
-        // The spring's in-plane components, axes (a+1)%3 and (a+2)%3.
-        constexpr int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-        double& spring_1 = p.wall_spring[a][0][i];
-        double& spring_2 = p.wall_spring[a][1][i];
-        bool bridged = false;
-        if constexpr (WallBridges) {
-          const std::int32_t bit = 1 << a;
-          const bool before = p.wall_bridge[i] & bit;
-          bridged = bc.exists(gap, wall_h_cr, before);
-          tally.formed += bridged && !before;
-          tally.ruptured += before && !bridged;
-          tally.alive += bridged;
-          p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
-        }
-        if (gap >= 0.0) {
-          if (gap < (a == 2 ? zero_band_z : zero_band_xy)) spring_1 = spring_2 = 0.0;
-          if (!bridged) return;
-        }
-        Vec3 n = Vec3::Zero();
-        n[a] = low ? -1.0 : 1.0;
-        Vec3 v_r = v + r * w.cross(n);
-        if (floor) v_r.z() -= floor_vz;
-        const double v_rn = v_r.dot(n);
-        const Vec3 v_rt = v_r - v_rn * n;
-        double f_n = 0.0;
-        Vec3 f_t = Vec3::Zero();
-        if (gap < 0.0) {
-          if (-gap > worst.fraction * r)
-            worst = {-gap / r, static_cast<std::int64_t>(3 * i) + a};
-          bool clamped = false;
-          const double sqrt_m = std::sqrt(p.mass[i]);  // here only: most particles touch no wall
-          f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
-                                              clamped);
-          clamps += clamped;
-          Vec3 s = Vec3::Zero();
-          s[a1] = spring_1;
-          s[a2] = spring_2;
-          bool sliding = false;
-          f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t,
-                                                  c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
-                                                  spring_dt, sliding);
-          spring_1 = s[a1];
-          spring_2 = s[a2];
-          ++wall_contacts;
-        }
-        if constexpr (WallBridges) {
-          if (bridged) {
-            const BridgeForce bf = implicit
-                                       ? bridge_force<true, false>(bc, gap, r, r, wall_volume, v_rn, v_rt)
-                                       : bridge_force<true>(bc, gap, r, r, wall_volume, v_rn, v_rt);
-            f_n += bf.f_n;
-            f_t += bf.f_t;
-            tally.add(bf, spring_dt);
-            tally.h_min_clamps += gap < bc.h_min;
-          }
-        }
-        if (floor) floor_force += f_n;
-        const Vec3 f_wall = -f_n * n + f_t;
-        f += f_wall;
-        wall_force += f_wall;
-        t += r * n.cross(f_t);
-      };
-      if (axes & 1) wall.template operator()<0>();
-      if (axes & 2) wall.template operator()<1>();
-      if (axes & 4) wall.template operator()<2>();
-    };
+    WallTally tally;
     // Chunks of C particles in three parts: the start (gravity, gas, the wall test) and the
     // end (the stores and the kick) as vector code, the pair sums and the near particles'
     // walls between them, scalar. Each particle's sum is taken in the order of one loop:
@@ -634,7 +524,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
         }
         std::int64_t axes = near[l];
         if constexpr (WallBridges) axes |= p.wall_bridge[i];  // bit a: a bridge on axis a
-        if (axes != 0) walls(i, axes, f, t);
+        if (axes != 0) wall_contacts<WallBridges>(p, i, axes, wall_pass, tally, f, t);
         f_x[l] = f.x();
         f_y[l] = f.y();
         f_z[l] = f.z();
@@ -649,12 +539,12 @@ void Simulation::gather_impl(bool kick, bool marked) {
       else if (rotation) store_chunk<true, true, false>(p, chunk, h, 0.0, 0.0);
       else store_chunk<true, false, false>(p, chunk, h, 0.0, 0.0);
     }
-    block_floor_force_[b] = floor_force;
-    block_wall_force_[b] = wall_force;
-    block_wall_contacts_[b] = wall_contacts;
-    wall_overlap_[b] = worst;
-    wall_clamps_[b] += clamps;
-    if constexpr (WallBridges) wall_tally_[b].add_step(tally);
+    block_floor_force_[b] = tally.floor_force;
+    block_wall_force_[b] = tally.force;
+    block_wall_contacts_[b] = tally.contacts;
+    wall_overlap_[b] = tally.worst;
+    wall_clamps_[b] += tally.clamps;
+    if constexpr (WallBridges) wall_tally_[b].add_step(tally.bridges);
   });
 }
 

@@ -100,6 +100,13 @@ inline double capillary_force_pw(double h, double r, double volume, double gamma
   return capillary_force_pw(h, r, volume, gamma, ContactAngle(theta));
 }
 
+// The radius R of the lubrication laws (eq. 17, 18) between spheres of radii r_i, r_j: the
+// paper's, the bridge radius (R for equal spheres); or, `reduced`, r_i r_j/(r_i + r_j) as
+// in LIGGGHTS and MercuryDPM (R/2 for equal spheres). A particle-wall bridge uses R_i.
+inline double lubrication_radius(double r_i, double r_j, bool reduced) {
+  return reduced ? r_i * r_j / (r_i + r_j) : bridge_radius(r_i, r_j);
+}
+
 // Normal viscous (lubrication) coefficient (eq. 17): F_v,n = -c v_rn with
 // c = 6 pi mu R (R/H). `r_lub` is the radius the case chose (MODEL.md 2: the paper's R, or
 // the reduced radius). Force on i along -n is c v_rn (resists approach and separation).

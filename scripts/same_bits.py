@@ -4,6 +4,7 @@ refactor that must not change a result (every dataset of the run files compared 
 bit; timings, build names and paths aside).
 
     scripts/same_bits.py OLD_WETBED NEW_WETBED [--settled runs/settle/settle.h5] [--keep DIR]
+                         [--only CASE ...]
 
 Cases: the smoke case (wet, gas, 50 ms), the Müller bed settling (dry, 9240 particles),
 the same bed on a vibrating floor, and, given the settled bed, the wet coupled bed at
@@ -76,6 +77,8 @@ def main():
     ap.add_argument("new")
     ap.add_argument("--settled", default=os.path.join(ROOT, "runs", "settle", "settle.h5"))
     ap.add_argument("--keep", help="write the runs here instead of a temporary folder")
+    ap.add_argument("--only", nargs="+", metavar="CASE", help="these cases only (smoke, settle, "
+                    "vibrated, wet_coupled, wet_implicit)")
     a = ap.parse_args()
     settled = os.path.abspath(a.settled) if os.path.exists(a.settled) else None
     if not settled:
@@ -84,6 +87,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         top = a.keep or tmp
         for name, case, sets in cases(settled):
+            if a.only and name not in a.only:
+                continue
             files = {}
             for side, binary in (("old", a.old), ("new", a.new)):
                 for threads in (1, 2):

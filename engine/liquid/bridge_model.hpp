@@ -50,11 +50,18 @@ struct BridgeConstants {
       c.uniform_wall_volume = c.wall_volume(uniform_radius);
       c.uniform_wall_h_cr = kernels::rupture_distance(c.theta, c.uniform_wall_volume);
       const double r = uniform_radius;
-      c.pair_at_h_min = c.at_h_min<false>(kernels::bridge_radius(r, r), c.reduced_lubrication ? r * r / (r + r) : kernels::bridge_radius(r, r),
+      c.pair_at_h_min = c.at_h_min<false>(kernels::bridge_radius(r, r),
+                                          kernels::lubrication_radius(r, r, c.reduced_lubrication),
                                           c.uniform_volume);
       c.wall_at_h_min = c.at_h_min<true>(r, r, c.uniform_wall_volume);
     }
     return c;
+  }
+
+  // How far beyond contact a pair of spheres no larger than r_max can stay bridged: the
+  // rupture distance of the largest pair, which the neighbour search must reach.
+  double pair_reach(double r_max) const {
+    return kernels::rupture_distance(theta, pair_volume(r_max, r_max));
   }
 
   // Liquid carried by a particle of radius r: V* V_p.

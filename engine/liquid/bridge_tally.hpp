@@ -1,0 +1,88 @@
+#pragma once
+// What the liquid bridges of a block of pairs or particles did: events, force evaluations
+// and the energy they took out of the relative motion.
+#include <cstdint>
+
+#include "engine/liquid/bridge_model.hpp"
+
+namespace wetbed {
+
+// The work terms are energy taken out of the relative motion (J): viscous >= 0; capillary
+// is the net work against the attraction, which a bridge that forms and ruptures at the
+// same gap returns.
+struct BridgeTally {
+  std::int64_t formed = 0, ruptured = 0;
+  std::int64_t alive = 0;        // at the last step (not summed over steps)
+  std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
+  std::int64_t h_min_clamps = 0; // evaluations at a gap below H_min (forces use H_min)
+  double capillary_work = 0.0, viscous_work = 0.0;
+
+  // One bridge's step: whether it was there before and is now.
+  void count(bool before, bool now) {
+    formed += now && !before;
+    ruptured += before && !now;
+    alive += now;
+  }
+  // One bridge force at gap h acting for dt.
+  void add(const BridgeForce& bf, double dt, double h, double h_min) {
+    capillary_work += dt * bf.capillary_power;
+    viscous_work += dt * bf.viscous_power;
+    ++evaluations;
+    h_min_clamps += h < h_min;
+  }
+  // One more step of the same block: events and work add up, `alive` is replaced.
+  void add_step(const BridgeTally& t) {
+    const std::int64_t now = t.alive;
+    *this += t;
+    alive = now;
+  }
+  // Blocks side by side: everything adds up.
+  BridgeTally& operator+=(const BridgeTally& t) {
+    formed += t.formed;
+    ruptured += t.ruptured;
+    alive += t.alive;
+    evaluations += t.evaluations;
+    h_min_clamps += t.h_min_clamps;
+    capillary_work += t.capillary_work;
+    viscous_work += t.viscous_work;
+    return *this;
+  }
+};
+
+// The bridge of one pair within reach (gap h between spheres r_i, r_j): whether it exists
+// after this step, counted in the tally; `volume` is set for its force.
+inline bool pair_bridge_exists(const BridgeConstants& bc, double r_i, double r_j, double h,
+                               bool before, BridgeTally& tally, double& volume) {
+  double h_cr = 0.0;
+  bc.pair_geometry(r_i, r_j, volume, h_cr);
+  const bool now = bc.exists(h, h_cr, before);
+  tally.count(before, now);
+  return now;
+}
+
+// The force of an existing pair bridge, tallied for a step of dt. Implicit lubrication
+// (Simulation::relax_lubrication) takes the viscous part: the force is then capillary only
+// and c_n, c_t carry the coefficients.
+inline BridgeForce pair_bridge_force(const BridgeConstants& bc, bool implicit, double r_i,
+                                     double r_j, double h, double volume, double v_rn,
+                                     const Vec3& v_rt, double dt, BridgeTally& tally) {
+  const double r_b = kernels::bridge_radius(r_i, r_j);
+  const double r_lub = kernels::lubrication_radius(r_i, r_j, bc.reduced_lubrication);
+  const BridgeForce bf = implicit ? bridge_force<false, false>(bc, h, r_b, r_lub, volume, v_rn, v_rt)
+                                  : bridge_force<false>(bc, h, r_b, r_lub, volume, v_rn, v_rt);
+  tally.add(bf, dt, h, bc.h_min);
+  return bf;
+}
+
+// The same for a particle-wall bridge of a particle of radius r (the bridge and lubrication
+// radii are both r).
+inline BridgeForce wall_bridge_force(const BridgeConstants& bc, bool implicit, double r, double h,
+                                     double volume, double v_rn, const Vec3& v_rt, double dt,
+                                     BridgeTally& tally) {
+  const BridgeForce bf = implicit ? bridge_force<true, false>(bc, h, r, r, volume, v_rn, v_rt)
+                                  : bridge_force<true>(bc, h, r, r, volume, v_rn, v_rt);
+  tally.add(bf, dt, h, bc.h_min);
+  return bf;
+}
+
+}  // namespace wetbed
