@@ -9,6 +9,8 @@ add_library(wetbed_engine STATIC
   gas/gas_coupling.cpp
   gas/gas_solver.cpp
   gas/sparse_spd.cpp
+  guards.cpp
+  liquid/implicit_lubrication.cpp
   simulation.cpp
   simulation_forces.cpp
   simulation_state.cpp

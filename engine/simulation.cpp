@@ -10,6 +10,7 @@
 
 #include "engine/analysis/analysis.hpp"
 #include "engine/errors.hpp"
+#include "engine/guards.hpp"
 #include "engine/dem/packing.hpp"
 #include "engine/parallel.hpp"
 #include "kernels/bridge.hpp"
@@ -42,12 +43,10 @@ void Simulation::initialise() {
   pp_ = ContactConstants::from(scene_.particle_material);
   pw_ = ContactConstants::from(scene_.wall_material);
   wet_ = scene_.liquid.wet();
-  double r_max = 0.0, r_min = std::numeric_limits<double>::infinity();
-  for (const double r : p_.radius) {
-    r_max = std::max(r_max, r);
-    r_min = std::min(r_min, r);
-  }
-  bridge_ = BridgeConstants::from(scene_.liquid, r_min == r_max ? r_max : -1.0);
+  double r_max = 0.0;
+  for (const double r : p_.radius) r_max = std::max(r_max, r);
+  equal_ = EqualSpheres::of(p_);
+  bridge_ = BridgeConstants::from(scene_.liquid, equal_.radius);
 
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
@@ -274,162 +273,21 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
 }
 
 void Simulation::relax_lubrication(double h) {
-  // Serial, in list order and then particle order: each bridge sees the velocities its
-  // predecessors left, so the result is the same for any thread count, and a particle
-  // held by many bridges is relaxed by each in turn (every update only takes energy out:
-  // stable at any step). The cost is a few flops per bridge.
-  ParticleStore& p = p_;
-  const bool rotation = scene_.rotation;
-  double work = 0.0;
-  auto relax = [&](std::size_t i, std::size_t j, bool wall, const Vec3& n, double c_n, double c_t) {
-    const double r_i = p.radius[i];
-    const double im_i = p.inverse_mass(i), im_j = wall ? 0.0 : p.inverse_mass(j);
-    const double ii_i = rotation ? p.inverse_inertia(i) : 0.0;
-    const double r_j = wall ? 0.0 : p.radius[j];
-    const double ii_j = wall || !rotation ? 0.0 : p.inverse_inertia(j);
-    auto relative = [&] {
-      Vec3 v = p.velocity(i) + r_i * p.angular_velocity(i).cross(n);
-      if (!wall) v += -p.velocity(j) + r_j * p.angular_velocity(j).cross(n);
-      return v;
-    };
-    // Normal: v_rn' = v_rn / (1 + c_n h / m_eff), an impulse along n on both.
-    const double m_eff = 1.0 / (im_i + im_j);
-    const double v_rn = relative().dot(n);
-    const double v_rn_new = v_rn / (1.0 + c_n * h / m_eff);
-    const Vec3 jn = m_eff * (v_rn_new - v_rn) * n;  // on i
-    p.set_velocity(i, p.velocity(i) + im_i * jn);
-    if (!wall) p.set_velocity(j, p.velocity(j) - im_j * jn);
-    work += 0.5 * m_eff * (v_rn * v_rn - v_rn_new * v_rn_new);
-    // Tangential, at the contact point: the effective mass includes both spins.
-    const Vec3 v_r = relative();
-    const Vec3 v_rt = v_r - v_r.dot(n) * n;
-    const double m_t = 1.0 / (im_i + im_j + r_i * r_i * ii_i + r_j * r_j * ii_j);
-    const Vec3 v_rt_new = v_rt / (1.0 + c_t * h / m_t);
-    const Vec3 jt = m_t * (v_rt_new - v_rt);  // on i, tangential
-    p.set_velocity(i, p.velocity(i) + im_i * jt);
-    p.set_angular_velocity(i, p.angular_velocity(i) + r_i * ii_i * n.cross(jt));
-    if (!wall) {
-      p.set_velocity(j, p.velocity(j) - im_j * jt);
-      p.set_angular_velocity(j, p.angular_velocity(j) + r_j * ii_j * n.cross(jt));
-    }
-    work += 0.5 * m_t * (v_rt.squaredNorm() - v_rt_new.squaredNorm());
-  };
-  pairs_.for_each([&](std::size_t k, std::int32_t pi, std::int32_t pj) {
-    if (!(lub_cn_[k] > 0.0 || lub_ct_[k] > 0.0)) return;
-    const auto i = static_cast<std::size_t>(pi), j = static_cast<std::size_t>(pj);
-    const Vec3 d = p.position(j) - p.position(i);
-    relax(i, j, false, d / d.norm(), lub_cn_[k], lub_ct_[k]);
-  });
-  if (!p.wall_bridge.empty()) {
-    const BridgeConstants& bc = bridge_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!p.wall_bridge[i]) continue;
-      const double r = p.radius[i];
-      for (int a = 0; a < 3; ++a) {
-        if (!(p.wall_bridge[i] & (1 << a))) continue;
-        const double pos = a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i];
-        const bool low = pos < 0.5 * scene_.box[a];
-        const double gap = (low ? pos : scene_.box[a] - pos) - r;
-        const double h_eff = std::max(gap, bc.h_min);
-        Vec3 n = Vec3::Zero();
-        n[a] = low ? -1.0 : 1.0;
-        relax(i, i, true, n, kernels::viscous_normal_coefficient(h_eff, r, bc.mu),
-              kernels::viscous_tangential_coefficient(h_eff, r, bc.mu));
-      }
-    }
-  }
-  implicit_viscous_work_ += work;
+  lubrication_.relax(h, p_, pairs_, bridge_, scene_.box, scene_.rotation);
 }
 
 void Simulation::check_box_and_rebuild_rule() {
-  if (std::any_of(block_outside_.begin(), block_outside_.end(), [](auto f) { return f; })) {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      const Vec3 r = p_.position(i);
-      const bool finite = r.allFinite() && p_.velocity(i).allFinite();
-      const bool inside = finite && (r.array() >= 0.0).all() &&
-                          (r.array() <= scene_.box.array()).all();
-      if (inside) continue;
-      std::ostringstream msg;
-      msg.precision(6);
-      if (!finite)
-        msg << "particle " << p_.id[i] << " has a non-finite position or velocity (position "
-            << r.transpose() << ", velocity " << p_.velocity(i).transpose() << ")";
-      else
-        msg << "particle " << p_.id[i] << " left the box: position " << r.transpose()
-            << " m, velocity " << p_.velocity(i).transpose()
-            << " m/s (box 0.." << scene_.box.transpose() << " m)";
-      throw SimulationError(step_ + 1, msg.str());
-    }
-  }
+  if (std::any_of(block_outside_.begin(), block_outside_.end(), [](auto f) { return f; }))
+    check_inside_box(p_, scene_.box, step_ + 1);
   const double max_d2 = *std::max_element(block_max_disp2_.begin(), block_max_disp2_.end());
   if (4.0 * max_d2 > scene_.skin * scene_.skin) rebuild();
 }
 
 void Simulation::check_overlaps() const {
-  const double limit = scene_.max_overlap;
-  if (!(limit > 0.0)) return;
-  auto worst_of = [](const std::vector<WorstOverlap>& blocks) {
-    WorstOverlap w;
-    for (const WorstOverlap& b : blocks)
-      if (b.fraction > w.fraction) w = b;
-    return w;
-  };
-  const WorstOverlap pw = worst_of(pair_overlap_), ww = worst_of(wall_overlap_);
-  if (pw.fraction <= limit && ww.fraction <= limit) return;
-  std::ostringstream msg;
-  msg.precision(4);
-  if (pw.fraction >= ww.fraction) {
-    const auto k = static_cast<std::size_t>(pw.where);
-    const std::int32_t i = pairs_.first_of(k), j = pairs_.second[k];
-    const double rel = (p_.velocity(i) - p_.velocity(j)).norm();
-    msg << "particles " << p_.id[i] << " and " << p_.id[j] << " overlap by "
-        << 100.0 * pw.fraction << " % of the smaller radius (limit " << 100.0 * limit
-        << " %, max_overlap); relative speed " << rel << " m/s. The contact is too soft for "
-        << "this impact or dt too large: raise material.normal_stiffness, lower run.dt, or "
-        << "raise guards.max_overlap";
-  } else {
-    const auto i = static_cast<std::size_t>(ww.where / 3);
-    const int a = static_cast<int>(ww.where % 3);
-    msg << "particle " << p_.id[i] << " overlaps the " << "xyz"[a] << " wall by "
-        << 100.0 * ww.fraction << " % of its radius (limit " << 100.0 * limit
-        << " %, max_overlap); velocity " << p_.velocity(i).transpose() << " m/s. Raise "
-        << "walls.normal_stiffness, lower run.dt, or raise guards.max_overlap";
-  }
-  throw SimulationError(step_ + 1, msg.str());
+  check_overlap_limit(pair_overlap_, wall_overlap_, scene_.max_overlap, p_, pairs_, step_ + 1);
 }
 
-void Simulation::check_gas_fields() const {
-  const GasSolver& g = gas_->solver();
-  const GasGrid& grid = g.grid();
-  auto cell_name = [&](std::size_t c) {
-    const int n0 = grid.n[0], n1 = grid.n[1];
-    const int ci = static_cast<int>(c);
-    std::ostringstream s;
-    s << "cell (" << ci % n0 << ", " << (ci / n0) % n1 << ", " << ci / (n0 * n1) << ")";
-    return s.str();
-  };
-  for (std::size_t c = 0; c < g.p.size(); ++c)
-    if (!std::isfinite(g.p[c]) || !std::isfinite(g.eps[c]))
-      throw SimulationError(step_, "the gas " + std::string(std::isfinite(g.p[c]) ? "void fraction" : "pressure") +
-                                       " is not finite in " + cell_name(c));
-  for (int a = 0; a < 3; ++a)
-    for (std::size_t f = 0; f < g.u[a].size(); ++f)
-      if (!std::isfinite(g.u[a][f])) {
-        std::ostringstream s;
-        s << "the gas velocity component " << "xyz"[a] << " is not finite on face " << f
-          << " of that component";
-        throw SimulationError(step_, s.str());
-      }
-}
-
-void Simulation::find_uniform_spheres() {
-  uniform_radius_ = p_.radius.empty() ? -1.0 : p_.radius[0];
-  uniform_mass_ = p_.mass.empty() ? -1.0 : p_.mass[0];
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.radius[i] != uniform_radius_) uniform_radius_ = -1.0;
-    if (p_.mass[i] != uniform_mass_) uniform_mass_ = -1.0;
-  }
-}
+void Simulation::check_gas_fields() const { wetbed::check_gas_fields(gas_->solver(), step_); }
 
 void Simulation::rebuild() { rebuild_impl({}); }
 
@@ -461,7 +319,7 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   const std::size_t live = carry_.collect(table_, pairs_, p_.id, pair_force_);
   if (!order.empty()) p_.reorder(order);
 
-  find_uniform_spheres();  // radii and masses may be set between builds (tests, set-up)
+  equal_ = EqualSpheres::of(p_);  // radii and masses may be set between builds (tests, set-up)
   grid_.bin(p_);
   if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
       !grid_.particles_sorted()) {
@@ -561,7 +419,7 @@ Diagnostics Simulation::diagnostics() {
     d.bridge_evaluations = pairs.evaluations + walls.evaluations;
     d.h_min_clamps = pairs.h_min_clamps + walls.h_min_clamps;
     d.capillary_work = pairs.capillary_work + walls.capillary_work;
-    d.viscous_work = pairs.viscous_work + walls.viscous_work + implicit_viscous_work_;
+    d.viscous_work = pairs.viscous_work + walls.viscous_work + lubrication_.work();
   }
   if (gas_) {
     const GasReport& r = gas_->report();
@@ -628,8 +486,8 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   add(pair_force_);
   add(live_particle_);
   part("pair forces");
-  add(lub_cn_);
-  add(lub_ct_);
+  add(lubrication_.normal());
+  add(lubrication_.tangential());
   part("lubrication");
   bytes += grid_.memory_bytes();
   add(pair_clamps_);

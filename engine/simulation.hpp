@@ -22,6 +22,7 @@
 #include "engine/aligned.hpp"
 #include "engine/liquid/bridge_model.hpp"
 #include "engine/liquid/bridge_tally.hpp"
+#include "engine/liquid/implicit_lubrication.hpp"
 #include "engine/dem/cell_grid.hpp"
 #include "engine/dem/contact_model.hpp"
 #include "engine/diagnostics.hpp"
@@ -161,7 +162,6 @@ class Simulation {
  private:
   void initialise();
   void rebuild_impl(std::span<const std::int32_t> order);
-  void find_uniform_spheres();  // sets uniform_radius_ and uniform_mass_
   void kick_drift_impl(bool kick, bool drift);
   template <bool Wet>
   void pair_pass_impl(double spring_dt);
@@ -209,7 +209,7 @@ class Simulation {
   GatherMode gather_mode_ = GatherMode::automatic;
   bool last_gather_sparse_ = false;
   FetchAhead fetch_ahead_ = FetchAhead::automatic;
-  double uniform_radius_ = -1.0, uniform_mass_ = -1.0;  // equal spheres, or -1
+  EqualSpheres equal_;  // of the particles at the last rebuild
   double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
   double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
 
@@ -242,8 +242,7 @@ class Simulation {
   // (where a particle lands on the step it leaves a contact); the first gather after a
   // rebuild, which follows any step that moved a particle further, zeroes them all.
   bool full_wall_sweep_ = true;
-  AlignedVector<double> lub_cn_, lub_ct_;
-  double implicit_viscous_work_ = 0.0;
+  ImplicitLubrication lubrication_;
   // Scenes with gas only.
   std::unique_ptr<GasCoupling> gas_;
   std::int64_t next_gas_step_ = 0;  // particle step at which the next gas step runs

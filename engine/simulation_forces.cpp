@@ -60,13 +60,12 @@ void Simulation::vector_pair_pass(double spring_dt) {
                              p.radius.data(), p.mass.data(), p.id.data(), pairs_.second.data(), table.spring_x.data(),
                              table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
                              pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
-                             Wet ? h_cr_max_ : 0.0, uniform_radius_, uniform_mass_,
+                             Wet ? h_cr_max_ : 0.0, equal_.radius, equal_.mass,
                              fetch_ahead_active()};
   const BridgeConstants bc = bridge_;
   const bool implicit = Wet && implicit_lubrication_;
   if (implicit) {
-    lub_cn_.assign(pairs_.size(), 0.0);
-    lub_ct_.assign(pairs_.size(), 0.0);
+    lubrication_.clear(pairs_.size());
   }
   std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_force_.data();
@@ -112,10 +111,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
           const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
           const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
                                                    L.v_rn[c], v_rt, spring_dt, tally);
-          if (implicit) {
-            lub_cn_[k] = bf.c_n;
-            lub_ct_[k] = bf.c_t;
-          }
+          if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
           const double f_n = L.f_n[c] + bf.f_n;
           const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
           fl |= pair_flag::bridge;
@@ -181,8 +177,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   const bool implicit = Wet && implicit_lubrication_;
   const auto mark = start_marking_live_particles();
   if (implicit) {
-    lub_cn_.assign(pairs_.size(), 0.0);
-    lub_ct_.assign(pairs_.size(), 0.0);
+    lubrication_.clear(pairs_.size());
   }
   // A pair that neither touches nor is bridged has zero state: its flags are zero exactly
   // when its spring is (set together below, zero in a new slot), so only a pair that was
@@ -260,10 +255,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
         if (bridged) {
           const BridgeForce bf =
               pair_bridge_force(bc, implicit, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt, tally);
-          if (implicit) {
-            lub_cn_[k] = bf.c_n;
-            lub_ct_[k] = bf.c_t;
-          }
+          if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
           f_n += bf.f_n;
           f_t += bf.f_t;
           flags |= pair_flag::bridge;
@@ -440,10 +432,10 @@ void Simulation::gather_impl(bool kick, bool marked) {
   [[maybe_unused]] const std::uint8_t* const live_particle = live_particle_.data();
   // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
   // per particle.
-  const bool uniform = uniform_radius_ > 0.0 && uniform_mass_ > 0.0;
-  const double inverse_mass_u = uniform ? 1.0 / uniform_mass_ : 0.0;
+  const bool uniform = equal_.both();
+  const double inverse_mass_u = uniform ? 1.0 / equal_.mass : 0.0;
   const double inverse_inertia_u =
-      uniform ? ParticleStore::inverse_inertia_of(uniform_mass_, uniform_radius_) : 0.0;
+      uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0;
   // A particle farther than the reach from the walls of an axis has nothing to do there:
   // no force, no spring to zero (beyond the zero band), and no wall bridge to form (beyond
   // the uniform spheres' rupture distance; unequal spheres are all treated as near; a
@@ -454,7 +446,9 @@ void Simulation::gather_impl(bool kick, bool marked) {
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
   if constexpr (WallBridges) {
     auto bridged_reach = [&](double band_reach) {
-      return uniform_radius_ > 0.0 ? std::max(band_reach, bridge_.uniform_wall_h_cr) : everywhere;
+      return equal_.radius > 0.0 && equal_.radius == bridge_.uniform_radius
+                 ? std::max(band_reach, bridge_.uniform_wall_h_cr)
+                 : everywhere;
     };
     reach_xy = bridged_reach(reach_xy);
     reach_z = bridged_reach(reach_z);

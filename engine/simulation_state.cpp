@@ -114,7 +114,7 @@ void Simulation::save_state(StateArchive& a) const {
   a.put_int("sim.history_lost", history_lost_);
   a.put_int("sim.pair_clamps_total", pair_clamps_total_);
   a.put_int("sim.next_gas_step", next_gas_step_);
-  a.put_real("sim.implicit_viscous_work", implicit_viscous_work_);
+  a.put_real("sim.implicit_viscous_work", lubrication_.work());
   a.put_int("sim.particles", static_cast<std::int64_t>(p_.size()));
   a.put_int("sim.wet", wet_);
 
@@ -156,8 +156,8 @@ void Simulation::save_state(StateArchive& a) const {
   put_tallies(a, "tally.pair", pair_tally_);
   put_tallies(a, "tally.wall", wall_tally_);
   put_tallies(a, "tally.pair_total", {pair_tally_total_});
-  a.put_reals("lubrication.cn", lub_cn_);
-  a.put_reals("lubrication.ct", lub_ct_);
+  a.put_reals("lubrication.cn", lubrication_.normal());
+  a.put_reals("lubrication.ct", lubrication_.tangential());
   if (gas_) gas_->save_state(a);
 }
 
@@ -174,13 +174,13 @@ void Simulation::restore_from(const StateArchive& a) {
     throw StateError("the checkpoint and the case differ in their liquid (wet or dry)");
   p_ = particles_from(a);
   p_.rebuild_id_index();
-  find_uniform_spheres();
+  equal_ = EqualSpheres::of(p_);
   step_ = a.integer("sim.step");
   rebuilds_ = a.integer("sim.rebuilds");
   history_lost_ = a.integer("sim.history_lost");
   pair_clamps_total_ = a.integer("sim.pair_clamps_total");
   next_gas_step_ = a.integer("sim.next_gas_step");
-  implicit_viscous_work_ = a.real("sim.implicit_viscous_work");
+  lubrication_.mutable_work() = a.real("sim.implicit_viscous_work");
 
   a.get_ints("pairs.second", pairs_.second);
   a.get_ints("pairs.offset", pairs_.offset);
@@ -257,8 +257,8 @@ void Simulation::restore_from(const StateArchive& a) {
   const std::vector<BridgeTally> total = get_tallies(a, "tally.pair_total");
   if (total.size() != 1) throw StateError("the checkpoint's bridge tally is malformed");
   pair_tally_total_ = total[0];
-  a.get_reals("lubrication.cn", lub_cn_);
-  a.get_reals("lubrication.ct", lub_ct_);
+  a.get_reals("lubrication.cn", lubrication_.normal());
+  a.get_reals("lubrication.ct", lubrication_.tangential());
   // Per-block partials and per-pair coefficients are indexed without checks in the passes.
   const std::size_t pair_blocks = block_count(pairs_.size(), pair_block);
   const std::size_t particle_blocks = block_count(p_.size(), particle_block);
@@ -269,9 +269,9 @@ void Simulation::restore_from(const StateArchive& a) {
       block_floor_force_.size() == particle_blocks && block_wall_force_.size() == particle_blocks &&
       block_wall_contacts_.size() == particle_blocks && wall_overlap_.size() == particle_blocks &&
       (p_.wall_bridge.empty() || wall_tally_.size() == particle_blocks) &&
-      (implicit_lubrication_ ? lub_cn_.size() == pairs_.size()
-                             : lub_cn_.empty() || lub_cn_.size() == pairs_.size()) &&
-      (lub_ct_.empty() || lub_ct_.size() == pairs_.size()) && lub_cn_.size() == lub_ct_.size();
+      (implicit_lubrication_ ? lubrication_.normal().size() == pairs_.size()
+                             : lubrication_.normal().empty() || lubrication_.normal().size() == pairs_.size()) &&
+      (lubrication_.tangential().empty() || lubrication_.tangential().size() == pairs_.size()) && lubrication_.normal().size() == lubrication_.tangential().size();
   if (!blocks_ok) throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
   if (gas_) gas_->restore_state(a);
 }

@@ -100,4 +100,21 @@ class ParticleStore {
   Ints scratch_int_;
 };
 
+// Whether every particle has the same radius and mass, which the passes use to compute
+// a pair's constants once (the same values, so the same bits): -1 where they differ.
+struct EqualSpheres {
+  double radius = -1.0, mass = -1.0;
+  static EqualSpheres of(const ParticleStore& p) {
+    EqualSpheres e;
+    e.radius = p.radius.empty() ? -1.0 : p.radius[0];
+    e.mass = p.mass.empty() ? -1.0 : p.mass[0];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.radius[i] != e.radius) e.radius = -1.0;
+      if (p.mass[i] != e.mass) e.mass = -1.0;
+    }
+    return e;
+  }
+  bool both() const { return radius > 0.0 && mass > 0.0; }
+};
+
 }  // namespace wetbed
