@@ -40,33 +40,33 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 void Simulation::initialise() {
   if (scene_.packing.tag_by_median_height) tag_by_median_height(p_.z, p_.tag);
   implicit_lubrication_ = scene_.liquid.wet() && scene_.liquid.implicit_lubrication;
-  pp_ = ContactConstants::from(scene_.particle_material);
-  pw_ = ContactConstants::from(scene_.wall_material);
+  laws_.pp = ContactConstants::from(scene_.particle_material);
+  laws_.pw = ContactConstants::from(scene_.wall_material);
   wet_ = scene_.liquid.wet();
   double r_max = 0.0;
   for (const double r : p_.radius) r_max = std::max(r_max, r);
   equal_ = EqualSpheres::of(p_);
-  bridge_ = BridgeConstants::from(scene_.liquid, equal_.radius);
+  laws_.bridge = BridgeConstants::from(scene_.liquid, equal_.radius);
 
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
-  h_cr_max_ = wet_ ? bridge_.pair_reach(r_max) : 0.0;
-  reach_ = h_cr_max_ + scene_.skin;
-  grid_.configure(scene_.box, 2.0 * r_max + reach_);
+  laws_.h_cr_max = wet_ ? laws_.bridge.pair_reach(r_max) : 0.0;
+  laws_.reach = laws_.h_cr_max + scene_.skin;
+  nb_.grid.configure(scene_.box, 2.0 * r_max + laws_.reach);
   const std::size_t nb = block_count(p_.size(), particle_block);
-  if (wet_ && bridge_.wall_bridges) {
+  if (wet_ && laws_.bridge.wall_bridges) {
     p_.wall_bridge.assign(p_.size(), 0);
-    wall_tally_.assign(nb, BridgeTally{});
+    walls_.tally.assign(nb, BridgeTally{});
   } else {
     p_.wall_bridge = {};
   }
-  block_max_disp2_.assign(nb, 0.0);
-  block_outside_.assign(nb, 0);
-  wall_clamps_.assign(nb, 0);
-  block_floor_force_.assign(nb, 0.0);
-  block_wall_force_.assign(nb, Vec3::Zero());
-  block_wall_contacts_.assign(nb, 0);
-  wall_overlap_.assign(nb, WorstOverlap{});
+  drift_.max_disp2.assign(nb, 0.0);
+  drift_.outside.assign(nb, 0);
+  walls_.clamps.assign(nb, 0);
+  walls_.floor_force.assign(nb, 0.0);
+  walls_.force.assign(nb, Vec3::Zero());
+  walls_.contacts.assign(nb, 0);
+  walls_.overlap.assign(nb, WorstOverlap{});
   if (scene_.gas.enabled) {
     for (auto* a : {&p_.gas_fx, &p_.gas_fy, &p_.gas_fz}) a->assign(p_.size(), 0.0);
     gas_ = std::make_unique<GasCoupling>(scene_, p_.size());
@@ -255,8 +255,8 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
       bool outside = false;
       kick_drift_block<Kick, Drift, Rotation>(p, begin, end, dt, box, max_d2, outside);
       if constexpr (Drift) {
-        block_max_disp2_[b] = max_d2;
-        block_outside_[b] = outside;
+        drift_.max_disp2[b] = max_d2;
+        drift_.outside[b] = outside;
       }
     });
   };
@@ -273,18 +273,18 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
 }
 
 void Simulation::relax_lubrication(double h) {
-  lubrication_.relax(h, p_, pairs_, bridge_, scene_.box, scene_.rotation);
+  lubrication_.relax(h, p_, nb_.pairs, laws_.bridge, scene_.box, scene_.rotation);
 }
 
 void Simulation::check_box_and_rebuild_rule() {
-  if (std::any_of(block_outside_.begin(), block_outside_.end(), [](auto f) { return f; }))
+  if (std::any_of(drift_.outside.begin(), drift_.outside.end(), [](auto f) { return f; }))
     check_inside_box(p_, scene_.box, step_ + 1);
-  const double max_d2 = *std::max_element(block_max_disp2_.begin(), block_max_disp2_.end());
+  const double max_d2 = *std::max_element(drift_.max_disp2.begin(), drift_.max_disp2.end());
   if (4.0 * max_d2 > scene_.skin * scene_.skin) rebuild();
 }
 
 void Simulation::check_overlaps() const {
-  check_overlap_limit(pair_overlap_, wall_overlap_, scene_.max_overlap, p_, pairs_, step_ + 1);
+  check_overlap_limit(pair_out_.overlap, walls_.overlap, scene_.max_overlap, p_, nb_.pairs, step_ + 1);
 }
 
 void Simulation::check_gas_fields() const { wetbed::check_gas_fields(gas_->solver(), step_); }
@@ -310,57 +310,57 @@ void Simulation::rebuild_reordered(std::span<const std::int32_t> order) {
 void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   // The old list names the particles by their places: a store resized or permuted behind
   // the simulation's back (mutable_particles) would carry spring history to wrong pairs.
-  if (!pairs_.offset.empty() && (pairs_.offset.size() != p_.size() + 1 || p_.generation() != pairs_generation_))
+  if (!nb_.pairs.offset.empty() && (nb_.pairs.offset.size() != p_.size() + 1 || p_.generation() != nb_.generation))
     throw std::logic_error("Simulation::rebuild: the particle store was resized or reordered "
                            "since the pair list was built (use rebuild_reordered)");
   // The live pair state, by stable ids, into the pair forces (dead until the next pair
   // pass), while the old list still names the particles by their places in memory.
-  pair_force_.resize(std::max(pair_force_.size(), table_.size()));
-  const std::size_t live = carry_.collect(table_, pairs_, p_.id, pair_force_);
+  pair_out_.force.resize(std::max(pair_out_.force.size(), nb_.table.size()));
+  const std::size_t live = nb_.carry.collect(nb_.table, nb_.pairs, p_.id, pair_out_.force);
   if (!order.empty()) p_.reorder(order);
 
   equal_ = EqualSpheres::of(p_);  // radii and masses may be set between builds (tests, set-up)
-  grid_.bin(p_);
-  if (scene_.reorder_every > 0 && rebuilds_ % scene_.reorder_every == 0 &&
-      !grid_.particles_sorted()) {
-    p_.reorder(grid_.cell_particles());
-    grid_.bin(p_);
+  nb_.grid.bin(p_);
+  if (scene_.reorder_every > 0 && nb_.rebuilds % scene_.reorder_every == 0 &&
+      !nb_.grid.particles_sorted()) {
+    p_.reorder(nb_.grid.cell_particles());
+    nb_.grid.bin(p_);
   }
-  build_pair_list(p_, grid_, reach_, pairs_, workspace_);
-  pairs_generation_ = p_.generation();
+  build_pair_list(p_, nb_.grid, laws_.reach, nb_.pairs, nb_.workspace);
+  nb_.generation = p_.generation();
 
   // Pair k of the new list gets the collected state of its pair of ids, or zero state.
-  const std::size_t n_pairs = pairs_.size();
-  carry_.sort(p_.index_of_ids(), n_pairs);
-  block_carried_.assign(block_count(n_pairs, pair_block), 0);
+  const std::size_t n_pairs = nb_.pairs.size();
+  nb_.carry.sort(p_.index_of_ids(), n_pairs);
+  nb_.carried.assign(block_count(n_pairs, pair_block), 0);
   for_each_block(n_pairs, pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     std::int64_t carried = 0;
-    FirstMembers first(pairs_, begin);
+    FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = first(k), j = pairs_.second[k];
-      carried += carry_.find(i, j, p_.id[i], p_.id[j], k);
+      const std::int32_t i = first(k), j = nb_.pairs.second[k];
+      carried += nb_.carry.find(i, j, p_.id[i], p_.id[j], k);
     }
-    block_carried_[b] = carried;
+    nb_.carried[b] = carried;
   });
-  carry_.carry(table_);
-  history_lost_ += static_cast<std::int64_t>(live) - sum_in_order(block_carried_);
+  nb_.carry.carry(nb_.table);
+  nb_.history_lost += static_cast<std::int64_t>(live) - sum_in_order(nb_.carried);
 
-  pair_force_.resize(pairs_.size());
-  pair_forces_current_ = false;
-  pair_clamps_total_ += sum_in_order(pair_clamps_);
-  pair_clamps_.assign(block_count(pairs_.size(), pair_block), 0);
-  pair_live_.assign(block_count(pairs_.size(), pair_block), 0);
-  pair_overlap_.assign(block_count(pairs_.size(), pair_block), WorstOverlap{});
+  pair_out_.force.resize(nb_.pairs.size());
+  pair_out_.current = false;
+  pair_out_.clamps_total += sum_in_order(pair_out_.clamps);
+  pair_out_.clamps.assign(block_count(nb_.pairs.size(), pair_block), 0);
+  pair_out_.live.assign(block_count(nb_.pairs.size(), pair_block), 0);
+  pair_out_.overlap.assign(block_count(nb_.pairs.size(), pair_block), WorstOverlap{});
   if (wet_) {
-    for (const BridgeTally& t : pair_tally_) pair_tally_total_ += t;
-    pair_tally_total_.alive = 0;  // a count at one instant, not a total
-    pair_tally_.assign(block_count(pairs_.size(), pair_block), BridgeTally{});
+    for (const BridgeTally& t : pair_out_.tally) pair_out_.tally_total += t;
+    pair_out_.tally_total.alive = 0;  // a count at one instant, not a total
+    pair_out_.tally.assign(block_count(nb_.pairs.size(), pair_block), BridgeTally{});
   }
   std::copy(p_.x.begin(), p_.x.end(), p_.x_ref.begin());
   std::copy(p_.y.begin(), p_.y.end(), p_.y_ref.begin());
   std::copy(p_.z.begin(), p_.z.end(), p_.z_ref.begin());
-  full_wall_sweep_ = true;
-  ++rebuilds_;
+  walls_.full_sweep = true;
+  ++nb_.rebuilds;
 }
 
 double Simulation::weight() const {
@@ -378,7 +378,7 @@ Diagnostics Simulation::diagnostics() {
     d.kinetic_energy += 0.5 * p.mass[i] * p.velocity(i).squaredNorm();
     d.rotational_energy += 0.5 / p.inverse_inertia(i) * p.angular_velocity(i).squaredNorm();
   }
-  pairs_.for_each([&](std::size_t, std::int32_t i, std::int32_t j) {
+  nb_.pairs.for_each([&](std::size_t, std::int32_t i, std::int32_t j) {
     const double overlap = p.radius[i] + p.radius[j] - (p.position(j) - p.position(i)).norm();
     if (overlap > 0.0) {
       ++d.pair_contacts;
@@ -391,11 +391,11 @@ Diagnostics Simulation::diagnostics() {
       const double q = p.position(i)[a];
       d.max_overlap = std::max(d.max_overlap, p.radius[i] - std::min(q - (a == 2 ? floor_z : 0.0), scene_.box[a] - q));
     }
-  d.wall_contacts = sum_in_order(block_wall_contacts_);
-  d.floor_force = sum_in_order(block_floor_force_);
+  d.wall_contacts = sum_in_order(walls_.contacts);
+  d.floor_force = sum_in_order(walls_.floor_force);
   const double g = scene_.gravity.norm();
   Vec3 wall_force = Vec3::Zero();
-  for (const Vec3& f : block_wall_force_) wall_force += f;
+  for (const Vec3& f : walls_.force) wall_force += f;
   d.wall_support = g > 0.0 ? -wall_force.dot(scene_.gravity) / g : wall_force.norm();
   std::vector<double> heights(p.z.begin(), p.z.end());
   if (!heights.empty()) {
@@ -404,14 +404,14 @@ Diagnostics Simulation::diagnostics() {
                      heights.end());
     d.bed_height = heights[q];
   }
-  d.rebuilds = rebuilds_;
-  d.normal_force_clamps = pair_clamps_total_ + sum_in_order(pair_clamps_) + sum_in_order(wall_clamps_);
-  d.history_lost = history_lost_;
+  d.rebuilds = nb_.rebuilds;
+  d.normal_force_clamps = pair_out_.clamps_total + sum_in_order(pair_out_.clamps) + sum_in_order(walls_.clamps);
+  d.history_lost = nb_.history_lost;
   d.wet = wet_;
   if (wet_) {
-    BridgeTally pairs = pair_tally_total_, walls;
-    for (const BridgeTally& t : pair_tally_) pairs += t;
-    for (const BridgeTally& t : wall_tally_) walls += t;
+    BridgeTally pairs = pair_out_.tally_total, walls;
+    for (const BridgeTally& t : pair_out_.tally) pairs += t;
+    for (const BridgeTally& t : walls_.tally) walls += t;
     d.bridges = pairs.alive;
     d.wall_bridges = walls.alive;
     d.bridges_formed = pairs.formed + walls.formed;
@@ -448,8 +448,8 @@ Diagnostics Simulation::diagnostics() {
 std::vector<std::int32_t> Simulation::bridge_counts() const {
   std::vector<std::int32_t> count(p_.size(), 0);
   if (!wet_) return count;
-  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
-    if (table_.flags[k] & pair_flag::bridge) {
+  nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+    if (nb_.table.flags[k] & pair_flag::bridge) {
       ++count[i];
       ++count[j];
     }
@@ -460,8 +460,8 @@ std::vector<std::int32_t> Simulation::bridge_counts() const {
 }
 
 std::size_t Simulation::bridge_state_bytes() const {
-  return p_.wall_bridge.size() * sizeof(std::int32_t) + pair_tally_.size() * sizeof(BridgeTally) +
-         wall_tally_.size() * sizeof(BridgeTally);
+  return p_.wall_bridge.size() * sizeof(std::int32_t) + pair_out_.tally.size() * sizeof(BridgeTally) +
+         walls_.tally.size() * sizeof(BridgeTally);
 }
 
 std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() const {
@@ -474,27 +474,27 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   };
   const_cast<ParticleStore&>(p_).for_each_array([&](const auto& a) { add(a); });
   part("particles");
-  add(pairs_.second);
-  add(pairs_.offset);
-  add(pairs_.rev_offset);
-  add(pairs_.rev_pair);
+  add(nb_.pairs.second);
+  add(nb_.pairs.offset);
+  add(nb_.pairs.rev_offset);
+  add(nb_.pairs.rev_pair);
   part("pair list");
-  for (const auto& b : workspace_.block_partners) add(b);
+  for (const auto& b : nb_.workspace.block_partners) add(b);
   part("pair list workspace");
-  bytes += table_.memory_bytes() + carry_.memory_bytes();
+  bytes += nb_.table.memory_bytes() + nb_.carry.memory_bytes();
   part("pair table");
-  add(pair_force_);
-  add(live_particle_);
+  add(pair_out_.force);
+  add(pair_out_.live_particle);
   part("pair forces");
   add(lubrication_.normal());
   add(lubrication_.tangential());
   part("lubrication");
-  bytes += grid_.memory_bytes();
-  add(pair_clamps_);
-  add(pair_live_);
-  add(pair_overlap_);
-  add(pair_tally_);
-  add(block_carried_);
+  bytes += nb_.grid.memory_bytes();
+  add(pair_out_.clamps);
+  add(pair_out_.live);
+  add(pair_out_.overlap);
+  add(pair_out_.tally);
+  add(nb_.carried);
   part("cell grid and block partials");
   return parts;
 }

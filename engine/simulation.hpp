@@ -23,7 +23,6 @@
 #include "engine/liquid/bridge_model.hpp"
 #include "engine/liquid/bridge_tally.hpp"
 #include "engine/liquid/implicit_lubrication.hpp"
-#include "engine/dem/cell_grid.hpp"
 #include "engine/dem/contact_model.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/gas/gas_coupling.hpp"
@@ -33,6 +32,7 @@
 #include "engine/parallel.hpp"
 #include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/step_parts.hpp"
 #include "engine/state/state_archive.hpp"
 
 namespace wetbed {
@@ -93,9 +93,9 @@ class Simulation {
 
   std::int64_t step() const { return step_; }
   double time() const { return static_cast<double>(step_) * scene_.dt; }
-  const PairList& pairs() const { return pairs_; }
-  const PairTable& pair_table() const { return table_; }
-  std::int64_t rebuilds() const { return rebuilds_; }
+  const PairList& pairs() const { return nb_.pairs; }
+  const PairTable& pair_table() const { return nb_.table; }
+  std::int64_t rebuilds() const { return nb_.rebuilds; }
   double weight() const;  // total particle weight, N
   int threads() const { return arena_->max_concurrency(); }
 
@@ -192,56 +192,23 @@ class Simulation {
   };
   std::unique_ptr<Owned> owned_ = std::make_unique<Owned>();
   ParticleStore p_;
-  CellGrid grid_;
-  PairList pairs_;
-  std::uint64_t pairs_generation_ = 0;  // the store's generation when pairs_ was built
-  PairListWorkspace workspace_;
-  PairTable table_;
-  PairCarry carry_;
-  AlignedVector<PairForce> pair_force_;
-  // Whether pair_force_ holds the last pair pass's forces for the current list (a rebuild
-  // or a restore leaves it undefined): a pair then zero-flagged has a zero force stored.
-  bool pair_forces_current_ = false;
-  ContactConstants pp_, pw_;
-  BridgeConstants bridge_;
+  Laws laws_;
   bool wet_ = false;
+  bool implicit_lubrication_ = false;  // the viscous bridge forces by ImplicitLubrication
+  EqualSpheres equal_;  // of the particles at the last rebuild
+  // How the passes run (the same bits in every setting).
   bool vector_pair_pass_ = true;
   GatherMode gather_mode_ = GatherMode::automatic;
   bool last_gather_sparse_ = false;
   FetchAhead fetch_ahead_ = FetchAhead::automatic;
-  EqualSpheres equal_;  // of the particles at the last rebuild
-  double h_cr_max_ = 0.0;  // largest particle-particle rupture distance, m
-  double reach_ = 0.0;     // pair-list cut-off beyond contact: h_cr_max_ + skin, m
 
   std::int64_t step_ = 0;
-  std::int64_t rebuilds_ = 0;
   PhaseSeconds phase_seconds_;
-  std::int64_t history_lost_ = 0;
-  std::int64_t pair_clamps_total_ = 0;
-  // Per-block partials (fixed blocks, summed in order).
-  std::vector<double> block_max_disp2_;
-  std::vector<std::uint8_t> block_outside_;
-  std::vector<std::int64_t> pair_clamps_, wall_clamps_;
-  std::vector<std::int64_t> pair_live_;  // pairs touching or bridged, per block, last pair pass
-  std::vector<std::uint8_t> live_particle_;  // 1: a member of such a pair (last pair pass)
-  std::vector<double> block_floor_force_;
-  std::vector<Vec3> block_wall_force_;
-  std::vector<std::int32_t> block_wall_contacts_;
-  std::vector<std::int64_t> block_carried_;  // pair states carried at a rebuild, per block
-  // Largest overlap / smaller radius of each pair block (and the pair) and of each
-  // particle block against the walls (and the particle, axis), for the overlap guard.
-  std::vector<WorstOverlap> pair_overlap_, wall_overlap_;
-  // Wet scenes only: per pair block (folded into the total at each rebuild, when the
-  // blocks change) and per particle block.
-  std::vector<BridgeTally> pair_tally_, wall_tally_;
-  BridgeTally pair_tally_total_;
-  // Implicit lubrication only: the viscous coefficients of each listed pair (0: no
-  // bridge) from the last pair pass, and the energy the relaxation took out.
-  bool implicit_lubrication_ = false;
-  // The gathers zero the wall springs of particles off a wall only within a band of it
-  // (where a particle lands on the step it leaves a contact); the first gather after a
-  // rebuild, which follows any step that moved a particle further, zeroes them all.
-  bool full_wall_sweep_ = true;
+  // The state of each pass (engine/step_parts.hpp).
+  Neighbours nb_;
+  PairPassOutput pair_out_;
+  WallPartials walls_;
+  DriftPartials drift_;
   ImplicitLubrication lubrication_;
   // Scenes with gas only.
   std::unique_ptr<GasCoupling> gas_;

@@ -25,8 +25,8 @@ namespace wetbed {
 // marked, from whichever thread takes the pair, so the store is atomic (a plain byte
 // store on x86).
 auto Simulation::start_marking_live_particles() -> MarkLive {
-  live_particle_.assign(p_.size(), 0);
-  return MarkLive{live_particle_.data()};
+  pair_out_.live_particle.assign(p_.size(), 0);
+  return MarkLive{pair_out_.live_particle.data()};
 }
 
 void Simulation::pair_pass(double spring_dt) {
@@ -37,7 +37,7 @@ void Simulation::pair_pass(double spring_dt) {
     if (wet_) vector_pair_pass<true>(spring_dt);
     else vector_pair_pass<false>(spring_dt);
   }
-  pair_forces_current_ = true;
+  pair_out_.current = true;
 }
 
 bool Simulation::fetch_ahead_active() const {
@@ -54,24 +54,24 @@ bool Simulation::fetch_ahead_active() const {
 template <bool Wet>
 void Simulation::vector_pair_pass(double spring_dt) {
   const ParticleStore& p = p_;
-  PairTable& table = table_;
+  PairTable& table = nb_.table;
   const ContactLaneArgs args{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
                              p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
-                             p.radius.data(), p.mass.data(), p.id.data(), pairs_.second.data(), table.spring_x.data(),
-                             table.spring_y.data(), table.spring_z.data(), pp_.k_n, pp_.k_t,
-                             pp_.mu, pp_.eta_n_per_sqrt_m, pp_.eta_t_per_sqrt_m, spring_dt,
-                             Wet ? h_cr_max_ : 0.0, equal_.radius, equal_.mass,
+                             p.radius.data(), p.mass.data(), p.id.data(), nb_.pairs.second.data(), table.spring_x.data(),
+                             table.spring_y.data(), table.spring_z.data(), laws_.pp.k_n, laws_.pp.k_t,
+                             laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
+                             Wet ? laws_.h_cr_max : 0.0, equal_.radius, equal_.mass,
                              fetch_ahead_active()};
-  const BridgeConstants bc = bridge_;
+  const BridgeConstants bc = laws_.bridge;
   const bool implicit = Wet && implicit_lubrication_;
   if (implicit) {
-    lubrication_.clear(pairs_.size());
+    lubrication_.clear(nb_.pairs.size());
   }
   std::uint8_t* const flags = table.flags.data();
-  PairForce* const force = pair_force_.data();
-  const bool forces_current = pair_forces_current_;
+  PairForce* const force = pair_out_.force.data();
+  const bool forces_current = pair_out_.current;
   const auto mark = start_marking_live_particles();
-  owned_->pairs.run(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+  owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                    std::size_t b) {
     std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
@@ -89,7 +89,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
-    FirstMembers first(pairs_, begin);
+    FirstMembers first(nb_.pairs, begin);
     contact_lanes<Wet>(args, begin, end, first, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
                                                __attribute__((always_inline)) {
       clamps += L.clamped[c] != 0.0;
@@ -128,30 +128,30 @@ void Simulation::vector_pair_pass(double spring_dt) {
         mark(L.j[c]);
       }
     });
-    pair_clamps_[b] += clamps;
-    pair_live_[b] = live;
-    pair_overlap_[b] = worst;
-    if constexpr (Wet) pair_tally_[b].add_step(tally);
+    pair_out_.clamps[b] += clamps;
+    pair_out_.live[b] = live;
+    pair_out_.overlap[b] = worst;
+    if constexpr (Wet) pair_out_.tally[b].add_step(tally);
   });
 }
 
 void Simulation::gather(bool kick) {
-  const bool walls = wet_ && bridge_.wall_bridges;
+  const bool walls = wet_ && laws_.bridge.wall_bridges;
   // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
   // each pair's flags and skips the zero forces; in a dense bed that branch would be
   // unpredictable and every force is read. The two give the same bits: a skipped force
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
-  const bool counted = pair_forces_current_ && pair_live_.size() == block_count(pairs_.size(), pair_block);
+  const bool counted = pair_out_.current && pair_out_.live.size() == block_count(nb_.pairs.size(), pair_block);
   // The pair pass marks the particles with a live pair; but for the reference mode the
   // gather skips the others' pair loops (all their terms are +0), and the sparse form
   // needs the marks.
-  const bool marked = gather_mode_ != GatherMode::reference && pair_forces_current_ &&
-                      live_particle_.size() == p_.size();
+  const bool marked = gather_mode_ != GatherMode::reference && pair_out_.current &&
+                      pair_out_.live_particle.size() == p_.size();
   const bool sparse =
       marked && (gather_mode_ == GatherMode::sparse ||
                  (gather_mode_ == GatherMode::automatic && counted &&
-                  4 * sum_in_order(pair_live_) < static_cast<std::int64_t>(pairs_.size())));
+                  4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size())));
   last_gather_sparse_ = sparse;
   auto run = [&]<bool Sparse>() {
     if (gas_) {
@@ -170,14 +170,14 @@ void Simulation::gather(bool kick) {
 template <bool Wet>
 void Simulation::pair_pass_impl(double spring_dt) {
   const ParticleStore& p = p_;
-  PairTable& table = table_;
-  const ContactConstants c = pp_;
-  const BridgeConstants bc = bridge_;
-  const double h_cr_max = h_cr_max_;
+  PairTable& table = nb_.table;
+  const ContactConstants c = laws_.pp;
+  const BridgeConstants bc = laws_.bridge;
+  const double h_cr_max = laws_.h_cr_max;
   const bool implicit = Wet && implicit_lubrication_;
   const auto mark = start_marking_live_particles();
   if (implicit) {
-    lubrication_.clear(pairs_.size());
+    lubrication_.clear(nb_.pairs.size());
   }
   // A pair that neither touches nor is bridged has zero state: its flags are zero exactly
   // when its spring is (set together below, zero in a new slot), so only a pair that was
@@ -187,14 +187,14 @@ void Simulation::pair_pass_impl(double spring_dt) {
     table.flags[s] = 0;
     table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
   };
-  for_each_block(pairs_.size(), pair_block, [&](std::size_t begin, std::size_t end,
+  for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
     std::int64_t clamps = 0, live = 0;
     BridgeTally tally;
     WorstOverlap worst;
-    FirstMembers first(pairs_, begin);
+    FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = first(k), j = pairs_.second[k];
+      const std::int32_t i = first(k), j = nb_.pairs.second[k];
       const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
       const double r_i = p.radius[i], r_j = p.radius[j];
@@ -204,7 +204,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
         if constexpr (Wet) tally.count(bridged_before, false);
-        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
       }
@@ -214,7 +214,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       double volume = 0.0;
       if constexpr (Wet) bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, tally, volume);
       if (gap >= 0.0 && !bridged) {
-        pair_force_[k] = PairForce{0, 0, 0, 0, 0, 0};
+        pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
       }
@@ -269,12 +269,12 @@ void Simulation::pair_pass_impl(double spring_dt) {
       }
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
-      pair_force_[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
+      pair_out_.force[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
     }
-    pair_clamps_[b] += clamps;
-    pair_live_[b] = live;
-    pair_overlap_[b] = worst;
-    if constexpr (Wet) pair_tally_[b].add_step(tally);
+    pair_out_.clamps[b] += clamps;
+    pair_out_.live[b] = live;
+    pair_out_.overlap[b] = worst;
+    if constexpr (Wet) pair_out_.tally[b].add_step(tally);
   });
 }
 
@@ -422,14 +422,14 @@ void Simulation::gather_impl(bool kick, bool marked) {
   // rebuild catches any that left faster. Off the band the springs are already zero: no
   // stores (this pass is memory-bound, and nine spring arrays are most of its traffic).
   const double everywhere = std::numeric_limits<double>::infinity();
-  const double zero_band_xy = full_wall_sweep_ ? everywhere : scene_.skin;
+  const double zero_band_xy = walls_.full_sweep ? everywhere : scene_.skin;
   const double zero_band_z =
-      full_wall_sweep_ ? everywhere : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
-  full_wall_sweep_ = false;
-  const WallPass wall_pass{box, pw_, bridge_, spring_dt, implicit_lubrication_, floor_z, floor_vz,
+      walls_.full_sweep ? everywhere : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
+  walls_.full_sweep = false;
+  const WallPass wall_pass{box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z, floor_vz,
                            zero_band_xy, zero_band_z};
-  [[maybe_unused]] const std::uint8_t* const pair_flags = table_.flags.data();
-  [[maybe_unused]] const std::uint8_t* const live_particle = live_particle_.data();
+  [[maybe_unused]] const std::uint8_t* const pair_flags = nb_.table.flags.data();
+  [[maybe_unused]] const std::uint8_t* const live_particle = pair_out_.live_particle.data();
   // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
   // per particle.
   const bool uniform = equal_.both();
@@ -446,8 +446,8 @@ void Simulation::gather_impl(bool kick, bool marked) {
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
   if constexpr (WallBridges) {
     auto bridged_reach = [&](double band_reach) {
-      return equal_.radius > 0.0 && equal_.radius == bridge_.uniform_radius
-                 ? std::max(band_reach, bridge_.uniform_wall_h_cr)
+      return equal_.radius > 0.0 && equal_.radius == laws_.bridge.uniform_radius
+                 ? std::max(band_reach, laws_.bridge.uniform_wall_h_cr)
                  : everywhere;
     };
     reach_xy = bridged_reach(reach_xy);
@@ -467,10 +467,10 @@ void Simulation::gather_impl(bool kick, bool marked) {
     const double* const radius = p.radius.data();
     // The pair loops' arrays as local pointers: through the members they were reloaded at
     // every pair (a store to the chunk's sums may alias them, as far as the compiler knows).
-    const PairForce* const force = pair_force_.data();
-    const std::int32_t* const offset = pairs_.offset.data();
-    const std::int32_t* const rev_offset = pairs_.rev_offset.data();
-    const std::int32_t* const rev_pair = pairs_.rev_pair.data();
+    const PairForce* const force = pair_out_.force.data();
+    const std::int32_t* const offset = nb_.pairs.offset.data();
+    const std::int32_t* const rev_offset = nb_.pairs.rev_offset.data();
+    const std::int32_t* const rev_pair = nb_.pairs.rev_pair.data();
     const ChunkStart start{g, box, floor_z, reach_xy, reach_z};
     for (std::size_t s = begin; s < end; s += C) {
       const std::size_t n = std::min(C, end - s);
@@ -533,12 +533,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
       else if (rotation) store_chunk<true, true, false>(p, chunk, h, 0.0, 0.0);
       else store_chunk<true, false, false>(p, chunk, h, 0.0, 0.0);
     }
-    block_floor_force_[b] = tally.floor_force;
-    block_wall_force_[b] = tally.force;
-    block_wall_contacts_[b] = tally.contacts;
-    wall_overlap_[b] = tally.worst;
-    wall_clamps_[b] += tally.clamps;
-    if constexpr (WallBridges) wall_tally_[b].add_step(tally.bridges);
+    walls_.store(b, tally, WallBridges);
   });
 }
 

@@ -110,9 +110,9 @@ void Simulation::restore_state(const StateArchive& a) {
 
 void Simulation::save_state(StateArchive& a) const {
   a.put_int("sim.step", step_);
-  a.put_int("sim.rebuilds", rebuilds_);
-  a.put_int("sim.history_lost", history_lost_);
-  a.put_int("sim.pair_clamps_total", pair_clamps_total_);
+  a.put_int("sim.rebuilds", nb_.rebuilds);
+  a.put_int("sim.history_lost", nb_.history_lost);
+  a.put_int("sim.pair_clamps_total", pair_out_.clamps_total);
   a.put_int("sim.next_gas_step", next_gas_step_);
   a.put_real("sim.implicit_viscous_work", lubrication_.work());
   a.put_int("sim.particles", static_cast<std::int64_t>(p_.size()));
@@ -125,37 +125,37 @@ void Simulation::save_state(StateArchive& a) const {
     else a.put_ints(std::string("particle.") + name, array);
   });
 
-  a.put_ints("pairs.second", pairs_.second);
-  a.put_ints("pairs.offset", pairs_.offset);
-  a.put_ints("pairs.rev_offset", pairs_.rev_offset);
-  a.put_ints("pairs.rev_pair", pairs_.rev_pair);
+  a.put_ints("pairs.second", nb_.pairs.second);
+  a.put_ints("pairs.offset", nb_.pairs.offset);
+  a.put_ints("pairs.rev_offset", nb_.pairs.rev_offset);
+  a.put_ints("pairs.rev_pair", nb_.pairs.rev_pair);
 
   // The pair state, entry k for pair k, with each pair's key (of the ids; a check when
   // it is read back).
-  std::vector<std::int64_t> keys(pairs_.size());
-  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+  std::vector<std::int64_t> keys(nb_.pairs.size());
+  nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
     keys[k] = static_cast<std::int64_t>(PairTable::key(p.id[i], p.id[j]));
   });
   a.put_ints("table.keys", keys);
-  a.put_reals("table.spring_x", table_.spring_x);
-  a.put_reals("table.spring_y", table_.spring_y);
-  a.put_reals("table.spring_z", table_.spring_z);
-  a.put_ints("table.flags", table_.flags);
+  a.put_reals("table.spring_x", nb_.table.spring_x);
+  a.put_reals("table.spring_y", nb_.table.spring_y);
+  a.put_reals("table.spring_z", nb_.table.spring_z);
+  a.put_ints("table.flags", nb_.table.flags);
 
-  a.put_reals("block.max_disp2", block_max_disp2_);
-  a.put_ints("block.outside", block_outside_);
-  a.put_ints("block.pair_clamps", pair_clamps_);
-  a.put_ints("block.wall_clamps", wall_clamps_);
-  a.put_reals("block.floor_force", block_floor_force_);
+  a.put_reals("block.max_disp2", drift_.max_disp2);
+  a.put_ints("block.outside", drift_.outside);
+  a.put_ints("block.pair_clamps", pair_out_.clamps);
+  a.put_ints("block.wall_clamps", walls_.clamps);
+  a.put_reals("block.floor_force", walls_.floor_force);
   std::vector<double> wf;
-  for (const Vec3& f : block_wall_force_) wf.insert(wf.end(), {f.x(), f.y(), f.z()});
+  for (const Vec3& f : walls_.force) wf.insert(wf.end(), {f.x(), f.y(), f.z()});
   a.put_reals("block.wall_force", wf);
-  a.put_ints("block.wall_contacts", block_wall_contacts_);
-  put_overlaps(a, "block.pair_overlap", pair_overlap_);
-  put_overlaps(a, "block.wall_overlap", wall_overlap_);
-  put_tallies(a, "tally.pair", pair_tally_);
-  put_tallies(a, "tally.wall", wall_tally_);
-  put_tallies(a, "tally.pair_total", {pair_tally_total_});
+  a.put_ints("block.wall_contacts", walls_.contacts);
+  put_overlaps(a, "block.pair_overlap", pair_out_.overlap);
+  put_overlaps(a, "block.wall_overlap", walls_.overlap);
+  put_tallies(a, "tally.pair", pair_out_.tally);
+  put_tallies(a, "tally.wall", walls_.tally);
+  put_tallies(a, "tally.pair_total", {pair_out_.tally_total});
   a.put_reals("lubrication.cn", lubrication_.normal());
   a.put_reals("lubrication.ct", lubrication_.tangential());
   if (gas_) gas_->save_state(a);
@@ -176,20 +176,20 @@ void Simulation::restore_from(const StateArchive& a) {
   p_.rebuild_id_index();
   equal_ = EqualSpheres::of(p_);
   step_ = a.integer("sim.step");
-  rebuilds_ = a.integer("sim.rebuilds");
-  history_lost_ = a.integer("sim.history_lost");
-  pair_clamps_total_ = a.integer("sim.pair_clamps_total");
+  nb_.rebuilds = a.integer("sim.rebuilds");
+  nb_.history_lost = a.integer("sim.history_lost");
+  pair_out_.clamps_total = a.integer("sim.pair_clamps_total");
   next_gas_step_ = a.integer("sim.next_gas_step");
   lubrication_.mutable_work() = a.real("sim.implicit_viscous_work");
 
-  a.get_ints("pairs.second", pairs_.second);
-  a.get_ints("pairs.offset", pairs_.offset);
-  a.get_ints("pairs.rev_offset", pairs_.rev_offset);
-  a.get_ints("pairs.rev_pair", pairs_.rev_pair);
+  a.get_ints("pairs.second", nb_.pairs.second);
+  a.get_ints("pairs.offset", nb_.pairs.offset);
+  a.get_ints("pairs.rev_offset", nb_.pairs.rev_offset);
+  a.get_ints("pairs.rev_pair", nb_.pairs.rev_pair);
   const auto n = static_cast<std::int32_t>(p_.size());
-  const std::vector<std::int32_t>& off = pairs_.offset;
+  const std::vector<std::int32_t>& off = nb_.pairs.offset;
   bool offsets_ok = off.size() == p_.size() + 1 && off.front() == 0 &&
-                    off.back() == static_cast<std::int32_t>(pairs_.size());
+                    off.back() == static_cast<std::int32_t>(nb_.pairs.size());
   for (std::size_t i = 0; offsets_ok && i + 1 < off.size(); ++i) offsets_ok = off[i] <= off[i + 1];
   if (!offsets_ok) throw StateError("the checkpoint's pair list is malformed (pairs.offset)");
   // Checkpoints before the list stopped storing its first members wrote them: they must
@@ -197,8 +197,8 @@ void Simulation::restore_from(const StateArchive& a) {
   if (a.has("pairs.first")) {
     std::vector<std::int32_t> first;
     a.get_ints("pairs.first", first);
-    bool same = first.size() == pairs_.size();
-    pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t) { same = same && first[k] == i; });
+    bool same = first.size() == nb_.pairs.size();
+    nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t) { same = same && first[k] == i; });
     if (!same) throw StateError("the checkpoint's pair list is malformed (pairs.first)");
   }
   // Pair k's state is in table slot k (checkpoints before the slot index was dropped
@@ -213,9 +213,9 @@ void Simulation::restore_from(const StateArchive& a) {
 
   std::vector<PairTable::Key> keys;
   a.get_ints("table.keys", keys);
-  if (keys.size() != pairs_.size())
+  if (keys.size() != nb_.pairs.size())
     throw StateError("the checkpoint's pair table is malformed");
-  pairs_.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
+  nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
     if (j < 0 || j >= n || i == j)
       throw StateError("the checkpoint's pair list names a particle that is not there");
     if (keys[k] != PairTable::key(p_.id[i], p_.id[j]))
@@ -224,54 +224,54 @@ void Simulation::restore_from(const StateArchive& a) {
   });
   // The reverse index follows from the second members: rebuilt, and the stored one must
   // be it.
-  const std::vector<std::int32_t> rev_offset = pairs_.rev_offset, rev_pair = pairs_.rev_pair;
-  index_second_members(p_.size(), pairs_);
-  if (rev_offset != pairs_.rev_offset || rev_pair != pairs_.rev_pair)
+  const std::vector<std::int32_t> rev_offset = nb_.pairs.rev_offset, rev_pair = nb_.pairs.rev_pair;
+  index_second_members(p_.size(), nb_.pairs);
+  if (rev_offset != nb_.pairs.rev_offset || rev_pair != nb_.pairs.rev_pair)
     throw StateError("the checkpoint's pair list is malformed (pairs.rev_offset, pairs.rev_pair)");
-  pairs_generation_ = p_.generation();
-  table_.resize(keys.size());
-  a.get_reals_sized("table.spring_x", table_.spring_x);
-  a.get_reals_sized("table.spring_y", table_.spring_y);
-  a.get_reals_sized("table.spring_z", table_.spring_z);
+  nb_.generation = p_.generation();
+  nb_.table.resize(keys.size());
+  a.get_reals_sized("table.spring_x", nb_.table.spring_x);
+  a.get_reals_sized("table.spring_y", nb_.table.spring_y);
+  a.get_reals_sized("table.spring_z", nb_.table.spring_z);
   std::vector<std::int64_t> flags = a.int_array("table.flags");
-  if (flags.size() != keys.size() || keys.size() != pairs_.size())
+  if (flags.size() != keys.size() || keys.size() != nb_.pairs.size())
     throw StateError("the checkpoint's pair table is malformed");
-  for (std::size_t s = 0; s < keys.size(); ++s) table_.flags[s] = static_cast<std::uint8_t>(flags[s]);
-  pair_force_.resize(pairs_.size());
-  pair_forces_current_ = false;
+  for (std::size_t s = 0; s < keys.size(); ++s) nb_.table.flags[s] = static_cast<std::uint8_t>(flags[s]);
+  pair_out_.force.resize(nb_.pairs.size());
+  pair_out_.current = false;
 
-  a.get_reals("block.max_disp2", block_max_disp2_);
-  a.get_ints("block.outside", block_outside_);
-  a.get_ints("block.pair_clamps", pair_clamps_);
-  a.get_ints("block.wall_clamps", wall_clamps_);
-  a.get_reals("block.floor_force", block_floor_force_);
+  a.get_reals("block.max_disp2", drift_.max_disp2);
+  a.get_ints("block.outside", drift_.outside);
+  a.get_ints("block.pair_clamps", pair_out_.clamps);
+  a.get_ints("block.wall_clamps", walls_.clamps);
+  a.get_reals("block.floor_force", walls_.floor_force);
   const std::vector<double>& wf = a.real_array("block.wall_force");
-  block_wall_force_.resize(wf.size() / 3);
-  for (std::size_t b = 0; b < block_wall_force_.size(); ++b)
-    block_wall_force_[b] = Vec3(wf[3 * b], wf[3 * b + 1], wf[3 * b + 2]);
-  a.get_ints("block.wall_contacts", block_wall_contacts_);
-  get_overlaps(a, "block.pair_overlap", pair_overlap_);
-  get_overlaps(a, "block.wall_overlap", wall_overlap_);
-  pair_tally_ = get_tallies(a, "tally.pair");
-  wall_tally_ = get_tallies(a, "tally.wall");
+  walls_.force.resize(wf.size() / 3);
+  for (std::size_t b = 0; b < walls_.force.size(); ++b)
+    walls_.force[b] = Vec3(wf[3 * b], wf[3 * b + 1], wf[3 * b + 2]);
+  a.get_ints("block.wall_contacts", walls_.contacts);
+  get_overlaps(a, "block.pair_overlap", pair_out_.overlap);
+  get_overlaps(a, "block.wall_overlap", walls_.overlap);
+  pair_out_.tally = get_tallies(a, "tally.pair");
+  walls_.tally = get_tallies(a, "tally.wall");
   const std::vector<BridgeTally> total = get_tallies(a, "tally.pair_total");
   if (total.size() != 1) throw StateError("the checkpoint's bridge tally is malformed");
-  pair_tally_total_ = total[0];
+  pair_out_.tally_total = total[0];
   a.get_reals("lubrication.cn", lubrication_.normal());
   a.get_reals("lubrication.ct", lubrication_.tangential());
   // Per-block partials and per-pair coefficients are indexed without checks in the passes.
-  const std::size_t pair_blocks = block_count(pairs_.size(), pair_block);
+  const std::size_t pair_blocks = block_count(nb_.pairs.size(), pair_block);
   const std::size_t particle_blocks = block_count(p_.size(), particle_block);
   const bool blocks_ok =
-      pair_clamps_.size() == pair_blocks && pair_overlap_.size() == pair_blocks &&
-      (!wet_ || pair_tally_.size() == pair_blocks) && block_max_disp2_.size() == particle_blocks &&
-      block_outside_.size() == particle_blocks && wall_clamps_.size() == particle_blocks &&
-      block_floor_force_.size() == particle_blocks && block_wall_force_.size() == particle_blocks &&
-      block_wall_contacts_.size() == particle_blocks && wall_overlap_.size() == particle_blocks &&
-      (p_.wall_bridge.empty() || wall_tally_.size() == particle_blocks) &&
-      (implicit_lubrication_ ? lubrication_.normal().size() == pairs_.size()
-                             : lubrication_.normal().empty() || lubrication_.normal().size() == pairs_.size()) &&
-      (lubrication_.tangential().empty() || lubrication_.tangential().size() == pairs_.size()) && lubrication_.normal().size() == lubrication_.tangential().size();
+      pair_out_.clamps.size() == pair_blocks && pair_out_.overlap.size() == pair_blocks &&
+      (!wet_ || pair_out_.tally.size() == pair_blocks) && drift_.max_disp2.size() == particle_blocks &&
+      drift_.outside.size() == particle_blocks && walls_.clamps.size() == particle_blocks &&
+      walls_.floor_force.size() == particle_blocks && walls_.force.size() == particle_blocks &&
+      walls_.contacts.size() == particle_blocks && walls_.overlap.size() == particle_blocks &&
+      (p_.wall_bridge.empty() || walls_.tally.size() == particle_blocks) &&
+      (implicit_lubrication_ ? lubrication_.normal().size() == nb_.pairs.size()
+                             : lubrication_.normal().empty() || lubrication_.normal().size() == nb_.pairs.size()) &&
+      (lubrication_.tangential().empty() || lubrication_.tangential().size() == nb_.pairs.size()) && lubrication_.normal().size() == lubrication_.tangential().size();
   if (!blocks_ok) throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
   if (gas_) gas_->restore_state(a);
 }

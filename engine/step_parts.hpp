@@ -1,0 +1,89 @@
+#pragma once
+// The state of a step, by the pass that owns it (engine/simulation.hpp: Simulation holds
+// one of each). Per-block partials have one entry per fixed block of pairs or particles
+// and are summed in block order, so that no figure depends on the thread count.
+#include <cstdint>
+#include <vector>
+
+#include "engine/aligned.hpp"
+#include "engine/dem/cell_grid.hpp"
+#include "engine/dem/contact_model.hpp"
+#include "engine/dem/pair_list.hpp"
+#include "engine/dem/pair_table.hpp"
+#include "engine/dem/wall_contact.hpp"
+#include "engine/liquid/bridge_model.hpp"
+#include "engine/liquid/bridge_tally.hpp"
+
+namespace wetbed {
+
+// The force laws of a scene, and how far past contact they reach.
+struct Laws {
+  ContactConstants pp, pw;  // particle-particle, particle-wall contact
+  BridgeConstants bridge;   // wet scenes
+  double h_cr_max = 0.0;    // largest particle-particle rupture distance, m
+  double reach = 0.0;       // pair-list cut-off beyond contact: h_cr_max + skin, m
+};
+
+// The rebuild's: cell grid, pair list and the pair table that carries each listed pair's
+// spring and flags across rebuilds.
+struct Neighbours {
+  CellGrid grid;
+  PairList pairs;
+  std::uint64_t generation = 0;  // the store's generation when `pairs` was built
+  PairListWorkspace workspace;
+  PairTable table;
+  PairCarry carry;  // borrows PairPassOutput::force between a rebuild and the next pair pass
+  std::vector<std::int64_t> carried;  // pair states carried at the last rebuild, per block
+  std::int64_t rebuilds = 0;
+  std::int64_t history_lost = 0;  // live pair states not found again at a rebuild
+};
+
+// The pair pass's: one force record per listed pair, read by the gather, and what the
+// pass counted.
+struct PairPassOutput {
+  AlignedVector<PairForce> force;
+  // Whether `force` holds the last pair pass's forces for the current list (a rebuild or a
+  // restore leaves it undefined): a pair then zero-flagged has a zero force stored.
+  bool current = false;
+  std::vector<std::uint8_t> live_particle;  // 1: a member of a live pair (touching or bridged)
+  // Per pair block.
+  std::vector<std::int64_t> clamps;  // normal forces clamped at 0, since the last rebuild
+  std::vector<std::int64_t> live;    // live pairs, last pass
+  std::vector<WorstOverlap> overlap;
+  std::vector<BridgeTally> tally;    // wet scenes
+  // The blocks' totals before the last rebuild (which changes the blocks).
+  std::int64_t clamps_total = 0;
+  BridgeTally tally_total;
+};
+
+// The gather's wall contacts, per particle block.
+struct WallPartials {
+  std::vector<double> floor_force;
+  std::vector<Vec3> force;
+  std::vector<std::int32_t> contacts;
+  std::vector<WorstOverlap> overlap;
+  std::vector<std::int64_t> clamps;  // since t = 0
+  std::vector<BridgeTally> tally;    // wet scenes with wall bridges
+  // The gathers zero the wall springs of particles off a wall only within a band of it
+  // (where a particle lands on the step it leaves a contact); the first gather after a
+  // rebuild, which follows any step that moved a particle further, zeroes them all.
+  bool full_sweep = true;
+
+  void store(std::size_t b, const WallTally& t, bool bridges) {
+    floor_force[b] = t.floor_force;
+    force[b] = t.force;
+    contacts[b] = t.contacts;
+    overlap[b] = t.worst;
+    clamps[b] += t.clamps;
+    if (bridges) tally[b].add_step(t.bridges);
+  }
+};
+
+// Kick-drift's, per particle block: the largest squared displacement since the last
+// rebuild, and whether a particle left the box (or became non-finite).
+struct DriftPartials {
+  std::vector<double> max_disp2;
+  std::vector<std::uint8_t> outside;
+};
+
+}  // namespace wetbed
