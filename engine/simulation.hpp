@@ -169,6 +169,8 @@ class Simulation {
   void vector_pair_pass(double spring_dt);
   template <bool WallBridges, bool WithGas, bool Sparse>
   void gather_impl(bool kick, bool marked);
+  struct GatherSetup;
+  GatherSetup gather_setup(bool kick, bool wall_bridges);
   struct MarkLive {
     std::uint8_t* live;
     void operator()(std::int32_t i) const {

@@ -73,9 +73,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   const auto mark = start_marking_live_particles();
   owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                    std::size_t b) {
-    std::int64_t clamps = 0, live = 0;
-    BridgeTally tally;
-    WorstOverlap worst;
+    PairBlockTally counts;
     ContactLanes lanes;
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
       // A pair neither touching nor bridged has zero state already, and since the last
@@ -85,20 +83,20 @@ void Simulation::vector_pair_pass(double spring_dt) {
         return;
       }
       force[k] = PairForce{0, 0, 0, 0, 0, 0};
-      if constexpr (Wet) tally.count((flags[k] & pair_flag::bridge) != 0, false);
+      if constexpr (Wet) counts.bridges.count((flags[k] & pair_flag::bridge) != 0, false);
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
     FirstMembers first(nb_.pairs, begin);
     contact_lanes<Wet>(args, begin, end, first, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
                                                __attribute__((always_inline)) {
-      clamps += L.clamped[c] != 0.0;
+      counts.clamps += L.clamped[c] != 0.0;
       const bool touch = L.touch[c] != 0.0;
       if (touch) {
         // The overlap guard keeps the first pair of the largest overlap / smaller radius.
         const double r_small = std::min(L.r_i[c], L.r_j[c]);
-        if (-L.gap[c] > worst.fraction * r_small)
-          worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
+        if (-L.gap[c] > counts.worst.fraction * r_small)
+          counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
       }
       PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
       std::uint8_t fl = touch ? pair_flag::contact : 0;
@@ -106,11 +104,11 @@ void Simulation::vector_pair_pass(double spring_dt) {
         // Within reach (contact_lanes' apart() takes the others).
         double volume = 0.0;
         if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
-                               tally, volume)) {
+                               counts.bridges, volume)) {
           const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
           const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
           const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
-                                                   L.v_rn[c], v_rt, spring_dt, tally);
+                                                   L.v_rn[c], v_rt, spring_dt, counts.bridges);
           if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
           const double f_n = L.f_n[c] + bf.f_n;
           const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
@@ -122,16 +120,13 @@ void Simulation::vector_pair_pass(double spring_dt) {
       }
       flags[k] = fl;
       force[k] = f;
-      live += fl != 0;
+      counts.live += fl != 0;
       if (fl != 0) {
         mark(L.i[c]);
         mark(L.j[c]);
       }
     });
-    pair_out_.clamps[b] += clamps;
-    pair_out_.live[b] = live;
-    pair_out_.overlap[b] = worst;
-    if constexpr (Wet) pair_out_.tally[b].add_step(tally);
+    pair_out_.store(b, counts, Wet);
   });
 }
 
@@ -166,6 +161,32 @@ void Simulation::gather(bool kick) {
   else run.template operator()<false>();
 }
 
+namespace {
+
+// The contact law of a touching pair (i, j) of table slot s at overlap delta (the scalar
+// reference of engine/dem/contact_lanes.hpp): the normal and tangential force, the spring
+// advanced by spring_dt. Whether the normal force was clamped at 0.
+bool touching_pair(const ParticleStore& p, PairTable& table, std::int32_t s, std::int32_t i,
+                   std::int32_t j, const ContactConstants& c, double delta, const Vec3& n,
+                   double v_rn, const Vec3& v_rt, double spring_dt, double& f_n, Vec3& f_t) {
+  const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
+  bool clamped = false;
+  f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, delta, v_rn, clamped);
+  // The table keeps the spring of the lower id's side: a reorder may make either member
+  // first, and the pass works from the first's side (negation is exact).
+  const double side = p.id[i] < p.id[j] ? 1.0 : -1.0;
+  Vec3 spring = side * Vec3(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
+  bool sliding = false;
+  f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t, c.eta_t_per_sqrt_m * sqrt_m,
+                                          c.mu, f_n, spring_dt, sliding);
+  table.spring_x[s] = side * spring.x();
+  table.spring_y[s] = side * spring.y();
+  table.spring_z[s] = side * spring.z();
+  return clamped;
+}
+
+}  // namespace
+
 // Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
 template <bool Wet>
 void Simulation::pair_pass_impl(double spring_dt) {
@@ -189,9 +210,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   };
   for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
                                                 std::size_t b) {
-    std::int64_t clamps = 0, live = 0;
-    BridgeTally tally;
-    WorstOverlap worst;
+    PairBlockTally counts;
     FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
       const std::int32_t i = first(k), j = nb_.pairs.second[k];
@@ -203,7 +222,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double reach = Wet ? r_sum + h_cr_max : r_sum;
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
-        if constexpr (Wet) tally.count(bridged_before, false);
+        if constexpr (Wet) counts.bridges.count(bridged_before, false);
         pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
@@ -212,7 +231,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double gap = l - r_sum;
       bool bridged = false;
       double volume = 0.0;
-      if constexpr (Wet) bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, tally, volume);
+      if constexpr (Wet) bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, counts.bridges, volume);
       if (gap >= 0.0 && !bridged) {
         pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
@@ -230,23 +249,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
       std::uint8_t flags = 0;
       if (gap < 0.0) {
         const double r_small = std::min(r_i, r_j);
-        if (-gap > worst.fraction * r_small) worst = {-gap / r_small, static_cast<std::int64_t>(k)};
-        const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
-        bool clamped = false;
-        f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, -gap, v_rn,
-                                            clamped);
-        clamps += clamped;
-        // The table keeps the spring of the lower id's side: a reorder may make either
-        // member first, and the pass works from the first's side (negation is exact).
-        const double side = p.id[i] < p.id[j] ? 1.0 : -1.0;
-        Vec3 spring = side * Vec3(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
-        bool sliding = false;
-        f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t,
-                                                c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
-                                                spring_dt, sliding);
-        table.spring_x[s] = side * spring.x();
-        table.spring_y[s] = side * spring.y();
-        table.spring_z[s] = side * spring.z();
+        if (-gap > counts.worst.fraction * r_small) counts.worst = {-gap / r_small, static_cast<std::int64_t>(k)};
+        counts.clamps += touching_pair(p, table, s, i, j, c, -gap, n, v_rn, v_rt, spring_dt, f_n, f_t);
         flags = pair_flag::contact;
       } else {
         table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
@@ -254,7 +258,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       if constexpr (Wet) {
         if (bridged) {
           const BridgeForce bf =
-              pair_bridge_force(bc, implicit, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt, tally);
+              pair_bridge_force(bc, implicit, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt, counts.bridges);
           if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
           f_n += bf.f_n;
           f_t += bf.f_t;
@@ -262,7 +266,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
         }
       }
       table.flags[s] = flags;
-      live += flags != 0;
+      counts.live += flags != 0;
       if (flags != 0) {
         mark(i);
         mark(j);
@@ -271,10 +275,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const Vec3 t = n.cross(f_t);
       pair_out_.force[k] = PairForce{f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
     }
-    pair_out_.clamps[b] += clamps;
-    pair_out_.live[b] = live;
-    pair_out_.overlap[b] = worst;
-    if constexpr (Wet) pair_out_.tally[b].add_step(tally);
+    pair_out_.store(b, counts, Wet);
   });
 }
 
@@ -405,12 +406,78 @@ void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double invers
 
 }  // namespace
 
-template <bool WallBridges, bool WithGas, bool Sparse>
-void Simulation::gather_impl(bool kick, bool marked) {
-  const double h = 0.5 * scene_.dt;
-  const bool rotation = scene_.rotation;
-  const Vec3 g = scene_.gravity + Vec3::Zero();  // a -0 component made +0 (see gather())
-  const Vec3 box = scene_.box;
+namespace {
+
+// A particle's pair sums, in the fixed order (its forward pairs, then its reverse pairs), in
+// four lanes of doubles: a record's floats 0-3 (fx fy fz, and tx unused) add to the force,
+// its floats 2-5 (fz unused, tx ty tz) times r to the torque; two loads and two widenings a
+// pair, both within the record. Each used lane is the scalar sum in the same order (the
+// same bits: no fused multiply-add here). The arrays are held as plain pointers: through
+// the members they were reloaded at every pair (a store to the chunk's sums may alias
+// them, as far as the compiler knows).
+struct PairSums {
+  const PairForce* force;
+  const std::int32_t *offset, *rev_offset, *rev_pair;
+  const std::uint8_t* flags;
+
+  // Dense: every listed pair, touching or not (a branch on whether it touches costs more in
+  // a dense bed, where it is unpredictable, than the loads it saves). Sparse (few live
+  // pairs, see Simulation::gather()): only the pairs with flags.
+  template <bool Sparse>
+  __attribute__((always_inline)) void add(std::size_t i, double r, Vec3& f, Vec3& t) const {
+    Lanes4d fl = {f.x(), f.y(), f.z(), 0.0};
+    Lanes4d tl = {0.0, t.x(), t.y(), t.z()};
+    const Lanes4d rl = {r, r, r, r};
+    Lanes4f lo, hi;
+    for (std::int32_t k = offset[i], k_end = offset[i + 1]; k < k_end; ++k) {
+      if constexpr (Sparse)
+        if (flags[k] == 0) continue;
+      const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
+      std::memcpy(&lo, pf, sizeof lo);
+      std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
+      fl += WETBED_WIDEN(lo);
+      tl += rl * WETBED_WIDEN(hi);
+    }
+    for (std::int32_t q = rev_offset[i], q_end = rev_offset[i + 1]; q < q_end; ++q) {
+      const std::int32_t k = rev_pair[q];
+      if constexpr (Sparse)
+        if (flags[k] == 0) continue;
+      const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
+      std::memcpy(&lo, pf, sizeof lo);
+      std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
+      fl -= WETBED_WIDEN(lo);
+      tl += rl * WETBED_WIDEN(hi);
+    }
+    f = Vec3(fl[0], fl[1], fl[2]);
+    t = Vec3(tl[1], tl[2], tl[3]);
+  }
+};
+
+// The gather's last part for one chunk, with the kick's cases chosen.
+struct ChunkKick {
+  double h;                  // half the step
+  bool kick, rotation, uniform;
+  double inverse_mass_u, inverse_inertia_u;  // equal spheres' 1/m and 1/I
+  void operator()(ParticleStore& p, const GatherChunk& c) const {
+    if (!kick) store_chunk<false, false, false>(p, c, h, 0.0, 0.0);
+    else if (uniform && rotation) store_chunk<true, true, true>(p, c, h, inverse_mass_u, inverse_inertia_u);
+    else if (uniform) store_chunk<true, false, true>(p, c, h, inverse_mass_u, 0.0);
+    else if (rotation) store_chunk<true, true, false>(p, c, h, 0.0, 0.0);
+    else store_chunk<true, false, false>(p, c, h, 0.0, 0.0);
+  }
+};
+
+}  // namespace
+
+struct Simulation::GatherSetup {
+  WallPass walls;
+  ChunkStart start;
+  ChunkKick kick;
+};
+
+// What every chunk of one gather shares: the walls at this instant, how near a particle
+// must be to visit them, and the kick.
+Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
   const double spring_dt = kick ? scene_.dt : 0.0;
   // The floor at the time of these positions (after the drift when kicking).
   const double t_walls = time() + (kick ? scene_.dt : 0.0);
@@ -426,16 +493,6 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const double zero_band_z =
       walls_.full_sweep ? everywhere : scene_.skin + 2.0 * scene_.floor_vibration.amplitude;
   walls_.full_sweep = false;
-  const WallPass wall_pass{box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z, floor_vz,
-                           zero_band_xy, zero_band_z};
-  [[maybe_unused]] const std::uint8_t* const pair_flags = nb_.table.flags.data();
-  [[maybe_unused]] const std::uint8_t* const live_particle = pair_out_.live_particle.data();
-  // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
-  // per particle.
-  const bool uniform = equal_.both();
-  const double inverse_mass_u = uniform ? 1.0 / equal_.mass : 0.0;
-  const double inverse_inertia_u =
-      uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0;
   // A particle farther than the reach from the walls of an axis has nothing to do there:
   // no force, no spring to zero (beyond the zero band), and no wall bridge to form (beyond
   // the uniform spheres' rupture distance; unequal spheres are all treated as near; a
@@ -444,7 +501,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
   // box 10 mm deep the y walls' layers are a quarter of the bed, most of them far from the
   // x walls and the floor).
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
-  if constexpr (WallBridges) {
+  if (wall_bridges) {
     auto bridged_reach = [&](double band_reach) {
       return equal_.radius > 0.0 && equal_.radius == laws_.bridge.uniform_radius
                  ? std::max(band_reach, laws_.bridge.uniform_wall_h_cr)
@@ -453,6 +510,22 @@ void Simulation::gather_impl(bool kick, bool marked) {
     reach_xy = bridged_reach(reach_xy);
     reach_z = bridged_reach(reach_z);
   }
+  // Equal spheres: 1/m and 1/I once (the same values, so the same bits), not a division
+  // per particle.
+  const bool uniform = equal_.both();
+  return GatherSetup{
+      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z,
+               floor_vz, zero_band_xy, zero_band_z},
+      ChunkStart{scene_.gravity + Vec3::Zero(),  // a -0 component made +0 (see gather())
+                 scene_.box, floor_z, reach_xy, reach_z},
+      ChunkKick{0.5 * scene_.dt, kick, scene_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,
+                uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0}};
+}
+
+template <bool WallBridges, bool WithGas, bool Sparse>
+void Simulation::gather_impl(bool kick, bool marked) {
+  const GatherSetup setup = gather_setup(kick, WallBridges);
+  const std::uint8_t* const live_particle = pair_out_.live_particle.data();
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
                                                    std::size_t b) {
@@ -465,60 +538,22 @@ void Simulation::gather_impl(bool kick, bool marked) {
     alignas(64) double f_x[C], f_y[C], f_z[C], t_x[C], t_y[C], t_z[C];
     alignas(64) std::int64_t near[C];  // as wide as a double: one vector shape
     const double* const radius = p.radius.data();
-    // The pair loops' arrays as local pointers: through the members they were reloaded at
-    // every pair (a store to the chunk's sums may alias them, as far as the compiler knows).
-    const PairForce* const force = pair_out_.force.data();
-    const std::int32_t* const offset = nb_.pairs.offset.data();
-    const std::int32_t* const rev_offset = nb_.pairs.rev_offset.data();
-    const std::int32_t* const rev_pair = nb_.pairs.rev_pair.data();
-    const ChunkStart start{g, box, floor_z, reach_xy, reach_z};
+    const PairSums sums{pair_out_.force.data(), nb_.pairs.offset.data(), nb_.pairs.rev_offset.data(),
+                        nb_.pairs.rev_pair.data(), nb_.table.flags.data()};
     for (std::size_t s = begin; s < end; s += C) {
       const std::size_t n = std::min(C, end - s);
-      start_chunk<WithGas>(p, GatherChunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z}, start, near);
+      const GatherChunk chunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z};
+      start_chunk<WithGas>(p, chunk, setup.start, near);
       for (std::size_t l = 0; l < n; ++l) {
         const std::size_t i = s + l;
-        const double r = radius[i];
         Vec3 f(f_x[l], f_y[l], f_z[l]);
         Vec3 t(t_x[l], t_y[l], t_z[l]);
         // No pair loops for a particle the pair pass found without a live pair (most of a
-        // loose bed; in a packed one this branch is always taken). Dense: every listed
-        // pair, touching or not (a branch on whether it touches costs more in a dense bed,
-        // where it is unpredictable, than the loads it saves). Sparse (few live pairs, see
-        // gather()): only the pairs with flags.
-        if (!marked || live_particle[i] != 0) {
-          // Four lanes of doubles: a record's floats 0-3 (fx fy fz, and tx unused) add to
-          // the force, its floats 2-5 (fz unused, tx ty tz) times r to the torque; two
-          // loads and two widenings a pair, both within the record. Each used lane is the
-          // scalar sum in the same order (the same bits: no fused multiply-add here).
-          Lanes4d fl = {f.x(), f.y(), f.z(), 0.0};
-          Lanes4d tl = {0.0, t.x(), t.y(), t.z()};
-          const Lanes4d rl = {r, r, r, r};
-          Lanes4f lo, hi;
-          for (std::int32_t k = offset[i], k_end = offset[i + 1]; k < k_end; ++k) {
-            if constexpr (Sparse)
-              if (pair_flags[k] == 0) continue;
-            const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
-            std::memcpy(&lo, pf, sizeof lo);
-            std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
-            fl += WETBED_WIDEN(lo);
-            tl += rl * WETBED_WIDEN(hi);
-          }
-          for (std::int32_t q = rev_offset[i], q_end = rev_offset[i + 1]; q < q_end; ++q) {
-            const std::int32_t k = rev_pair[q];
-            if constexpr (Sparse)
-              if (pair_flags[k] == 0) continue;
-            const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
-            std::memcpy(&lo, pf, sizeof lo);
-            std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
-            fl -= WETBED_WIDEN(lo);
-            tl += rl * WETBED_WIDEN(hi);
-          }
-          f = Vec3(fl[0], fl[1], fl[2]);
-          t = Vec3(tl[1], tl[2], tl[3]);
-        }
+        // loose bed; in a packed one this branch is always taken).
+        if (!marked || live_particle[i] != 0) sums.add<Sparse>(i, radius[i], f, t);
         std::int64_t axes = near[l];
         if constexpr (WallBridges) axes |= p.wall_bridge[i];  // bit a: a bridge on axis a
-        if (axes != 0) wall_contacts<WallBridges>(p, i, axes, wall_pass, tally, f, t);
+        if (axes != 0) wall_contacts<WallBridges>(p, i, axes, setup.walls, tally, f, t);
         f_x[l] = f.x();
         f_y[l] = f.y();
         f_z[l] = f.z();
@@ -526,12 +561,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
         t_y[l] = t.y();
         t_z[l] = t.z();
       }
-      const GatherChunk chunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z};
-      if (!kick) store_chunk<false, false, false>(p, chunk, h, 0.0, 0.0);
-      else if (uniform && rotation) store_chunk<true, true, true>(p, chunk, h, inverse_mass_u, inverse_inertia_u);
-      else if (uniform) store_chunk<true, false, true>(p, chunk, h, inverse_mass_u, 0.0);
-      else if (rotation) store_chunk<true, true, false>(p, chunk, h, 0.0, 0.0);
-      else store_chunk<true, false, false>(p, chunk, h, 0.0, 0.0);
+      setup.kick(p, chunk);
     }
     walls_.store(b, tally, WallBridges);
   });

@@ -38,6 +38,14 @@ struct Neighbours {
   std::int64_t history_lost = 0;  // live pair states not found again at a rebuild
 };
 
+// What the pair pass counted in one block of pairs.
+struct PairBlockTally {
+  std::int64_t clamps = 0;  // normal forces clamped at 0
+  std::int64_t live = 0;    // pairs touching or bridged
+  BridgeTally bridges;
+  WorstOverlap worst;
+};
+
 // The pair pass's: one force record per listed pair, read by the gather, and what the
 // pass counted.
 struct PairPassOutput {
@@ -54,6 +62,13 @@ struct PairPassOutput {
   // The blocks' totals before the last rebuild (which changes the blocks).
   std::int64_t clamps_total = 0;
   BridgeTally tally_total;
+
+  void store(std::size_t b, const PairBlockTally& t, bool wet) {
+    clamps[b] += t.clamps;
+    live[b] = t.live;
+    overlap[b] = t.worst;
+    if (wet) tally[b].add_step(t.bridges);
+  }
 };
 
 // The gather's wall contacts, per particle block.
