@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -18,6 +19,7 @@
 #include "io/hdf5.hpp"
 #include "io/app/interrupt.hpp"
 #include "io/json.hpp"
+#include "io/text_file.hpp"
 #include "io/app/runner.hpp"
 #include "io/app/sweep_plan.hpp"
 
@@ -89,32 +91,38 @@ void observe(Setting& s, int particles) {
 
 std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "-"; }
 
-}  // namespace
+// The study's key and its settings, finest first, from --vary KEY=V1,V2,...; an empty key
+// when the option is malformed (said on stderr).
+struct Study {
+  std::string key;
+  bool grid = false;  // --vary grid=AxBxC,...: the settings are gas.cells
+  std::vector<Setting> settings;
+};
 
-int run_convergence(const std::string& case_path, const ConvergenceOptions& options) {
+std::optional<Study> parse_vary(const ConvergenceOptions& options) {
   if (options.vary.size() != 1) {
     fmt::print(stderr, "wetbed convergence: give exactly one --vary KEY=V1,V2,... (got {})\n", options.vary.size());
-    return exit_bad_input;
+    return std::nullopt;
   }
   const std::string& spec = options.vary[0];
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0) {
     fmt::print(stderr, "wetbed convergence: --vary {}: expected KEY=V1,V2,...\n", spec);
-    return exit_bad_input;
+    return std::nullopt;
   }
-  std::string key = spec.substr(0, eq);
-  const bool grid = key == "grid";
-  if (key == "dt") key = "run.dt";
-  if (grid) key = "gas.cells";
-  std::vector<Setting> settings;
+  Study st;
+  st.key = spec.substr(0, eq);
+  st.grid = st.key == "grid";
+  if (st.key == "dt") st.key = "run.dt";
+  if (st.grid) st.key = "gas.cells";
   for (const std::string& v : split(spec.substr(eq + 1), ',')) {
     Setting s;
     s.text = v;
-    if (grid) {
+    if (st.grid) {
       const auto n = split(v, 'x');
       if (n.size() != 3) {
         fmt::print(stderr, "wetbed convergence: --vary grid: {} is not AxBxC\n", v);
-        return exit_bad_input;
+        return std::nullopt;
       }
       s.toml_value = fmt::format("[{}, {}, {}]", n[0], n[1], n[2]);
       s.fineness = std::atof(n[0].c_str()) * std::atof(n[1].c_str()) * std::atof(n[2].c_str());
@@ -123,46 +131,56 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
       const double x = std::atof(v.c_str());
       s.fineness = x > 0 ? 1.0 / x : 0.0;
     }
-    settings.push_back(s);
+    st.settings.push_back(s);
   }
-  if (settings.size() < 3) {
+  if (st.settings.size() < 3) {
     fmt::print(stderr, "wetbed convergence: --vary needs at least three values (a reference and two to compare)\n");
-    return exit_bad_input;
+    return std::nullopt;
   }
-  std::sort(settings.begin(), settings.end(), [](const Setting& a, const Setting& b) { return a.fineness > b.fineness; });
-  // Every setting is checked before any runs.
+  std::sort(st.settings.begin(), st.settings.end(),
+            [](const Setting& a, const Setting& b) { return a.fineness > b.fineness; });
+  return st;
+}
+
+// One run per setting, every one checked before any runs; an empty list when a setting is
+// refused (said on stderr).
+std::vector<Entry> plan_runs(const std::string& case_path, const ConvergenceOptions& options, Study& st,
+                             const std::string& out) {
   std::vector<Entry> entries;
   const std::string stem = fs::path(case_path).stem().string();
-  const std::string out = options.out_dir.empty() ? "runs/" + stem + "-convergence" : options.out_dir;
   std::vector<std::string> problems;
-  for (std::size_t k = 0; k < settings.size(); ++k) {
+  for (std::size_t k = 0; k < st.settings.size(); ++k) {
     std::vector<std::string> o = options.overrides;
-    o.push_back(key + "=" + settings[k].toml_value);
+    o.push_back(st.key + "=" + st.settings[k].toml_value);
     try {
       Entry e;
       e.rc = load_case(case_path, o);
       e.name = e.rc.name = fmt::format("{}-{}", stem, k);
       e.case_path = case_path;
       e.overrides = o;
-      e.out_dir = settings[k].out_dir = (fs::path(out) / e.name).string();
-      settings[k].h5 = (fs::path(e.out_dir) / (e.name + ".h5")).string();
+      e.out_dir = st.settings[k].out_dir = (fs::path(out) / e.name).string();
+      st.settings[k].h5 = (fs::path(e.out_dir) / (e.name + ".h5")).string();
       e.done = completed_before(e, false);
       if (!e.note.empty()) fmt::print(stderr, "[convergence] {}: {}\n", e.name, e.note);
       entries.push_back(std::move(e));
     } catch (const CaseError& e) {
-      for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, key, settings[k].text));
+      for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, st.key, st.settings[k].text));
     }
   }
-  if (!problems.empty()) {
-    fmt::print(stderr, "wetbed: the convergence study was refused:\n");
-    for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
-    return exit_bad_input;
-  }
+  if (problems.empty()) return entries;
+  fmt::print(stderr, "wetbed: the convergence study was refused:\n");
+  for (const auto& p : problems) fmt::print(stderr, "  {}\n", p);
+  return {};
+}
+
+// Runs (or reuses) every setting's run and takes its observables; the exit code of a study
+// stopped by a signal, else exit_ok.
+int run_settings(const ConvergenceOptions& options, Study& st, std::vector<Entry>& entries) {
   const int particles = entries.front().rc.scene.particle_count;
   SweepOptions so;
   so.command_line = options.command_line;
-  for (std::size_t k = 0; k < settings.size(); ++k) {
-    Setting& s = settings[k];
+  for (std::size_t k = 0; k < st.settings.size(); ++k) {
+    Setting& s = st.settings[k];
     Entry& e = entries[k];
     // A study run again reuses the runs it completed and continues an interrupted one from
     // its checkpoint: each setting is a run of its own.
@@ -170,72 +188,82 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
       s.ok = s.earlier = true;
       s.wall = read_run_report(s.h5).wall_seconds;
       if (!options.quiet)
-        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", key, s.text, k + 1,
-                   settings.size(), s.wall);
+        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", st.key, s.text, k + 1,
+                   st.settings.size(), s.wall);
     } else {
-      if (!options.quiet) fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", key, s.text, k + 1, settings.size());
+      if (!options.quiet)
+        fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", st.key, s.text, k + 1, st.settings.size());
       s.ok = run_entry(e, options.threads, so, nullptr) == exit_ok;
       s.wall = e.resumed_from > 0.0 ? read_run_report(s.h5).wall_seconds : e.wall;
     }
     if (s.ok) observe(s, particles);
     if (interrupt_signal() != 0) {  // Ctrl-C stops the study, not just the current run
-      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()), key, s.text);
+      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()),
+                 st.key, s.text);
       return 128 + interrupt_signal();
     }
   }
-  const Setting& ref = settings.front();
-  if (!ref.ok) {
-    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", key, ref.text);
-    return exit_run_failed;
-  }
-  // Errors against the reference: |x - x_ref| for scalars, relative L2 for the profile.
+  return exit_ok;
+}
+
+// Each setting's errors against the reference (the finest): |x - x_ref| for scalars,
+// relative L2 for the profile; the noise of the pressure drop's difference; the orders.
+struct Errors {
+  const Study& st;
   std::vector<std::string> names;
-  for (const auto& [n, v] : ref.observables) names.push_back(n);
-  const bool profile = !ref.profile.empty();
-  if (profile) names.push_back("profile_vz_20mm_rel_l2");
-  std::vector<std::vector<double>> err(settings.size(), std::vector<double>(names.size(), std::nan("")));
-  for (std::size_t k = 1; k < settings.size(); ++k) {
-    const Setting& s = settings[k];
-    if (!s.ok) continue;
-    for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q)
-      err[k][q] = std::abs(s.observables[q].second - ref.observables[q].second);
-    if (profile && s.profile.size() == ref.profile.size()) {
-      double num = 0.0, den = 0.0;
-      for (std::size_t b = 0; b < ref.profile.size(); ++b)
-        if (std::isfinite(ref.profile[b]) && std::isfinite(s.profile[b])) {
-          num += (s.profile[b] - ref.profile[b]) * (s.profile[b] - ref.profile[b]);
-          den += ref.profile[b] * ref.profile[b];
-        }
-      err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
+  std::vector<std::vector<double>> err;  // [setting][observable]
+  std::vector<double> noise;             // [setting]
+  std::ptrdiff_t dp_index = 0;           // of pressure_drop_mean in names (names.size(): none)
+
+  explicit Errors(const Study& study) : st(study) {
+    const auto& settings = st.settings;
+    const Setting& ref = settings.front();
+    for (const auto& [n, v] : ref.observables) names.push_back(n);
+    const bool profile = !ref.profile.empty();
+    if (profile) names.push_back("profile_vz_20mm_rel_l2");
+    err.assign(settings.size(), std::vector<double>(names.size(), std::nan("")));
+    for (std::size_t k = 1; k < settings.size(); ++k) {
+      const Setting& s = settings[k];
+      if (!s.ok) continue;
+      for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q)
+        err[k][q] = std::abs(s.observables[q].second - ref.observables[q].second);
+      if (profile && s.profile.size() == ref.profile.size()) {
+        double num = 0.0, den = 0.0;
+        for (std::size_t b = 0; b < ref.profile.size(); ++b)
+          if (std::isfinite(ref.profile[b]) && std::isfinite(s.profile[b])) {
+            num += (s.profile[b] - ref.profile[b]) * (s.profile[b] - ref.profile[b]);
+            den += ref.profile[b] * ref.profile[b];
+          }
+        err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
+      }
     }
+    // What a difference of two windowed means can resolve: twice the standard error of the
+    // difference (the two runs' bubbles are independent draws).
+    noise.assign(settings.size(), std::nan(""));
+    for (std::size_t k = 1; k < settings.size(); ++k)
+      noise[k] = 2.0 * std::hypot(ref.pressure_drop_se, settings[k].pressure_drop_se);
+    dp_index = std::find(names.begin(), names.end(), "pressure_drop_mean") - names.begin();
   }
-  // What a difference of two windowed means can resolve: twice the standard error of the
-  // difference (the two runs' bubbles are independent draws).
-  std::vector<double> noise(settings.size(), std::nan(""));
-  for (std::size_t k = 1; k < settings.size(); ++k)
-    noise[k] = 2.0 * std::hypot(ref.pressure_drop_se, settings[k].pressure_drop_se);
-  const auto dp_index = std::find(names.begin(), names.end(), "pressure_drop_mean") - names.begin();
-  auto below_noise = [&](std::size_t k, std::size_t q) {
+  bool has_pressure_drop() const { return dp_index < static_cast<std::ptrdiff_t>(names.size()); }
+  bool below_noise(std::size_t k, std::size_t q) const {
     return static_cast<std::ptrdiff_t>(q) == dp_index && std::isfinite(noise[k]) && err[k][q] <= noise[k];
-  };
+  }
+  double spacing(double ratio) const { return st.grid ? std::cbrt(ratio) : ratio; }  // h ratio
   // Observed order between successive settings: log(e_coarse/e_fine)/log(h_coarse/h_fine).
-  auto order = [&](std::size_t k, std::size_t q) {
-    if (k + 1 >= settings.size() || k < 1) return std::nan("");
+  double order(std::size_t k, std::size_t q) const {
+    if (k + 1 >= st.settings.size() || k < 1) return std::nan("");
     const double a = err[k][q], b = err[k + 1][q];
     if (!(a > 0) || !(b > 0)) return std::nan("");
-    const double ratio = settings[k].fineness / settings[k + 1].fineness;  // > 1
-    const double spacing = grid ? std::cbrt(ratio) : ratio;                // h ratio
-    return std::log(b / a) / std::log(spacing);
-  };
+    return std::log(b / a) / std::log(spacing(st.settings[k].fineness / st.settings[k + 1].fineness));
+  }
   // The fitted order: least squares of log(error) on log(h) over every setting but the
   // reference with an error above zero (h relative to the reference's).
-  auto fitted_order = [&](std::size_t q, int& used) {
+  double fitted_order(std::size_t q, int& used) const {
     std::vector<std::pair<double, double>> pts;
-    for (std::size_t k = 1; k < settings.size(); ++k)
-      if (err[k][q] > 0.0) {
-        const double ratio = settings[0].fineness / settings[k].fineness;
-        pts.emplace_back(std::log(grid ? std::cbrt(ratio) : ratio), std::log(err[k][q]));
-      }
+    for (std::size_t k = 1; k < st.settings.size(); ++k)
+      if (err[k][q] > 0.0)
+        pts.emplace_back(std::log(spacing(st.settings[0].fineness / st.settings[k].fineness)),
+                         std::log(err[k][q]));
     used = static_cast<int>(pts.size());
     if (pts.size() < 2) return std::nan("");
     double mx = 0.0, my = 0.0;
@@ -245,85 +273,112 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
     double sxy = 0.0, sxx = 0.0;
     for (const auto& [x, y] : pts) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
     return sxx > 0.0 ? sxy / sxx : std::nan("");
-  };
+  }
+};
 
+// One setting's row: printed, and added to the CSV text and the JSON.
+Json table_row(const Errors& e, std::size_t k, std::string& csv) {
+  const Setting& s = e.st.settings[k];
+  fmt::print("  {:>14} {:>10.2f}", s.text + (s.earlier ? "*" : ""), s.wall);
+  csv += fmt::format("{},{:.6g}", s.text, s.wall);
+  Json run;
+  run["setting"] = s.text;
+  run["fineness"] = json_number(s.fineness);
+  run["status"] = s.ok ? "completed" : "failed";
+  run["wall_seconds"] = json_number(s.wall);
+  for (std::size_t q = 0; q < e.names.size(); ++q) {
+    const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
+    const double o = e.order(k, q);
+    fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
+                                 : fmt::format("{}{} ({})", e.below_noise(k, q) ? "~" : "", number(e.err[k][q]),
+                                               number(o)));
+    csv += fmt::format(",{},{},{}", number(value), number(e.err[k][q]), number(o));
+    run[e.names[q]] = json_number(value);
+    run[e.names[q] + "_error"] = json_number(e.err[k][q]);
+    run[e.names[q] + "_order"] = json_number(o);
+  }
+  if (e.has_pressure_drop())
+    fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(e.noise[k]));
+  fmt::print("\n");
+  csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(e.noise[k]));
+  run["pressure_drop_mean_standard_error"] = json_number(s.pressure_drop_se);
+  run["pressure_drop_mean_noise"] = json_number(e.noise[k]);
+  run["done_earlier"] = s.earlier;
+  return run;
+}
+
+// The table on stdout, convergence.csv and convergence.json in `out`; the JSON's path.
+std::string write_table(const std::string& case_path, const Errors& e, const std::string& out) {
+  const Study& st = e.st;
   fs::create_directories(out);
   std::string csv = "setting,wall_seconds";
-  for (const auto& n : names) csv += "," + n + "," + n + "_error," + n + "_order";
+  for (const auto& n : e.names) csv += "," + n + "," + n + "_error," + n + "_order";
   csv += ",pressure_drop_mean_standard_error,pressure_drop_mean_noise\n";
   Json json;
   json["case"] = case_path;
-  json["key"] = key;
-  json["reference"] = ref.text;
+  json["key"] = st.key;
+  json["reference"] = st.settings.front().text;
   json["runs"] = Json::array();
-  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, key,
-             settings.size(), key, ref.text);
-  fmt::print("  {:>14} {:>10}", key, "wall (s)");
-  for (const auto& n : names) fmt::print(" {:>26}", n + " err (order)");
-  if (dp_index < static_cast<std::ptrdiff_t>(names.size())) fmt::print(" {:>22}", "pressure_drop noise");
+  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, st.key, st.settings.size(), st.key,
+             st.settings.front().text);
+  fmt::print("  {:>14} {:>10}", st.key, "wall (s)");
+  for (const auto& n : e.names) fmt::print(" {:>26}", n + " err (order)");
+  if (e.has_pressure_drop()) fmt::print(" {:>22}", "pressure_drop noise");
   fmt::print("\n");
-  for (std::size_t k = 0; k < settings.size(); ++k) {
-    const Setting& s = settings[k];
-    fmt::print("  {:>14} {:>10.2f}", s.text + (s.earlier ? "*" : ""), s.wall);
-    csv += fmt::format("{},{:.6g}", s.text, s.wall);
-    Json run;
-    run["setting"] = s.text;
-    run["fineness"] = json_number(s.fineness);
-    run["status"] = s.ok ? "completed" : "failed";
-    run["wall_seconds"] = json_number(s.wall);
-    for (std::size_t q = 0; q < names.size(); ++q) {
-      const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
-      const double o = order(k, q);
-      fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
-                                   : fmt::format("{}{} ({})", below_noise(k, q) ? "~" : "", number(err[k][q]),
-                                                 number(o)));
-      csv += fmt::format(",{},{},{}", number(value), number(err[k][q]), number(o));
-      run[names[q]] = json_number(value);
-      run[names[q] + "_error"] = json_number(err[k][q]);
-      run[names[q] + "_order"] = json_number(o);
-    }
-    if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
-      fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(noise[k]));
-    fmt::print("\n");
-    csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(noise[k]));
-    run["pressure_drop_mean_standard_error"] = json_number(s.pressure_drop_se);
-    run["pressure_drop_mean_noise"] = json_number(noise[k]);
-    run["done_earlier"] = s.earlier;
-    json["runs"].push_back(std::move(run));
-  }
+  for (std::size_t k = 0; k < st.settings.size(); ++k) json["runs"].push_back(table_row(e, k, csv));
   json["fitted_order"] = Json::object();
   fmt::print("  fitted order (least squares of log error on log h, all settings but the reference):");
-  for (std::size_t q = 0; q < names.size(); ++q) {
+  for (std::size_t q = 0; q < e.names.size(); ++q) {
     int used = 0;
-    const double p = fitted_order(q, used);
-    fmt::print("{} {} {} ({} points)", q ? ";" : "", names[q], number(p), used);
-    json["fitted_order"][names[q]] = json_number(p);
+    const double p = e.fitted_order(q, used);
+    fmt::print("{} {} {} ({} points)", q ? ";" : "", e.names[q], number(p), used);
+    json["fitted_order"][e.names[q]] = json_number(p);
   }
   fmt::print("\n");
   const std::string json_path = (fs::path(out) / "convergence.json").string();
-  {
-    std::ofstream(fs::path(out) / "convergence.csv") << csv;
-    std::ofstream(json_path) << json_text(json);
-  }
+  write_text_file((fs::path(out) / "convergence.csv").string(), csv);
+  write_text_file(json_path, json_text(json));
   fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
-  if (dp_index < static_cast<std::ptrdiff_t>(names.size()))
+  if (e.has_pressure_drop())
     fmt::print("  ~: below the noise, twice the standard error of the difference of two independent windowed "
                "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
                "order means nothing; an error far below it says the runs have not yet decorrelated from "
                "their common start, not that they converged\n");
-  if (std::any_of(settings.begin(), settings.end(), [](const Setting& s) { return s.earlier; }))
+  if (std::any_of(st.settings.begin(), st.settings.end(), [](const Setting& s) { return s.earlier; }))
     fmt::print("  *: completed by an earlier study with the same resolved case, reused (its wall time as recorded)\n");
   fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
-  // The work-precision diagram, when python3 with matplotlib is there.
+  return json_path;
+}
+
+// The work-precision diagram, when python3 with matplotlib is there.
+void draw_diagram(const std::string& json_path, const std::string& out) {
   const std::string script = std::string(WETBED_SOURCE_DIR) + "/scripts/plot_convergence.py";
   const std::string png = (fs::path(out) / "convergence.png").string();
-  if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
-    if (std::system(cmd.c_str()) == 0) fmt::print("  diagram {}\n", png);
-    else fmt::print("  diagram not drawn ({} failed; needs python3-matplotlib)\n", script);
+  if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) return;
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
+  if (std::system(cmd.c_str()) == 0) fmt::print("  diagram {}\n", png);
+  else fmt::print("  diagram not drawn ({} failed; needs python3-matplotlib)\n", script);
+}
+
+}  // namespace
+
+int run_convergence(const std::string& case_path, const ConvergenceOptions& options) {
+  std::optional<Study> study = parse_vary(options);
+  if (!study) return exit_bad_input;
+  Study& st = *study;
+  const std::string stem = fs::path(case_path).stem().string();
+  const std::string out = options.out_dir.empty() ? "runs/" + stem + "-convergence" : options.out_dir;
+  std::vector<Entry> entries = plan_runs(case_path, options, st, out);
+  if (entries.empty()) return exit_bad_input;
+  if (const int rc = run_settings(options, st, entries); rc != exit_ok) return rc;
+  if (!st.settings.front().ok) {
+    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", st.key, st.settings.front().text);
+    return exit_run_failed;
   }
+  const Errors errors(st);
+  draw_diagram(write_table(case_path, errors, out), out);
   bool all = true;
-  for (const Setting& s : settings) all = all && s.ok;
+  for (const Setting& s : st.settings) all = all && s.ok;
   return all ? exit_ok : exit_run_failed;
 }
 

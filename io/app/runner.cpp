@@ -137,10 +137,227 @@ void print_analysis(const BedResults& r, double weight_per_area) {
   std::fflush(stdout);
 }
 
+// The simulation a run starts from: its checkpoint's state, the packing file's snapshot, or
+// the scene's packing; nullptr when that cannot be (said on stderr).
+std::unique_ptr<Simulation> make_simulation(const ResolvedCase& rc, const RunOptions& options) {
+  const Scene& scene = rc.scene;
+  try {
+    if (options.resume) return std::make_unique<Simulation>(scene, options.resume->state, options.threads);
+    if (scene.packing.method == PackingMethod::File)
+      return std::make_unique<Simulation>(scene, load_initial_state(scene), options.threads);
+    return std::make_unique<Simulation>(scene, options.threads);
+  } catch (const StateError& e) {
+    fmt::print(stderr, "{}: the checkpoint does not fit the case: {}\n", options.resume_path, e.what());
+  } catch (const PackingError& e) {
+    fmt::print(stderr, "{}: {}: {}\n", rc.source, e.key(), e.what());
+  } catch (const h5::Error& e) {  // the snapshot file changed since the case was read
+    fmt::print(stderr, "{}: packing.file: {}\n", rc.source, e.what());
+  }
+  return nullptr;
+}
+
+// Every how many steps a run records, snapshots and checkpoints.
+struct Schedule {
+  std::int64_t total, records, snapshots, checkpoints;  // checkpoints 0: none
+
+  explicit Schedule(const Scene& scene) {
+    total = std::max<std::int64_t>(1, std::llround(scene.duration / scene.dt));
+    records = steps_for(scene.timeseries_interval, scene.dt);
+    snapshots = scene.snapshot_interval > 0 ? steps_for(scene.snapshot_interval, scene.dt) : total;
+    // Checkpoints fall on time-series records (so that the outputs line up on resume).
+    checkpoints = scene.checkpoint_interval > 0
+                      ? records * std::max<std::int64_t>(
+                                      1, (steps_for(scene.checkpoint_interval, scene.dt) + records - 1) / records)
+                      : 0;
+  }
+  // The next step after s that writes something.
+  std::int64_t next(std::int64_t s) const {
+    return std::min({total, (s / records + 1) * records, (s / snapshots + 1) * snapshots});
+  }
+  bool record_at(std::int64_t s) const { return s % records == 0 || s == total; }
+  bool snapshot_at(std::int64_t s) const { return s % snapshots == 0 || s == total; }
+  bool checkpoint_at(std::int64_t s) const { return checkpoints > 0 && s % checkpoints == 0 && s < total; }
+};
+
+// One run of a case, from its start (or checkpoint) to its end, a failure or a signal.
+class CaseRun {
+ public:
+  CaseRun(const ResolvedCase& rc, const RunOptions& options, std::unique_ptr<Simulation> sim,
+          std::unique_ptr<BedAnalysis> analysis, const std::string& out_dir)
+      : rc_(rc), options_(options), sim_(std::move(sim)), analysis_(std::move(analysis)),
+        output_(out_dir, rc, *sim_, options.command_line, options.resume), schedule_(rc.scene),
+        out_dir_(out_dir), ckpt_path_(checkpoint_path(out_dir, rc.name)), first_step_(sim_->step()),
+        prior_wall_(options.resume ? options.resume->wall_seconds : 0.0),
+        progress_(rc.name, static_cast<double>(schedule_.total) * rc.scene.dt, sim_->particles().size(),
+                  options.quiet, sim_->time()) {
+    summary_.threads = sim_->threads();
+    summary_.weight = sim_->weight();
+    last_ = sim_->diagnostics();
+  }
+
+  int run() {
+    if (!options_.resume) {  // a resumed run wrote its first record and snapshot before
+      record();
+      snapshot();
+    } else if (!options_.quiet) {
+      fmt::print(stderr, "wetbed: resuming {} at step {} (t = {:.6g} s) from {}\n", rc_.name, sim_->step(),
+                 sim_->time(), options_.resume_path);
+    }
+    try {
+      steps();
+      if (summary_.status.empty()) summary_.status = "completed";
+    } catch (const SimulationError& e) {
+      progress_.finish();
+      summary_.status = "failed";
+      summary_.message = e.what();
+      fmt::print(stderr, "wetbed: run {} stopped: {}\n", rc_.name, e.what());
+      if (last_snapshot_ != sim_->step()) {
+        output_.snapshot(*sim_);
+        fmt::print(stderr, "wetbed: the state at the failure is the last snapshot in {}\n", output_.h5_path());
+      }
+      last_ = sim_->diagnostics();
+    }
+    return finish();
+  }
+
+ private:
+  void record() {
+    output_.record(last_, analysis_ ? analysis_->observe(sim_->particles(), last_) : LaceyIndex{});
+  }
+  void snapshot() {
+    output_.snapshot(*sim_);
+    last_snapshot_ = sim_->step();
+  }
+
+  // Steps go in chunks of about a tenth of a second of wall time, so that a signal is
+  // answered within about a second wherever the run is (a record may be hours of steps
+  // away). Chunks do not change the bits: advance(n) is n single steps.
+  void advance_to(std::int64_t target) {
+    using Clock = std::chrono::steady_clock;
+    while (sim_->step() < target && interrupt_signal() == 0) {
+      const Clock::time_point t0 = Clock::now();
+      sim_->advance(std::min(chunk_, target - sim_->step()));
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (seconds < 0.05) chunk_ = std::min<std::int64_t>(2 * chunk_, std::int64_t{1} << 40);
+      else if (seconds > 0.2) chunk_ = std::max<std::int64_t>(1, chunk_ / 2);
+    }
+  }
+
+  // From record to record (and snapshot to snapshot) to the end or a signal.
+  void steps() {
+    while (sim_->step() < schedule_.total) {
+      const std::int64_t s = sim_->step();
+      advance_to(schedule_.next(s));
+      // A signal before any step of this stretch: straight to the stop (the record and
+      // snapshot of this step were written when it was reached).
+      const bool moved = sim_->step() != s;
+      if (moved && schedule_.record_at(sim_->step())) {
+        last_ = sim_->diagnostics();
+        record();
+        if (options_.on_progress) options_.on_progress(sim_->time(), sim_->step());
+        progress_.update(sim_->time(), sim_->step() - first_step_,
+                         fmt::format("contacts {}{}{}  KE {:.3g} J", last_.pair_contacts + last_.wall_contacts,
+                                     last_.wet ? fmt::format("  bridges {}", last_.bridges + last_.wall_bridges) : "",
+                                     last_.gas ? fmt::format("  dp {:.1f} Pa", last_.pressure_drop) : "",
+                                     last_.kinetic_energy));
+      }
+      if (moved && schedule_.snapshot_at(sim_->step())) snapshot();
+      const bool checkpointed = moved && schedule_.checkpoint_at(sim_->step());
+      if (checkpointed) write_checkpoint_now();
+      // A signal stops the run at the step it arrived in (a record or not): the checkpoint
+      // there continues it with the same bytes.
+      if (const int sig = interrupt_signal(); sig != 0 && sim_->step() < schedule_.total) {
+        stop(sig, checkpointed);
+        return;
+      }
+    }
+  }
+
+  void stop(int sig, bool checkpointed) {
+    stop_signal_ = sig;
+    if (!checkpointed) write_checkpoint_now();
+    progress_.finish();
+    summary_.status = "interrupted";
+    summary_.message = fmt::format("stopped by {} at step {} (t = {:.6g} s); continue with wetbed run --resume {}",
+                                   signal_name(sig), sim_->step(), sim_->time(), ckpt_path_);
+    fmt::print(stderr, "wetbed: run {} {}; its outputs are complete up to there\n", rc_.name, summary_.message);
+    // The last state as a snapshot for viewing (a resumed run drops it again).
+    if (last_snapshot_ != sim_->step()) snapshot();
+  }
+
+  void write_checkpoint_now() {
+    Checkpoint c;
+    c.case_toml = rc_.resolved_toml;
+    c.case_name = rc_.name;
+    c.case_source = rc_.source;
+    c.out_dir = std::filesystem::absolute(out_dir_).lexically_normal().string();
+    c.command_line = options_.command_line;
+    c.step = sim_->step();
+    c.time = sim_->time();
+    c.wall_seconds = prior_wall_ + progress_.elapsed();
+    sim_->save_state(c.state);
+    if (analysis_) analysis_->save_state(c.state);
+    output_.save_state(c);
+    try {  // a checkpoint that cannot be written (disk full) must not end a long run
+      write_checkpoint(ckpt_path_, c);
+      failed_checkpoints_ = 0;
+    } catch (const std::exception& e) {
+      if (failed_checkpoints_++ == 0)  // one message until a checkpoint is written again
+        fmt::print(stderr, "wetbed: run {}: the checkpoint at step {} was not written (the run goes on; "
+                           "the previous checkpoint, if any, stays): {}\n", rc_.name, sim_->step(), e.what());
+    }
+  }
+
+  // The summary and the analysis written, printed; the run's exit code.
+  int finish() {
+    progress_.finish();
+    RunSummary& summary = summary_;
+    summary.wall_seconds = prior_wall_ + progress_.elapsed();
+    summary.steps = sim_->step();
+    summary.particle_steps_per_second =
+        summary.wall_seconds > 0
+            ? static_cast<double>(summary.steps) * static_cast<double>(sim_->particles().size()) / summary.wall_seconds
+            : 0.0;
+    summary.final_state = last_;
+    summary.memory_bytes = sim_->memory_bytes();
+    summary.memory_parts = sim_->memory_breakdown();
+    for (const auto& [part, seconds] : sim_->phase_seconds().parts()) summary.phase_seconds.emplace_back(part, seconds);
+    std::optional<BedResults> results;
+    if (analysis_) results = analysis_->results();
+    output_.finish(summary, results ? &*results : nullptr);
+    if (summary.status == "completed") {
+      std::error_code ignored;  // a finished run, its outputs written, needs no checkpoint
+      std::filesystem::remove(ckpt_path_, ignored);
+    }
+    if (!options_.quiet) {
+      print_summary(rc_, summary, output_.h5_path());
+      if (results) print_analysis(*results, summary.weight / (rc_.scene.box.x() * rc_.scene.box.y()));
+    }
+    if (summary.status == "interrupted") return 128 + stop_signal_;
+    return summary.status == "completed" ? exit_ok : exit_run_failed;
+  }
+
+  const ResolvedCase& rc_;
+  const RunOptions& options_;
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<BedAnalysis> analysis_;
+  RunOutput output_;
+  Schedule schedule_;
+  std::string out_dir_, ckpt_path_;
+  std::int64_t first_step_;
+  double prior_wall_;
+  Progress progress_;
+  RunSummary summary_;
+  Diagnostics last_;
+  std::int64_t last_snapshot_ = -1;
+  std::int64_t chunk_ = 1;
+  int failed_checkpoints_ = 0;
+  int stop_signal_ = 0;
+};
+
 }  // namespace
 
 int run_case(const ResolvedCase& rc, const RunOptions& options) {
-  const Scene& scene = rc.scene;
   const std::string out_dir = options.out_dir.empty() ? "runs/" + rc.name : options.out_dir;
   if (!options.quiet)
     for (const auto& n : rc.notes) spdlog::info("{}", n);
@@ -155,187 +372,20 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   } else if (lock.unguarded()) {
     spdlog::warn("{}", why);
   }
-  const Checkpoint* resume = options.resume;
-  std::unique_ptr<Simulation> sim;
-  try {
-    sim = resume ? std::make_unique<Simulation>(scene, resume->state, options.threads)
-          : scene.packing.method == PackingMethod::File
-              ? std::make_unique<Simulation>(scene, load_initial_state(scene), options.threads)
-              : std::make_unique<Simulation>(scene, options.threads);
-  } catch (const StateError& e) {
-    fmt::print(stderr, "{}: the checkpoint does not fit the case: {}\n", options.resume_path, e.what());
-    return exit_bad_input;
-  } catch (const PackingError& e) {
-    fmt::print(stderr, "{}: {}: {}\n", rc.source, e.key(), e.what());
-    return exit_bad_input;
-  } catch (const h5::Error& e) {  // the snapshot file changed since the case was read
-    fmt::print(stderr, "{}: packing.file: {}\n", rc.source, e.what());
-    return exit_bad_input;
-  }
+  std::unique_ptr<Simulation> sim = make_simulation(rc, options);
+  if (!sim) return exit_bad_input;
   std::unique_ptr<BedAnalysis> analysis;
-  if (scene.analysis.enabled) {
-    analysis = std::make_unique<BedAnalysis>(scene);
+  if (rc.scene.analysis.enabled) {
+    analysis = std::make_unique<BedAnalysis>(rc.scene);
     try {  // before the output, which cuts the run file back to the checkpoint
-      if (resume) analysis->restore_state(resume->state);
+      if (options.resume) analysis->restore_state(options.resume->state);
     } catch (const StateError& e) {
       fmt::print(stderr, "{}: the checkpoint does not fit the case: {}\n", options.resume_path, e.what());
       return exit_bad_input;
     }
   }
-  RunOutput output(out_dir, rc, *sim, options.command_line, resume);
-  auto record = [&](const Diagnostics& d) {
-    output.record(d, analysis ? analysis->observe(sim->particles(), d) : LaceyIndex{});
-  };
-  const std::int64_t total = std::max<std::int64_t>(1, std::llround(scene.duration / scene.dt));
-  const std::int64_t ts_every = steps_for(scene.timeseries_interval, scene.dt);
-  const std::int64_t snap_every =
-      scene.snapshot_interval > 0 ? steps_for(scene.snapshot_interval, scene.dt) : total;
-  const double weight = sim->weight();
-
-  // Checkpoints fall on time-series records (so that the outputs line up on resume).
-  const std::int64_t ckpt_every =
-      scene.checkpoint_interval > 0
-          ? ts_every * std::max<std::int64_t>(1, (steps_for(scene.checkpoint_interval, scene.dt) + ts_every - 1) / ts_every)
-          : 0;
-  const std::string ckpt_path = checkpoint_path(out_dir, rc.name);
-  const std::int64_t first_step = sim->step();
-  const double prior_wall = resume ? resume->wall_seconds : 0.0;
-
-  Progress progress(rc.name, static_cast<double>(total) * scene.dt, sim->particles().size(),
-                    options.quiet, sim->time());
-  int failed_checkpoints = 0;
-  auto write_ckpt = [&] {
-    Checkpoint c;
-    c.case_toml = rc.resolved_toml;
-    c.case_name = rc.name;
-    c.case_source = rc.source;
-    c.out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
-    c.command_line = options.command_line;
-    c.step = sim->step();
-    c.time = sim->time();
-    c.wall_seconds = prior_wall + progress.elapsed();
-    sim->save_state(c.state);
-    if (analysis) analysis->save_state(c.state);
-    output.save_state(c);
-    try {  // a checkpoint that cannot be written (disk full) must not end a long run
-      write_checkpoint(ckpt_path, c);
-      failed_checkpoints = 0;
-    } catch (const std::exception& e) {
-      if (failed_checkpoints++ == 0)  // one message until a checkpoint is written again
-        fmt::print(stderr, "wetbed: run {}: the checkpoint at step {} was not written (the run goes on; "
-                           "the previous checkpoint, if any, stays): {}\n", rc.name, sim->step(), e.what());
-    }
-  };
-  RunSummary summary;
-  summary.threads = sim->threads();
-  summary.weight = weight;
-  Diagnostics last = sim->diagnostics();
-  std::int64_t last_snapshot = -1;
-  int stop_signal = 0;
-  if (!resume) {  // a resumed run wrote its first record and snapshot before
-    record(last);
-    output.snapshot(*sim);
-    last_snapshot = 0;
-  } else if (!options.quiet) {
-    fmt::print(stderr, "wetbed: resuming {} at step {} (t = {:.6g} s) from {}\n", rc.name, sim->step(),
-               sim->time(), options.resume_path);
-  }
-  // Steps go in chunks of about a tenth of a second of wall time, so that a signal is
-  // answered within about a second wherever the run is (a record may be hours of steps
-  // away). Chunks do not change the bits: advance(n) is n single steps.
-  std::int64_t chunk = 1;
-  auto advance_to = [&](std::int64_t target) {
-    using Clock = std::chrono::steady_clock;
-    while (sim->step() < target && interrupt_signal() == 0) {
-      const Clock::time_point t0 = Clock::now();
-      sim->advance(std::min(chunk, target - sim->step()));
-      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (seconds < 0.05) chunk = std::min<std::int64_t>(2 * chunk, std::int64_t{1} << 40);
-      else if (seconds > 0.2) chunk = std::max<std::int64_t>(1, chunk / 2);
-    }
-  };
-  try {
-    while (sim->step() < total) {
-      const std::int64_t s = sim->step();
-      const std::int64_t next =
-          std::min({total, (s / ts_every + 1) * ts_every, (s / snap_every + 1) * snap_every});
-      advance_to(next);
-      // A signal before any step of this stretch: straight to the stop (the record and
-      // snapshot of this step were written when it was reached).
-      const bool moved = sim->step() != s;
-      if (moved && (sim->step() % ts_every == 0 || sim->step() == total)) {
-        last = sim->diagnostics();
-        record(last);
-        if (options.on_progress) options.on_progress(sim->time(), sim->step());
-        progress.update(sim->time(), sim->step() - first_step,
-                        fmt::format("contacts {}{}{}  KE {:.3g} J", last.pair_contacts + last.wall_contacts,
-                                    last.wet ? fmt::format("  bridges {}", last.bridges + last.wall_bridges) : "",
-                                    last.gas ? fmt::format("  dp {:.1f} Pa", last.pressure_drop) : "",
-                                    last.kinetic_energy));
-      }
-      if (moved && (sim->step() % snap_every == 0 || sim->step() == total)) {
-        output.snapshot(*sim);
-        last_snapshot = sim->step();
-      }
-      if (moved && ckpt_every > 0 && sim->step() % ckpt_every == 0 && sim->step() < total) write_ckpt();
-      // A signal stops the run at the step it arrived in (a record or not): the checkpoint
-      // there continues it with the same bytes.
-      if (const int sig = interrupt_signal(); sig != 0 && sim->step() < total) {
-        stop_signal = sig;
-        if (!moved || ckpt_every == 0 || sim->step() % ckpt_every != 0) write_ckpt();
-        progress.finish();
-        summary.status = "interrupted";
-        summary.message = fmt::format("stopped by {} at step {} (t = {:.6g} s); continue with "
-                                      "wetbed run --resume {}",
-                                      signal_name(sig), sim->step(), sim->time(), ckpt_path);
-        fmt::print(stderr, "wetbed: run {} {}; its outputs are complete up to there\n", rc.name,
-                   summary.message);
-        // The last state as a snapshot for viewing (a resumed run drops it again).
-        if (last_snapshot != sim->step()) {
-          output.snapshot(*sim);
-          last_snapshot = sim->step();
-        }
-        break;
-      }
-    }
-    if (summary.status.empty()) summary.status = "completed";
-  } catch (const SimulationError& e) {
-    progress.finish();
-    summary.status = "failed";
-    summary.message = e.what();
-    fmt::print(stderr, "wetbed: run {} stopped: {}\n", rc.name, e.what());
-    if (last_snapshot != sim->step()) {
-      output.snapshot(*sim);
-      fmt::print(stderr, "wetbed: the state at the failure is the last snapshot in {}\n",
-                 output.h5_path());
-    }
-    last = sim->diagnostics();
-  }
-  progress.finish();
-  summary.wall_seconds = prior_wall + progress.elapsed();
-  summary.steps = sim->step();
-  summary.particle_steps_per_second =
-      summary.wall_seconds > 0
-          ? static_cast<double>(summary.steps) * static_cast<double>(sim->particles().size()) /
-                summary.wall_seconds
-          : 0.0;
-  summary.final_state = last;
-  summary.memory_bytes = sim->memory_bytes();
-  summary.memory_parts = sim->memory_breakdown();
-  for (const auto& [part, seconds] : sim->phase_seconds().parts()) summary.phase_seconds.emplace_back(part, seconds);
-  std::optional<BedResults> results;
-  if (analysis) results = analysis->results();
-  output.finish(summary, results ? &*results : nullptr);
-  if (summary.status == "completed") {
-    std::error_code ignored;  // a finished run, its outputs written, needs no checkpoint
-    std::filesystem::remove(ckpt_path, ignored);
-  }
-  if (!options.quiet) {
-    print_summary(rc, summary, output.h5_path());
-    if (results) print_analysis(*results, weight / (scene.box.x() * scene.box.y()));
-  }
-  if (summary.status == "interrupted") return 128 + stop_signal;
-  return summary.status == "completed" ? exit_ok : exit_run_failed;
+  CaseRun run(rc, options, std::move(sim), std::move(analysis), out_dir);
+  return run.run();
 }
 
 }  // namespace wetbed::io
