@@ -85,6 +85,127 @@ bool completed_before(Entry& e, bool other_builds) {
 
 namespace {
 
+// What the forms of a sweep share while they are read: the file, its [sweep] table, the
+// overrides of every run, and the problems found (each naming the file and key).
+struct SweepReader {
+  const std::string& path;
+  const toml::table& s;
+  fs::path base;                    // case files are relative to the sweep file
+  std::vector<std::string> common;  // sweep.set and --set
+  std::vector<std::string>& problems;
+
+  Entry entry(const std::string& case_file, const std::string& name) const {
+    Entry e;
+    e.case_path = (base / case_file).lexically_normal().string();
+    e.name = name;
+    e.overrides = common;
+    return e;
+  }
+  // An array of "key=value" strings into `out`; false when it is not one.
+  static bool strings(const toml::node* n, std::vector<std::string>& out) {
+    const toml::array* a = n->as_array();
+    for (std::size_t k = 0; a && k < a->size(); ++k)
+      if (auto text = a->get(k)->value<std::string>()) out.push_back(*text);
+      else return false;
+    return a != nullptr;
+  }
+
+  // cases = ["a.toml", ...]
+  void cases(std::vector<Entry>& entries) const {
+    const toml::array* a = s["cases"].as_array();
+    for (std::size_t k = 0; a && k < a->size(); ++k) {
+      auto c = a->get(k)->value<std::string>();
+      if (!c) {
+        a = nullptr;
+        break;
+      }
+      entries.push_back(entry(*c, fs::path(*c).stem().string()));
+    }
+    if (!a || a->empty()) problems.push_back(path + ": sweep.cases: must be a non-empty array of case files");
+  }
+
+  // One case under named sets of overrides: runs = [{name = "...", set = ["k=v", ...]}, ...].
+  void named_runs(std::vector<Entry>& entries) const {
+    auto c = s["case"].value<std::string>();
+    const toml::array* runs = s["runs"].as_array();
+    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
+    if (s.contains("key") || s.contains("values"))
+      problems.push_back(path + ": sweep: give either key and values or runs with sweep.case, not both");
+    if (!runs || runs->empty())
+      problems.push_back(path + ": sweep.runs: must be a non-empty array of {name = \"...\", set = [...]} tables");
+    if (!c || !runs) return;
+    for (std::size_t k = 0; k < runs->size(); ++k) {
+      const toml::table* r = runs->get(k)->as_table();
+      const std::optional<std::string> name = r ? (*r)["name"].value<std::string>() : std::nullopt;
+      if (!name || name->empty() || safe_word(*name) != *name || *name == "." || *name == "..") {
+        problems.push_back(fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
+                                       "and '_' (its output directory)", path, k));
+        continue;
+      }
+      Entry e = entry(*c, *name);
+      for (auto&& [rk, rv] : *r)
+        if (rk.str() != "name" && rk.str() != "set")
+          problems.push_back(fmt::format("{}: sweep.runs: run {}: unknown key {} (name, set)", path, *name, rk.str()));
+      if (const toml::node* set = r->get("set"); set && !strings(set, e.overrides))
+        problems.push_back(fmt::format("{}: sweep.runs: run {}: set must be an array of \"key=value\" "
+                                       "strings", path, *name));
+      entries.push_back(std::move(e));
+    }
+  }
+
+  // One case over the values of one key: case = "...", key = "...", values = [...].
+  void values(std::vector<Entry>& entries) const {
+    auto c = s["case"].value<std::string>();
+    auto key = s["key"].value<std::string>();
+    const toml::array* values = s["values"].as_array();
+    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
+    if (!key) problems.push_back(path + ": sweep.key: is required with sweep.case (the dotted key to vary)");
+    if (!values || values->empty())
+      problems.push_back(path + ": sweep.values: is required with sweep.case (a non-empty array)");
+    if (!c || !key || !values || values->empty()) return;
+    const std::string leaf = key->substr(key->rfind('.') + 1);
+    for (std::size_t k = 0; k < values->size(); ++k) {
+      const std::string text = toml_text(*values->get(k));
+      if (text.empty()) {
+        problems.push_back(fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
+        continue;
+      }
+      Entry e = entry(*c, fs::path(*c).stem().string() + "-" + leaf + "-" + safe_word(text));
+      e.overrides.push_back(*key + "=" + text);
+      entries.push_back(std::move(e));
+    }
+  }
+};
+
+// The sweep's [sweep] table, with its keys checked; nullptr when there is none.
+const toml::table* sweep_table(const std::string& path, const toml::table& t, std::vector<std::string>& problems) {
+  const toml::table* s = t["sweep"].as_table();
+  if (!s) {
+    problems.push_back(path + ": sweep: is required (a [sweep] table)");
+    return nullptr;
+  }
+  for (auto&& [k, v] : t)
+    if (k.str() != "sweep") problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
+  for (auto&& [k, v] : *s) {
+    const std::string key(k.str());
+    if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "runs" && key != "set" &&
+        key != "out")
+      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, runs, set, out)", path, key));
+  }
+  return s;
+}
+
+// sweep.out, relative to the sweep file; runs/<sweep name> by default.
+std::string sweep_out(const std::string& path, const toml::table& s, std::vector<std::string>& problems) {
+  const std::string stem = fs::path(path).stem().string();
+  if (auto o = s["out"].value<std::string>()) {
+    fs::path p(*o);
+    return (p.is_relative() ? fs::path(path).parent_path() / p : p).lexically_normal().string();
+  }
+  if (s.contains("out")) problems.push_back(path + ": sweep.out: must be a string (a directory)");
+  return "runs/" + stem.substr(0, stem.find('.'));
+}
+
 // Reads the sweep file into entries; problems name the file and key.
 std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& options,
                               std::vector<std::string>& problems, std::string& out_dir) {
@@ -97,39 +218,13 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
                                    e.description()));
     return entries;
   }
-  const fs::path base = fs::path(path).parent_path();
-  const toml::table* s = t["sweep"].as_table();
-  if (!s) {
-    problems.push_back(path + ": sweep: is required (a [sweep] table)");
-    return entries;
-  }
-  for (auto&& [k, v] : t)
-    if (k.str() != "sweep") problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
-  for (auto&& [k, v] : *s) {
-    const std::string key(k.str());
-    if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "runs" && key != "set" &&
-        key != "out")
-      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, runs, set, out)", path, key));
-  }
-  std::vector<std::string> common;
-  if (const toml::node* n = s->get("set")) {
-    const toml::array* a = n->as_array();
-    for (std::size_t k = 0; a && k < a->size(); ++k)
-      if (auto text = a->get(k)->value<std::string>()) common.push_back(*text);
-      else a = nullptr;
-    if (!a) problems.push_back(path + ": sweep.set: must be an array of \"key=value\" strings");
-  }
-  common.insert(common.end(), options.overrides.begin(), options.overrides.end());
-  const std::string stem = fs::path(path).stem().string();
-  const std::string default_name = stem.substr(0, stem.find('.'));
-  if (auto o = (*s)["out"].value<std::string>()) {
-    fs::path p(*o);
-    out_dir = (p.is_relative() ? base / p : p).lexically_normal().string();
-  } else if (s->contains("out")) {
-    problems.push_back(path + ": sweep.out: must be a string (a directory)");
-  } else {
-    out_dir = "runs/" + default_name;
-  }
+  const toml::table* s = sweep_table(path, t, problems);
+  if (!s) return entries;
+  SweepReader reader{path, *s, fs::path(path).parent_path(), {}, problems};
+  if (const toml::node* n = s->get("set"); n && !SweepReader::strings(n, reader.common))
+    problems.push_back(path + ": sweep.set: must be an array of \"key=value\" strings");
+  reader.common.insert(reader.common.end(), options.overrides.begin(), options.overrides.end());
+  out_dir = sweep_out(path, *s, problems);
   const bool list = s->contains("cases"), one = s->contains("case");
   if (list && s->contains("runs")) {
     problems.push_back(path + ": sweep.runs: goes with sweep.case (one case under named overrides), not sweep.cases");
@@ -139,80 +234,9 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
     problems.push_back(path + ": sweep: give either cases = [...] or case = \"...\" with key and values");
     return entries;
   }
-  if (list) {
-    const toml::array* a = (*s)["cases"].as_array();
-    for (std::size_t k = 0; a && k < a->size(); ++k) {
-      auto c = a->get(k)->value<std::string>();
-      if (!c) {
-        a = nullptr;
-        break;
-      }
-      Entry e;
-      e.case_path = (base / *c).lexically_normal().string();
-      e.name = fs::path(*c).stem().string();
-      e.overrides = common;
-      entries.push_back(std::move(e));
-    }
-    if (!a || a->empty()) problems.push_back(path + ": sweep.cases: must be a non-empty array of case files");
-  } else if (s->contains("runs")) {
-    // One case under named sets of overrides: runs = [{name = "...", set = ["k=v", ...]}, ...].
-    auto c = (*s)["case"].value<std::string>();
-    const toml::array* runs = (*s)["runs"].as_array();
-    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
-    if (s->contains("key") || s->contains("values"))
-      problems.push_back(path + ": sweep: give either key and values or runs with sweep.case, not both");
-    if (!runs || runs->empty())
-      problems.push_back(path + ": sweep.runs: must be a non-empty array of {name = \"...\", set = [...]} tables");
-    if (!c || !runs) return entries;
-    for (std::size_t k = 0; k < runs->size(); ++k) {
-      const toml::table* r = runs->get(k)->as_table();
-      const std::optional<std::string> name = r ? (*r)["name"].value<std::string>() : std::nullopt;
-      if (!name || name->empty() || safe_word(*name) != *name || *name == "." || *name == "..") {
-        problems.push_back(fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
-                                       "and '_' (its output directory)", path, k));
-        continue;
-      }
-      Entry e;
-      e.case_path = (base / *c).lexically_normal().string();
-      e.name = *name;
-      e.overrides = common;
-      for (auto&& [rk, rv] : *r)
-        if (rk.str() != "name" && rk.str() != "set")
-          problems.push_back(fmt::format("{}: sweep.runs: run {}: unknown key {} (name, set)", path, *name, rk.str()));
-      if (const toml::node* set = r->get("set")) {
-        const toml::array* a = set->as_array();
-        for (std::size_t q = 0; a && q < a->size(); ++q)
-          if (auto text = a->get(q)->value<std::string>()) e.overrides.push_back(*text);
-          else a = nullptr;
-        if (!a) problems.push_back(fmt::format("{}: sweep.runs: run {}: set must be an array of \"key=value\" "
-                                               "strings", path, *name));
-      }
-      entries.push_back(std::move(e));
-    }
-  } else {
-    auto c = (*s)["case"].value<std::string>();
-    auto key = (*s)["key"].value<std::string>();
-    const toml::array* values = (*s)["values"].as_array();
-    if (!c) problems.push_back(path + ": sweep.case: must be a case file name");
-    if (!key) problems.push_back(path + ": sweep.key: is required with sweep.case (the dotted key to vary)");
-    if (!values || values->empty())
-      problems.push_back(path + ": sweep.values: is required with sweep.case (a non-empty array)");
-    if (!c || !key || !values || values->empty()) return entries;
-    const std::string leaf = key->substr(key->rfind('.') + 1);
-    for (std::size_t k = 0; k < values->size(); ++k) {
-      const std::string text = toml_text(*values->get(k));
-      if (text.empty()) {
-        problems.push_back(fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
-        continue;
-      }
-      Entry e;
-      e.case_path = (base / *c).lexically_normal().string();
-      e.name = fs::path(*c).stem().string() + "-" + leaf + "-" + safe_word(text);
-      e.overrides = common;
-      e.overrides.push_back(*key + "=" + text);
-      entries.push_back(std::move(e));
-    }
-  }
+  if (list) reader.cases(entries);
+  else if (s->contains("runs")) reader.named_runs(entries);
+  else reader.values(entries);
   std::vector<std::string> names;
   for (const Entry& e : entries) names.push_back(e.name);
   std::sort(names.begin(), names.end());
@@ -220,7 +244,6 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
     problems.push_back(path + ": sweep: two runs would have the same name (and output directory)");
   return entries;
 }
-
 
 }  // namespace
 
