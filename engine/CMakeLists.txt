@@ -14,7 +14,8 @@ add_library(wetbed_engine STATIC
   simulation.cpp
   simulation_forces.cpp
   simulation_state.cpp
-  state/particle_store.cpp)
+  state/particle_store.cpp
+  time_step.cpp)
 target_include_directories(wetbed_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wetbed_engine PUBLIC wetbed_kernels TBB::tbb wetbed_flags)
 # GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when it

@@ -19,6 +19,7 @@
 
 #include "engine/liquid/bridge_model.hpp"
 #include "engine/dem/packing.hpp"
+#include "engine/time_step.hpp"
 #include "io/case_reader.hpp"
 #include "io/initial_state.hpp"
 #include "kernels/bridge.hpp"
@@ -478,14 +479,10 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
 void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
   Gas& g = s.gas;
   if (!g.enabled || !(s.dt > 0.0) || !(g.dt > 0.0)) return;
-  // The particles hold their drag for a gas step: explicit in the drag, stable for
-  // dt_g < 2 tau with tau = rho_p (1 - eps)/beta, shortest in the densest bed at the
-  // fastest inflow (MODEL.md 6). Refused above tau, noted otherwise.
-  double u_max = 0.0;
-  for (const auto& pt : g.inflow) u_max = std::max(u_max, std::abs(pt.second));
-  const double e = g.eps_min;
-  const double beta = kernels::beta_ergun(g.density, g.viscosity, e, s.diameter, u_max / e);
-  const double tau = s.density * (1.0 - e) / beta;
+  // The particles hold their drag for a gas step (engine/time_step.hpp, MODEL.md 6):
+  // refused above the relaxation time, noted otherwise.
+  const DragRelaxation drag = drag_relaxation(s);
+  const double tau = drag.tau, u_max = drag.u_max, e = drag.eps;
   if (g.dt > tau) {
     r.fail("gas.dt", fmt::format("{} s exceeds the particle drag relaxation time {} s (rho_p (1 - "
                                  "eps)/beta at eps_min = {} and U = {} m/s): the drag the particles "
@@ -530,41 +527,11 @@ void fit_gas_substeps(Reader& r, Scene& s, ResolvedCase& out) {
 }
 
 void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
-  const double m = s.density * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
-  const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness,
-                                              kernels::effective_mass(m, m),
-                                              s.particle_material.restitution);
-  const double t_pw = kernels::collision_time(s.wall_material.normal_stiffness, m,
-                                              s.wall_material.restitution);
-  double t_c = std::min(t_pp, t_pw);
-  const char* which = t_pp <= t_pw ? "particle-particle" : "particle-wall";
-  bool viscous_bound = false;
+  const ParticleStepBounds bounds = particle_step_bounds(s);
   const std::string lubrication = read_lubrication(r);
-  const double t_contact = t_c;
-  const char* contact_which = which;
-  // A wet scene's explicit lubrication force: v' = -(c/m) v is stable for dt < 2 m/c,
-  // with c largest at H_min. Its time scale t_v = 10 m/c puts that limit at t_v/5, like
-  // the contact's, so the same dt_factor rule covers both.
-  if (s.liquid.wet() && s.liquid.viscosity > 0.0 && s.liquid.h_min > 0.0) {
-    const double radius = 0.5 * s.diameter;
-    const double r_lub =
-        s.liquid.lubrication_radius == LubricationRadius::Reduced ? 0.5 * radius : radius;
-    const double c_pp = kernels::viscous_normal_coefficient(s.liquid.h_min, r_lub, s.liquid.viscosity);
-    const double t_v = 10.0 * kernels::effective_mass(m, m) / c_pp;
-    if (t_v < t_c) {
-      t_c = t_v;
-      which = "particle-particle lubrication, 10 m_eff/c_n at H_min";
-      viscous_bound = true;
-    }
-    if (s.liquid.wall_bridges) {
-      const double c_pw = kernels::viscous_normal_coefficient(s.liquid.h_min, radius, s.liquid.viscosity);
-      if (10.0 * m / c_pw < t_c) {
-        t_c = 10.0 * m / c_pw;
-        which = "particle-wall lubrication, 10 m/c_n at H_min";
-        viscous_bound = true;
-      }
-    }
-  }
+  double t_c = bounds.explicit_lubrication.t_c;
+  std::string which = bounds.explicit_lubrication.which;
+  bool viscous_bound = bounds.explicit_lubrication.viscous;
   // Implicit lubrication removes the viscous bound: "auto" takes it exactly when that
   // bound would be the tighter one.
   s.liquid.implicit_lubrication =
@@ -576,8 +543,8 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
                                       "the contact instead", lubrication, format_number(t_c / 5.0), which));
     else
       out.notes.push_back("lubrication implicit (liquid.lubrication = \"implicit\")");
-    t_c = t_contact;
-    which = contact_which;
+    t_c = bounds.contact.t_c;
+    which = bounds.contact.which;
     viscous_bound = false;
   }
   if (auto f = r.real("run.dt_factor", 20.0, "")) {
