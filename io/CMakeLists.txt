@@ -4,12 +4,15 @@ add_library(wetbed_io STATIC
   analysis_output.cpp
   case_file.cpp
   case_reader.cpp
+  case_sections.cpp
+  case_steps.cpp
   checkpoint.cpp
   engine_identity.cpp
   hdf5.cpp
   initial_state.cpp
   run_output.cpp
   text_file.cpp
+  toml_text.cpp
   xdmf.cpp)
 target_include_directories(wetbed_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(wetbed_io PUBLIC WETBED_VERSION="${PROJECT_VERSION}"

@@ -24,6 +24,7 @@
 #include "io/app/interrupt.hpp"
 #include "io/json.hpp"
 #include "io/text_file.hpp"
+#include "io/toml_text.hpp"
 #include "io/app/progress.hpp"
 #include "io/app/runner.hpp"
 
@@ -39,19 +40,6 @@ std::string read_text(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// The value of a sweep key as TOML text and as a file-name-safe word.
-std::string toml_text(const toml::node& v) {
-  if (const auto* d = v.as_floating_point()) {
-    std::string text = fmt::format("{}", d->get());
-    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // stays a float
-    return text;
-  }
-  if (const auto* i = v.as_integer()) return fmt::format("{}", i->get());
-  if (const auto* b = v.as_boolean()) return b->get() ? "true" : "false";
-  if (const auto* s = v.as_string()) return "\"" + s->get() + "\"";
-  return {};
 }
 
 std::string safe_word(std::string s) {
@@ -165,7 +153,7 @@ struct SweepReader {
     if (!c || !key || !values || values->empty()) return;
     const std::string leaf = key->substr(key->rfind('.') + 1);
     for (std::size_t k = 0; k < values->size(); ++k) {
-      const std::string text = toml_text(*values->get(k));
+      const std::string text = toml_value_text(*values->get(k));
       if (text.empty()) {
         problems.push_back(fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
         continue;
