@@ -33,75 +33,11 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   out.name = std::filesystem::path(source).stem().string();
   Scene& s = out.scene;
 
-  if (auto v = r.vec3("box.size", std::nullopt, "m")) s.box = *v;
-  if (auto v = r.vec3("physics.gravity", Vec3(0.0, 0.0, -9.81), "m/s^2")) s.gravity = *v;
-  if (auto v = r.boolean("physics.rotation", true)) s.rotation = *v;
-  if (auto v = r.integer("particles.count", std::nullopt)) {
-    if (*v <= 0 || *v > 2000000000) r.fail("particles.count", "must be between 1 and 2e9");
-    else s.particle_count = static_cast<int>(*v);
-  }
-  if (auto v = r.real("particles.diameter", std::nullopt, "m")) {
-    s.diameter = *v;
-    if (!(*v > 0.0)) r.fail("particles.diameter", "must be > 0 m (got " + format_number(*v) + ")");
-  }
-  if (auto v = r.real("particles.density", std::nullopt, "kg/m^3")) {
-    s.density = *v;
-    if (!(*v > 0.0)) r.fail("particles.density", "must be > 0 kg/m^3 (got " + format_number(*v) + ")");
-  }
+  read_particles(r, s);
   s.particle_material = read_material(r, "material", nullptr);
   s.wall_material = read_material(r, "walls", &s.particle_material);
-  if (auto v = r.real("walls.vibration_amplitude", 0.0, "m")) {
-    s.floor_vibration.amplitude = *v;
-    if (!(*v >= 0.0)) r.fail("walls.vibration_amplitude", "must be >= 0 m (0: the floor stands still)");
-  }
-  if (s.floor_vibration.amplitude > 0.0) {
-    if (auto v = r.real("walls.vibration_period", std::nullopt, "s")) {
-      s.floor_vibration.period = *v;
-      if (!(*v > 0.0)) r.fail("walls.vibration_period", "must be > 0 s");
-    }
-    if (auto v = r.real("walls.vibration_start", 0.0, "s")) {
-      s.floor_vibration.start = *v;
-      if (!(*v >= 0.0)) r.fail("walls.vibration_start", "must be >= 0 s (the floor starts at z = 0)");
-    }
-    // The walls are told apart by which half of the box a particle is in.
-    if (s.box.z() > 0.0 && s.diameter > 0.0 && !(2.0 * s.floor_vibration.amplitude < 0.5 * s.box.z() - s.diameter))
-      r.fail("walls.vibration_amplitude", "is too large for the box: the floor's top (2 A = " +
-                                              format_number(2.0 * s.floor_vibration.amplitude) +
-                                              " m) must stay a diameter below half the box height");
-  } else {
-    for (const char* k : {"walls.vibration_period", "walls.vibration_start"})
-      if (r.has(k)) r.fail(k, "needs walls.vibration_amplitude > 0 (the floor stands still without it)");
-  }
-
-  if (auto v = r.real("run.duration", std::nullopt, "s")) {
-    s.duration = *v;
-    if (!(*v > 0.0)) r.fail("run.duration", "must be > 0 s (got " + format_number(*v) + ")");
-  }
-  const bool geometry_ok = r.ok();
-  if (geometry_ok) {
-    for (int a = 0; a < 3; ++a)
-      if (!(s.box[a] >= 2.0 * s.diameter)) {
-        r.fail("box.size", fmt::format("every side must be at least two particle diameters "
-                                       "({} m); side {} is {} m", format_number(2.0 * s.diameter),
-                                       "xyz"[a], format_number(s.box[a])));
-        break;
-      }
-  }
-  if (auto v = r.real("neighbors.skin", 0.1 * std::max(s.diameter, 0.0), "m")) {
-    s.skin = *v;
-    if (geometry_ok && !(*v > 0.0)) r.fail("neighbors.skin", "must be > 0 m (got " + format_number(*v) + ")");
-  }
-  if (auto v = r.integer("neighbors.reorder_every", 10)) {
-    if (*v < 0) r.fail("neighbors.reorder_every", "must be >= 0 (0 never reorders)");
-    s.reorder_every = static_cast<int>(*v);
-  }
-  if (auto v = r.real("guards.max_overlap", 0.05, "")) {
-    s.max_overlap = *v;
-    if (!(*v >= 0.0 && *v < 1.0))
-      r.fail("guards.max_overlap", "must lie in [0, 1): the largest overlap as a fraction of the "
-                                   "smaller radius before the run stops (0: no guard; got " +
-                                       format_number(*v) + ")");
-  }
+  read_floor(r, s);
+  const bool geometry_ok = read_run_and_neighbours(r, s);
   read_liquid(r, s);
   if (r.ok()) check_bridges(r, s, out);
   read_gas(r, s, geometry_ok);
@@ -112,21 +48,7 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   read_packing(r, s, physics_ok, source);
   read_time_step(r, s, out, physics_ok);
   if (physics_ok) fit_gas_substeps(r, s, out);
-  if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {
-    s.timeseries_interval = *v;
-    if (!(*v > 0.0)) r.fail("output.timeseries_interval", "must be > 0 s");
-    else if (physics_ok && s.dt > 0.0 && *v < s.dt) r.fail("output.timeseries_interval", "must be at least one time step (" + format_number(s.dt) + " s)");
-  }
-  if (auto v = r.real("output.snapshot_interval", s.duration > 0 ? s.duration / 20.0 : 0.0, "s")) {
-    s.snapshot_interval = *v;
-    if (!(*v >= 0.0)) r.fail("output.snapshot_interval", "must be >= 0 s (0: first and last state only)");
-  }
-  // Checkpoints every 2 % of the run by default: a crash loses at most that much.
-  if (auto v = r.real("output.checkpoint_interval",
-                      s.duration > 0 ? std::max(s.duration / 50.0, s.timeseries_interval) : 0.0, "s")) {
-    s.checkpoint_interval = *v;
-    if (!(*v >= 0.0)) r.fail("output.checkpoint_interval", "must be >= 0 s (0: only when interrupted)");
-  }
+  read_output(r, s, physics_ok);
   read_analysis(r, s, out, physics_ok);
   if (r.ok()) check_resources(r, s);
   r.check_unknown();

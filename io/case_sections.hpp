@@ -12,6 +12,15 @@ namespace wetbed::io::case_detail {
 
 std::string format_number(double v);
 
+// box, physics and particles.
+void read_particles(Reader& r, Scene& s);
+// The floor's vibration (walls.vibration_*).
+void read_floor(Reader& r, Scene& s);
+// run.duration, the box against the particles, [neighbors], [guards]; whether the
+// geometry is valid.
+bool read_run_and_neighbours(Reader& r, Scene& s);
+// [output]: record, snapshot and checkpoint intervals.
+void read_output(Reader& r, Scene& s, bool physics_ok);
 // One material table (particles or walls), defaults from `fallback` when given.
 Material read_material(Reader& r, const std::string& table, const Material* fallback);
 // [packing]: how the particles are placed (lattice, random, or a run's snapshot).
