@@ -179,6 +179,8 @@ class Simulation {
   };
   MarkLive start_marking_live_particles();
   void restore_from(const StateArchive& a);  // restore_state without the rollback
+  void restore_pairs(const StateArchive& a);
+  void restore_partials(const StateArchive& a);
   void check_box_and_rebuild_rule();
   void check_overlaps() const;  // the max_overlap guard, after the force passes
   void check_gas_fields() const;

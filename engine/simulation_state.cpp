@@ -182,6 +182,13 @@ void Simulation::restore_from(const StateArchive& a) {
   next_gas_step_ = a.integer("sim.next_gas_step");
   lubrication_.mutable_work() = a.real("sim.implicit_viscous_work");
 
+  restore_pairs(a);
+  restore_partials(a);
+  if (gas_) gas_->restore_state(a);
+}
+
+// The pair list and the pair table, each checked against the particles.
+void Simulation::restore_pairs(const StateArchive& a) {
   a.get_ints("pairs.second", nb_.pairs.second);
   a.get_ints("pairs.offset", nb_.pairs.offset);
   a.get_ints("pairs.rev_offset", nb_.pairs.rev_offset);
@@ -239,7 +246,10 @@ void Simulation::restore_from(const StateArchive& a) {
   for (std::size_t s = 0; s < keys.size(); ++s) nb_.table.flags[s] = static_cast<std::uint8_t>(flags[s]);
   pair_out_.force.resize(nb_.pairs.size());
   pair_out_.current = false;
+}
 
+// The per-block and per-pair partials of the passes, sized against the blocks.
+void Simulation::restore_partials(const StateArchive& a) {
   a.get_reals("block.max_disp2", drift_.max_disp2);
   a.get_ints("block.outside", drift_.outside);
   a.get_ints("block.pair_clamps", pair_out_.clamps);
@@ -273,7 +283,6 @@ void Simulation::restore_from(const StateArchive& a) {
                              : lubrication_.normal().empty() || lubrication_.normal().size() == nb_.pairs.size()) &&
       (lubrication_.tangential().empty() || lubrication_.tangential().size() == nb_.pairs.size()) && lubrication_.normal().size() == lubrication_.tangential().size();
   if (!blocks_ok) throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
-  if (gas_) gas_->restore_state(a);
 }
 
 void GasCoupling::save_state(StateArchive& a) const {
