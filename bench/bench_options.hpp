@@ -39,7 +39,8 @@ inline void apply_gather_mode(Simulation& sim) {
 // state ahead (Simulation::FetchAhead; auto or unset: automatic, by the bed's size).
 inline void apply_fetch_ahead(Simulation& sim) {
   const char* m = bench_mode("WETBED_BENCH_FETCH_AHEAD", {"on", "off"});
-  if (m) sim.set_fetch_ahead(std::string(m) == "on" ? Simulation::FetchAhead::on : Simulation::FetchAhead::off);
+  if (m)
+    sim.set_fetch_ahead(std::string(m) == "on" ? Simulation::FetchAhead::on : Simulation::FetchAhead::off);
 }
 
 // Both of the above.

@@ -22,8 +22,8 @@ void set_bridges(benchmark::State& state, Simulation& sim) {
 }
 
 void set_rate(benchmark::State& state, const Simulation& sim) {
-  state.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(sim.particles().size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(sim.particles().size()),
+                                                              benchmark::Counter::kIsIterationInvariantRate);
   state.counters["pairs"] = static_cast<double>(sim.pairs().size());
   state.counters["threads"] = sim.threads();
 }
@@ -69,8 +69,8 @@ void BM_Rebuild(benchmark::State& state) {
 // Rebuilds per step over the timed loop, so that a step figure says whether it holds
 // rebuilds (0 in the settled bed).
 void set_rebuild_rate(benchmark::State& state, const Simulation& sim, std::int64_t before) {
-  state.counters["rebuilds_per_step"] = benchmark::Counter(
-      static_cast<double>(sim.rebuilds() - before) / static_cast<double>(state.iterations()));
+  state.counters["rebuilds_per_step"] = benchmark::Counter(static_cast<double>(sim.rebuilds() - before) /
+                                                           static_cast<double>(state.iterations()));
 }
 
 // One whole step as advance() runs it (rebuilds included when the skin rule asks).
@@ -91,17 +91,25 @@ void BM_PairPassScalar(benchmark::State& state) { run_pair_pass(state, false); }
 void BM_StepScalar(benchmark::State& state) { run_step(state, false); }
 
 // {threads, bed}: 1, 2 and all threads, dry and wet.
-#define WETBED_THREADS                                                          \
-  ->ArgsProduct({{1, 2, 0}, {0, 1}})->ArgNames({"threads", "wet"})->UseRealTime() \
+#define WETBED_THREADS               \
+  ->ArgsProduct({{1, 2, 0}, {0, 1}}) \
+      ->ArgNames({"threads", "wet"}) \
+      ->UseRealTime()                \
       ->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_PairPass) WETBED_THREADS;
 BENCHMARK(BM_Gather) WETBED_THREADS;
 BENCHMARK(BM_Rebuild) WETBED_THREADS;
 BENCHMARK(BM_Step) WETBED_THREADS;
-BENCHMARK(BM_PairPassScalar)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
-    ->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepScalar)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
-    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PairPassScalar)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "wet"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepScalar)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "wet"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -49,8 +49,8 @@ void BM_CouplingStep(benchmark::State& state) {
   sim->in_arena([&] {
     for (auto _ : state) sim->gas_step();
   });
-  state.counters["particles_per_s"] = benchmark::Counter(
-      static_cast<double>(sim->particles().size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particles_per_s"] = benchmark::Counter(static_cast<double>(sim->particles().size()),
+                                                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_CouplingStep)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
 
@@ -68,8 +68,12 @@ void BM_CoupledStep(benchmark::State& state) {
 }
 // A fixed count of gas steps: the bed evolves from the settled state (the gas lifts it),
 // so a count chosen by the timer would make faster code run different work.
-BENCHMARK(BM_CoupledStep)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"threads", "wet"})
-    ->Iterations(16)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CoupledStep)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "wet"})
+    ->Iterations(16)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace wetbed::bench

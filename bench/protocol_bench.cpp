@@ -94,8 +94,8 @@ std::string cache_file() {
 const StateArchive& settled() {
   static std::unique_ptr<StateArchive> state;
   if (state) return *state;
-  const std::string key = "wetbed reference protocol 1: lattice 35x8x33, " +
-                          std::to_string(settle_steps()) + " steps of 5e-6 s";
+  const std::string key =
+      "wetbed reference protocol 1: lattice 35x8x33, " + std::to_string(settle_steps()) + " steps of 5e-6 s";
   const std::string path = cache_file();
   if (std::filesystem::exists(path)) {
     try {
@@ -183,16 +183,21 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
     state.ResumeTiming();
   }
   part_counters(state, phases.parts(), steps);  // the last iteration's; a segment is one iteration
-  state.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = threads;
   state.counters["contacts"] = static_cast<double>(d.pair_contacts + d.wall_contacts);
   if (seg == PackedWet) state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
 }
 
-#define WETBED_PROTOCOL(name, seg)                                                        \
-  BENCHMARK_CAPTURE(BM_Protocol, name, seg)->Arg(1)->Arg(2)->ArgName("threads")->Iterations(1) \
-      ->UseRealTime()->Unit(benchmark::kSecond)
+#define WETBED_PROTOCOL(name, seg)          \
+  BENCHMARK_CAPTURE(BM_Protocol, name, seg) \
+      ->Arg(1)                              \
+      ->Arg(2)                              \
+      ->ArgName("threads")                  \
+      ->Iterations(1)                       \
+      ->UseRealTime()                       \
+      ->Unit(benchmark::kSecond)
 WETBED_PROTOCOL(packed, Packed);
 WETBED_PROTOCOL(kick, Kick);
 WETBED_PROTOCOL(vib, Vib);
@@ -221,13 +226,16 @@ void BM_ProtocolTwin(benchmark::State& state, Segment seg) {
     state.ResumeTiming();
   }
   part_counters(state, mean, steps);
-  state.counters["particle_steps_per_s"] = benchmark::Counter(
-      2.0 * static_cast<double>(steps) * 9240.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(2.0 * static_cast<double>(steps) * 9240.0,
+                                                              benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK_CAPTURE(BM_ProtocolTwin, packed, Packed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ProtocolTwin, kick, Kick)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ProtocolTwin, vib, Vib)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 // Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
 // protocol's particles made wider and deeper (30 layers of a touching simple cubic
@@ -292,15 +300,20 @@ void BM_Size(benchmark::State& state) {
       if (ch == ' ') ch = '_';
     state.counters[key] = static_cast<double>(b) / static_cast<double>(n);
   }
-  state.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(steps * n * copies), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ns_per_particle_step"] = benchmark::Counter(
-      static_cast<double>(steps * n * copies) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(steps * n * copies),
+                                                              benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(static_cast<double>(steps * n * copies) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["bytes_per_particle"] = static_cast<double>(bytes) / static_cast<double>(n);
   state.counters["beds"] = static_cast<double>(copies);
 }
-BENCHMARK(BM_Size)->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})->ArgNames({"particles", "threads"})
-    ->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_Size)
+    ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgNames({"particles", "threads"})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -23,7 +23,8 @@ const char* case_stem(Bed bed) { return bed == Bed::Dry ? "settle" : "settle_wet
 
 std::string cache_path(Bed bed) {
   std::string name = std::string("settled_") + case_stem(bed);
-  if (std::getenv("WETBED_BENCH_SETTLE_TIME")) name += std::string("_") + std::getenv("WETBED_BENCH_SETTLE_TIME");
+  if (std::getenv("WETBED_BENCH_SETTLE_TIME"))
+    name += std::string("_") + std::getenv("WETBED_BENCH_SETTLE_TIME");
   name += ".bin";
   if (const char* p = std::getenv("WETBED_BENCH_CACHE")) return std::string(p) + "/" + name;
   return name;
@@ -35,8 +36,7 @@ State capture(const ParticleStore& p) {
   State s(9 * p.size());
   for (std::size_t k = 0; k < p.size(); ++k) {
     const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
-    const double v[9] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i],
-                         p.wx[i], p.wy[i], p.wz[i]};
+    const double v[9] = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]};
     std::copy(v, v + 9, s.begin() + static_cast<std::ptrdiff_t>(9 * k));
   }
   return s;
@@ -87,14 +87,14 @@ Scene muller_scene(const std::string& stem) {
 std::unique_ptr<Simulation> settled_muller(Bed bed, int threads, const Scene* scene) {
   static State states[2];
   State& state = states[bed == Bed::Dry ? 0 : 1];
-  const io::ResolvedCase rc = io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/") +
-                                            case_stem(bed) + ".toml");
+  const io::ResolvedCase rc =
+      io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/") + case_stem(bed) + ".toml");
   auto sim = std::make_unique<Simulation>(scene ? *scene : rc.scene, threads);
   const std::size_t n = sim->particles().size();
   const std::string cache = cache_path(bed);
   if (state.empty() && !load(cache, rc.resolved_toml, n, state)) {
-    std::fprintf(stderr, "settling %s for %.1f s (once; cached in %s)...\n", case_stem(bed),
-                 settle_time(bed), cache.c_str());
+    std::fprintf(stderr, "settling %s for %.1f s (once; cached in %s)...\n", case_stem(bed), settle_time(bed),
+                 cache.c_str());
     Simulation settle(rc.scene, 0);
     settle.advance(static_cast<std::int64_t>(settle_time(bed) / rc.scene.dt));
     state = capture(settle.particles());

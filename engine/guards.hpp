@@ -18,8 +18,8 @@ void check_inside_box(const ParticleStore& p, const Vec3& box, std::int64_t step
 // No overlap beyond `limit` (a fraction of the smaller radius; <= 0: no guard), given the
 // worst of each pair block and particle block of the last force passes.
 void check_overlap_limit(const std::vector<WorstOverlap>& pair_blocks,
-                         const std::vector<WorstOverlap>& wall_blocks, double limit,
-                         const ParticleStore& p, const PairList& pairs, std::int64_t step);
+                         const std::vector<WorstOverlap>& wall_blocks, double limit, const ParticleStore& p,
+                         const PairList& pairs, std::int64_t step);
 
 // Every gas pressure, void fraction and face velocity finite.
 void check_gas_fields(const GasSolver& g, std::int64_t step);

@@ -10,25 +10,21 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace wetbed {
 
-inline std::size_t block_count(std::size_t n, std::size_t block) {
-  return (n + block - 1) / block;
-}
+inline std::size_t block_count(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
 // f(begin, end, block_index) for each block of [0, n).
 template <class F>
 void for_each_block(std::size_t n, std::size_t block, F&& f) {
   const std::size_t nb = block_count(n, block);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t b = r.begin(); b != r.end(); ++b)
-                        f(b * block, std::min(n, (b + 1) * block), b);
-                    });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * block, std::min(n, (b + 1) * block), b);
+  });
 }
 
 // The blocks of a loop run every step, cut into one run of consecutive blocks per thread
@@ -84,8 +80,8 @@ class OwnedBlocks {
   // The next block of run t from its front or back; false once the run is used up.
   bool claim(std::size_t t, bool front, std::size_t& b) {
     const std::uint64_t size = cut_[t + 1] - cut_[t];
-    const std::uint64_t old = claims_[t].taken.fetch_add(front ? 1 : std::uint64_t{1} << 32,
-                                                         std::memory_order_relaxed);
+    const std::uint64_t old =
+        claims_[t].taken.fetch_add(front ? 1 : std::uint64_t{1} << 32, std::memory_order_relaxed);
     const std::uint64_t f = old & 0xffffffffu, k = old >> 32;
     if (f + k + 1 > size) return false;
     b = front ? cut_[t] + f : cut_[t + 1] - 1 - k;

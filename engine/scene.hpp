@@ -1,10 +1,10 @@
 #pragma once
 // The fully resolved description of a run: every number the engine needs, in SI units,
 // already validated by the case reader (io/case_file). The engine never reads files.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
-#include <cmath>
 #include <vector>
 
 #include "kernels/vec.hpp"
@@ -28,11 +28,11 @@ struct Packing {
   PackingMethod method = PackingMethod::Random;
   Vec3 region_min = Vec3::Zero();  // region the particle centres are placed in, m
   Vec3 region_max = Vec3::Zero();
-  double lattice_spacing = 0.0;    // simple cubic lattice pitch, m (lattice only)
-  double initial_speed = 0.0;      // velocity components uniform in +-initial_speed, m/s
+  double lattice_spacing = 0.0;  // simple cubic lattice pitch, m (lattice only)
+  double initial_speed = 0.0;    // velocity components uniform in +-initial_speed, m/s
   std::uint64_t seed = 1;
-  std::string file;                // File: the run's .h5 (resolved path)
-  std::int64_t snapshot = -1;      // File: snapshot index, negative counts from the end
+  std::string file;            // File: the run's .h5 (resolved path)
+  std::int64_t snapshot = -1;  // File: snapshot index, negative counts from the end
   // Tags for the mixing index (MODEL.md 5): at t = 0, particles whose centre lies above
   // the median height are tagged 1, the rest 0. Off: every tag stays 0.
   bool tag_by_median_height = true;
@@ -50,14 +50,14 @@ enum class LubricationRadius {
 };
 
 struct Liquid {
-  double relative_volume = 0.0;   // V*, liquid volume per particle volume; 0 = dry
+  double relative_volume = 0.0;     // V*, liquid volume per particle volume; 0 = dry
   double surface_tension = 0.0728;  // gamma, N/m
-  double contact_angle = 0.0;     // theta, rad
-  double viscosity = 1.0e-3;      // mu_lb, Pa s
-  double h_min = 1.0e-5;          // H_min, m: the force laws use max(H, H_min)
+  double contact_angle = 0.0;       // theta, rad
+  double viscosity = 1.0e-3;        // mu_lb, Pa s
+  double h_min = 1.0e-5;            // H_min, m: the force laws use max(H, H_min)
   BridgeFormation formation = BridgeFormation::Paper;
   LubricationRadius lubrication_radius = LubricationRadius::Paper;
-  bool wall_bridges = true;       // particle-wall bridges (half volume, dry wall)
+  bool wall_bridges = true;  // particle-wall bridges (half volume, dry wall)
   // The share of a particle's liquid in each of its half-bridges (MODEL.md 2, 9): a pair
   // bridge holds it of both particles' liquid, a wall bridge of the particle's. The
   // paper's 12 half-bridges per particle by default; LIGGGHTS' 5 % is 0.05.
@@ -84,21 +84,21 @@ enum class GasSolverKind { Auto, Cholesky, ConjugateGradient };
 
 struct Gas {
   bool enabled = false;
-  int cells[3] = {0, 0, 0};      // MAC grid cells along x, y, z
-  double density = 1.205;        // rho_g, kg/m^3
-  double viscosity = 1.8e-5;     // mu_g, Pa s
-  double dt = 1e-4;              // gas step, s: a whole multiple of the particle step
+  int cells[3] = {0, 0, 0};   // MAC grid cells along x, y, z
+  double density = 1.205;     // rho_g, kg/m^3
+  double viscosity = 1.8e-5;  // mu_g, Pa s
+  double dt = 1e-4;           // gas step, s: a whole multiple of the particle step
   // Superficial inflow velocity at the bottom, piecewise linear in time through these
   // (t, U) points and constant beyond the ends; one point = constant U.
   std::vector<std::pair<double, double>> inflow{{0.0, 0.0}};
-  bool free_slip_y = false;      // walls of the thin (y) direction free-slip, else no-slip
+  bool free_slip_y = false;  // walls of the thin (y) direction free-slip, else no-slip
   DragLaw drag = DragLaw::Paper;
   VoidFraction void_fraction = VoidFraction::Trilinear;
-  double eps_min = 0.3;          // void fraction clamp (counted)
+  double eps_min = 0.3;  // void fraction clamp (counted)
   GasSolverKind solver = GasSolverKind::Auto;
-  double tolerance = 1e-10;      // relative residual of the iterative solves
+  double tolerance = 1e-10;  // relative residual of the iterative solves
   int max_iterations = 2000;
-  int substeps = 1;              // particle steps per gas step (resolved)
+  int substeps = 1;  // particle steps per gas step (resolved)
   // Largest CFL number |u| dt_g / h a gas solve may take (MODEL.md 6): a gas step whose
   // face velocities would carry gas further is solved in equal sub-steps (counted), with
   // the void fraction interpolated between its start and end and the particles given the
@@ -121,14 +121,14 @@ struct Gas {
 // The measurements of a run (MODEL.md 7), taken at every time-series record.
 struct Analysis {
   bool enabled = false;
-  double average_start = 5.0, average_end = 15.0;     // s, window of the time averages
+  double average_start = 5.0, average_end = 15.0;            // s, window of the time averages
   std::vector<double> profile_heights{0.010, 0.020, 0.030};  // m (7.6)
-  double slab = 2e-3;   // m, thickness of a profile slab
-  double bin = 2e-3;    // m, bins across x (profiles) and in x and z (map, 7.7)
-  int mixing_cells[3] = {0, 0, 0};  // Lacey sample cells (resolved; the gas grid by default)
-  int mixing_min_particles = 5;     // n_min of a sampled cell
-  double mixing_plateau = 0.95;     // mixing time: first reaching this fraction of the plateau
-  double spectrum_segment = 2.0;    // s, Welch segment of the pressure spectrum (7.3)
+  double slab = 2e-3;                                        // m, thickness of a profile slab
+  double bin = 2e-3;                   // m, bins across x (profiles) and in x and z (map, 7.7)
+  int mixing_cells[3] = {0, 0, 0};     // Lacey sample cells (resolved; the gas grid by default)
+  int mixing_min_particles = 5;        // n_min of a sampled cell
+  double mixing_plateau = 0.95;        // mixing time: first reaching this fraction of the plateau
+  double spectrum_segment = 2.0;       // s, Welch segment of the pressure spectrum (7.3)
   double spectrum_segment_long = 5.0;  // s, the fine spectrum's segment (0.2 Hz bins)
 };
 
@@ -151,20 +151,23 @@ struct Scene {
     double amplitude = 0.0, period = 0.0, start = 0.0;  // m, s, s
     bool enabled() const { return amplitude > 0.0 && period > 0.0; }
     double phase(double t) const { return 2.0 * 3.14159265358979323846 * (t - start) / period; }
-    double height(double t) const { return enabled() && t > start ? amplitude * (1.0 - std::cos(phase(t))) : 0.0; }
+    double height(double t) const {
+      return enabled() && t > start ? amplitude * (1.0 - std::cos(phase(t))) : 0.0;
+    }
     double velocity(double t) const {
-      return enabled() && t > start ? amplitude * 2.0 * 3.14159265358979323846 / period * std::sin(phase(t)) : 0.0;
+      return enabled() && t > start ? amplitude * 2.0 * 3.14159265358979323846 / period * std::sin(phase(t))
+                                    : 0.0;
     }
   } floor_vibration;
-  bool rotation = true;   // integrate angular velocity (spheres always carry it)
-  Liquid liquid;          // dry unless liquid.relative_volume > 0
-  Gas gas;                // no gas unless gas.enabled
-  Analysis analysis;      // off unless analysis.enabled
+  bool rotation = true;  // integrate angular velocity (spheres always carry it)
+  Liquid liquid;         // dry unless liquid.relative_volume > 0
+  Gas gas;               // no gas unless gas.enabled
+  Analysis analysis;     // off unless analysis.enabled
 
   Packing packing;
 
-  double duration = 0.0;    // simulated time, s
-  double dt = 0.0;          // particle time step, s (resolved)
+  double duration = 0.0;  // simulated time, s
+  double dt = 0.0;        // particle time step, s (resolved)
   TimeStepBound dt_bound = TimeStepBound::Explicit;
   double dt_factor = 20.0;  // dt = t_c / dt_factor when automatic
 
@@ -172,8 +175,8 @@ struct Scene {
   // exceeds this fraction of the smaller radius; 0 switches the guard off.
   double max_overlap = 0.05;
 
-  double skin = 0.0;        // neighbour-list skin, m
-  int reorder_every = 10;   // Morton-reorder particles every this many rebuilds
+  double skin = 0.0;       // neighbour-list skin, m
+  int reorder_every = 10;  // Morton-reorder particles every this many rebuilds
 
   double timeseries_interval = 1e-3;  // s
   double snapshot_interval = 0.0;     // s, 0 = first and last only

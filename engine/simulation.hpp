@@ -20,20 +20,20 @@
 #include <tbb/task_arena.h>
 
 #include "engine/aligned.hpp"
-#include "engine/liquid/bridge_model.hpp"
-#include "engine/liquid/bridge_tally.hpp"
-#include "engine/liquid/implicit_lubrication.hpp"
 #include "engine/dem/contact_model.hpp"
-#include "engine/diagnostics.hpp"
-#include "engine/gas/gas_coupling.hpp"
 #include "engine/dem/pair_list.hpp"
 #include "engine/dem/pair_table.hpp"
 #include "engine/dem/wall_contact.hpp"
+#include "engine/diagnostics.hpp"
+#include "engine/gas/gas_coupling.hpp"
+#include "engine/liquid/bridge_model.hpp"
+#include "engine/liquid/bridge_tally.hpp"
+#include "engine/liquid/implicit_lubrication.hpp"
 #include "engine/parallel.hpp"
-#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
-#include "engine/step_parts.hpp"
+#include "engine/state/particle_store.hpp"
 #include "engine/state/state_archive.hpp"
+#include "engine/step_parts.hpp"
 
 namespace wetbed {
 
@@ -41,21 +41,18 @@ namespace wetbed {
 // since reset_phase_seconds()): where the time of a run goes, for the run's summary and
 // the benchmarks' per-part figures. Timing only; no result depends on it.
 struct PhaseSeconds {
-  double gas = 0.0;          // gas steps (solve, drag, deposition)
-  double kick_drift = 0.0;   // first half-kick and drift (both halves with implicit lubrication)
-  double rebuild = 0.0;      // the box check, the rebuild rule and the rebuilds
+  double gas = 0.0;         // gas steps (solve, drag, deposition)
+  double kick_drift = 0.0;  // first half-kick and drift (both halves with implicit lubrication)
+  double rebuild = 0.0;     // the box check, the rebuild rule and the rebuilds
   double pair_pass = 0.0;
   double gather = 0.0;       // gather and second half-kick
   double lubrication = 0.0;  // implicit lubrication's relaxations
   double checks = 0.0;       // the overlap guard
-  double total() const {
-    return gas + kick_drift + rebuild + pair_pass + gather + lubrication + checks;
-  }
+  double total() const { return gas + kick_drift + rebuild + pair_pass + gather + lubrication + checks; }
   // (name, seconds) in the order above.
   std::vector<std::pair<const char*, double>> parts() const {
-    return {{"gas", gas},           {"kick_drift", kick_drift}, {"rebuild", rebuild},
-            {"pair_pass", pair_pass}, {"gather", gather},         {"lubrication", lubrication},
-            {"checks", checks}};
+    return {{"gas", gas},       {"kick_drift", kick_drift},   {"rebuild", rebuild}, {"pair_pass", pair_pass},
+            {"gather", gather}, {"lubrication", lubrication}, {"checks", checks}};
   }
 };
 
@@ -199,7 +196,7 @@ class Simulation {
   Laws laws_;
   bool wet_ = false;
   bool implicit_lubrication_ = false;  // the viscous bridge forces by ImplicitLubrication
-  EqualSpheres equal_;  // of the particles at the last rebuild
+  EqualSpheres equal_;                 // of the particles at the last rebuild
   // How the passes run (the same bits in every setting).
   bool vector_pair_pass_ = true;
   GatherMode gather_mode_ = GatherMode::automatic;

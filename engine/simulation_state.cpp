@@ -220,8 +220,7 @@ void Simulation::restore_pairs(const StateArchive& a) {
 
   std::vector<PairTable::Key> keys;
   a.get_ints("table.keys", keys);
-  if (keys.size() != nb_.pairs.size())
-    throw StateError("the checkpoint's pair table is malformed");
+  if (keys.size() != nb_.pairs.size()) throw StateError("the checkpoint's pair table is malformed");
   nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
     if (j < 0 || j >= n || i == j)
       throw StateError("the checkpoint's pair list names a particle that is not there");
@@ -279,10 +278,13 @@ void Simulation::restore_partials(const StateArchive& a) {
       walls_.floor_force.size() == particle_blocks && walls_.force.size() == particle_blocks &&
       walls_.contacts.size() == particle_blocks && walls_.overlap.size() == particle_blocks &&
       (p_.wall_bridge.empty() || walls_.tally.size() == particle_blocks) &&
-      (implicit_lubrication_ ? lubrication_.normal().size() == nb_.pairs.size()
-                             : lubrication_.normal().empty() || lubrication_.normal().size() == nb_.pairs.size()) &&
-      (lubrication_.tangential().empty() || lubrication_.tangential().size() == nb_.pairs.size()) && lubrication_.normal().size() == lubrication_.tangential().size();
-  if (!blocks_ok) throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
+      (implicit_lubrication_
+           ? lubrication_.normal().size() == nb_.pairs.size()
+           : lubrication_.normal().empty() || lubrication_.normal().size() == nb_.pairs.size()) &&
+      (lubrication_.tangential().empty() || lubrication_.tangential().size() == nb_.pairs.size()) &&
+      lubrication_.normal().size() == lubrication_.tangential().size();
+  if (!blocks_ok)
+    throw StateError("the checkpoint's per-block or per-pair partials do not fit its particles and pairs");
 }
 
 void GasCoupling::save_state(StateArchive& a) const {
@@ -301,14 +303,15 @@ void GasCoupling::save_state(StateArchive& a) const {
   a.put_reals("gas.eps_p", eps_p_);
   a.put_reals("gas.solid_volume", solid_volume_);
   const GasReport& r = report_;
-  a.put_ints("gas.report.ints", std::vector<std::int64_t>{r.solve.momentum_iterations, r.solve.pressure_iterations,
-                                                          r.solve.converged, r.eps_clamps, r.steps, started_});
-  a.put_reals("gas.report.reals",
-              std::vector<double>{r.solve.momentum_residual, r.solve.pressure_residual, r.solve.mass_residual,
-                                  r.solve.cfl, r.time, r.superficial_velocity, r.pressure_drop, r.min_eps,
-                                  r.max_eps, r.drag_on_particles.x(), r.drag_on_particles.y(),
-                                  r.drag_on_particles.z(), r.drag_on_gas.x(), r.drag_on_gas.y(),
-                                  r.drag_on_gas.z()});
+  a.put_ints("gas.report.ints",
+             std::vector<std::int64_t>{r.solve.momentum_iterations, r.solve.pressure_iterations,
+                                       r.solve.converged, r.eps_clamps, r.steps, started_});
+  a.put_reals(
+      "gas.report.reals",
+      std::vector<double>{r.solve.momentum_residual, r.solve.pressure_residual, r.solve.mass_residual,
+                          r.solve.cfl, r.time, r.superficial_velocity, r.pressure_drop, r.min_eps, r.max_eps,
+                          r.drag_on_particles.x(), r.drag_on_particles.y(), r.drag_on_particles.z(),
+                          r.drag_on_gas.x(), r.drag_on_gas.y(), r.drag_on_gas.z()});
   a.put_ints("gas.report.cfl", std::vector<std::int64_t>{r.cfl_substepped, r.solves, r.last_substeps});
 }
 

@@ -58,7 +58,7 @@ struct PairPassOutput {
   std::vector<std::int64_t> clamps;  // normal forces clamped at 0, since the last rebuild
   std::vector<std::int64_t> live;    // live pairs, last pass
   std::vector<WorstOverlap> overlap;
-  std::vector<BridgeTally> tally;    // wet scenes
+  std::vector<BridgeTally> tally;  // wet scenes
   // The blocks' totals before the last rebuild (which changes the blocks).
   std::int64_t clamps_total = 0;
   BridgeTally tally_total;

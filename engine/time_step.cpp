@@ -12,9 +12,10 @@ namespace wetbed {
 
 ParticleStepBounds particle_step_bounds(const Scene& s) {
   const double m = s.density * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
-  const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness, kernels::effective_mass(m, m),
-                                              s.particle_material.restitution);
-  const double t_pw = kernels::collision_time(s.wall_material.normal_stiffness, m, s.wall_material.restitution);
+  const double t_pp = kernels::collision_time(s.particle_material.normal_stiffness,
+                                              kernels::effective_mass(m, m), s.particle_material.restitution);
+  const double t_pw =
+      kernels::collision_time(s.wall_material.normal_stiffness, m, s.wall_material.restitution);
   ParticleStepBounds b;
   b.contact = {std::min(t_pp, t_pw), t_pp <= t_pw ? "particle-particle" : "particle-wall", false};
   b.explicit_lubrication = b.contact;

@@ -1,7 +1,7 @@
 #include "io/analysis_output.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <toml++/toml.h>
@@ -185,7 +185,8 @@ RunReport read_run_report(const std::string& path) {
   if (H5Lexists(file.get(), "/summary", H5P_DEFAULT) > 0) {
     h5::Handle s(H5Gopen2(file.get(), "/summary", H5P_DEFAULT), H5Gclose, path + ": /summary");
     if (H5Aexists(s.get(), "status") > 0) r.status = h5::read_string_attribute(s.get(), "status");
-    if (H5Aexists(s.get(), "wall_seconds") > 0) r.wall_seconds = h5::read_double_attribute(s.get(), "wall_seconds");
+    if (H5Aexists(s.get(), "wall_seconds") > 0)
+      r.wall_seconds = h5::read_double_attribute(s.get(), "wall_seconds");
     if (H5Aexists(s.get(), "particle_steps_per_second") > 0)
       r.particle_steps_per_second = h5::read_double_attribute(s.get(), "particle_steps_per_second");
     if (H5Aexists(s.get(), "weight") > 0 && area > 0.0)
@@ -212,7 +213,7 @@ Array read_array(const std::string& path, const std::string& dataset) {
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose,
                   path + ": not an HDF5 file");
   // Every link on the way must exist (H5Lexists fails on a missing parent).
-  for (std::size_t k = dataset.find('/', 1); ; k = dataset.find('/', k + 1)) {
+  for (std::size_t k = dataset.find('/', 1);; k = dataset.find('/', k + 1)) {
     const std::string prefix = dataset.substr(0, k);
     if (H5Lexists(file.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return a;
     if (k == std::string::npos) break;

@@ -29,7 +29,7 @@ struct RunReport {
   double duration = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
   double relative_volume = 0.0, superficial_velocity = 0.0;  // of the case
   double weight_per_area = 0.0;                              // Pa
-  std::map<std::string, double> figures;  // the /analysis attributes by name
+  std::map<std::string, double> figures;                     // the /analysis attributes by name
 };
 // Throws h5::Error naming the file when it is no run file.
 RunReport read_run_report(const std::string& path);

@@ -24,9 +24,7 @@ std::string join_lines(const std::vector<std::string>& lines) {
   return out;
 }
 
-
-ResolvedCase resolve(toml::table& table, const std::string& source,
-                     const std::set<std::string>& overridden) {
+ResolvedCase resolve(toml::table& table, const std::string& source, const std::set<std::string>& overridden) {
   Reader r(table, source, overridden);
   ResolvedCase out;
   out.source = source;
@@ -42,8 +40,9 @@ ResolvedCase resolve(toml::table& table, const std::string& source,
   if (r.ok()) check_bridges(r, s, out);
   read_gas(r, s, geometry_ok);
   if (s.floor_vibration.amplitude > 0.0 && (s.gas.enabled || s.liquid.wet()))
-    r.fail("walls.vibration_amplitude", "a vibrating floor works in dry scenes without gas only (the gas "
-                                        "grid and the wall bridges assume a floor at z = 0)");
+    r.fail("walls.vibration_amplitude",
+           "a vibrating floor works in dry scenes without gas only (the gas "
+           "grid and the wall bridges assume a floor at z = 0)");
   const bool physics_ok = r.ok();  // particles, materials, liquid, gas and box are valid
   read_packing(r, s, physics_ok, source);
   read_time_step(r, s, out, physics_ok);
@@ -80,8 +79,7 @@ void apply_override(toml::table& table, const std::string& assignment, const std
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     auto [it, inserted] = t->insert(parts[k], toml::table{});
     t = it->second.as_table();
-    if (!t)
-      throw CaseError({fmt::format("{}: --set {}: {} is not a table", source, assignment, parts[k])});
+    if (!t) throw CaseError({fmt::format("{}: --set {}: {} is not a table", source, assignment, parts[k])});
   }
   t->insert_or_assign(parts.back(), std::move(*holder.get("v")));
   overridden.insert(key);
@@ -105,8 +103,8 @@ ResolvedCase load_case_text(const std::string& text, const std::string& source,
   try {
     table = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw CaseError({fmt::format("{}:{}:{}: {}", source, e.source().begin.line,
-                                 e.source().begin.column, e.description())});
+    throw CaseError({fmt::format("{}:{}:{}: {}", source, e.source().begin.line, e.source().begin.column,
+                                 e.description())});
   }
   return load_parsed(std::move(table), source, overrides);
 }

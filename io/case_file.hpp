@@ -24,9 +24,9 @@ class CaseError : public std::runtime_error {
 
 struct ResolvedCase {
   Scene scene;
-  std::string name;           // the case file's stem, names the outputs
-  std::string source;         // the file it came from
-  std::string resolved_toml;  // every key, defaults included
+  std::string name;                   // the case file's stem, names the outputs
+  std::string source;                 // the file it came from
+  std::string resolved_toml;          // every key, defaults included
   std::vector<std::string> notes;     // how derived values were chosen (e.g. the time step)
   std::vector<std::string> warnings;  // accepted, but worth a word
 };

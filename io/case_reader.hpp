@@ -45,8 +45,7 @@ class Reader {
     return node(key) != nullptr;
   }
 
-  std::optional<double> real(const std::string& key, std::optional<double> fallback,
-                             const char* unit) {
+  std::optional<double> real(const std::string& key, std::optional<double> fallback, const char* unit) {
     known_.insert(key);
     toml::node* n = node(key);
     if (!n) return missing_or_default(key, fallback, unit);
@@ -212,9 +211,8 @@ class Reader {
     for (auto&& [k, v] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const toml::table* sub = v.as_table()) {
-        const bool known_table = std::any_of(known_.begin(), known_.end(), [&](const std::string& q) {
-          return q.rfind(key + ".", 0) == 0;
-        });
+        const bool known_table = std::any_of(
+            known_.begin(), known_.end(), [&](const std::string& q) { return q.rfind(key + ".", 0) == 0; });
         if (known_table) {
           walk(*sub, key);
           continue;

@@ -52,14 +52,14 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
   if (auto v = r.choice("packing.tags", std::string("median_height"), {"median_height", "none"}))
     s.packing.tag_by_median_height = *v == "median_height";
   auto method = r.choice("packing.method", std::string("random"), {"random", "lattice", "file"});
-  s.packing.method = !method ? PackingMethod::Random
+  s.packing.method = !method                ? PackingMethod::Random
                      : *method == "lattice" ? PackingMethod::Lattice
                      : *method == "file"    ? PackingMethod::File
                                             : PackingMethod::Random;
   if (s.packing.method == PackingMethod::File) {
     // The other packing keys may stay in the file (switching method by --set); unused.
-    for (const char* k : {"packing.region_min", "packing.region_max", "packing.seed",
-                          "packing.initial_speed", "packing.lattice_spacing"})
+    for (const char* k : {"packing.region_min", "packing.region_max", "packing.seed", "packing.initial_speed",
+                          "packing.lattice_spacing"})
       r.has(k);
     // A snapshot of an earlier run; a relative path is relative to the case file, and the
     // resolved case holds the absolute path so that it runs from anywhere.
@@ -108,7 +108,8 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
       if (geometry_ok && !(*v >= s.diameter))
         r.fail("packing.lattice_spacing",
                fmt::format("must be at least the particle diameter {} m, or the particles start "
-                           "overlapping (got {})", format_number(s.diameter), format_number(*v)));
+                           "overlapping (got {})",
+                           format_number(s.diameter), format_number(*v)));
     }
   } else if (r.has("packing.lattice_spacing")) {
     r.fail("packing.lattice_spacing", "is used only with packing.method = \"lattice\"");
@@ -122,7 +123,8 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
     if ((*lo)[a] < radius - tol || (*hi)[a] > s.box[a] - radius + tol) {
       r.fail((*lo)[a] < radius - tol ? "packing.region_min" : "packing.region_max",
              fmt::format("particle centres must stay one radius ({} m) inside the box along {} "
-                         "(box 0..{} m)", format_number(radius), axis, format_number(s.box[a])));
+                         "(box 0..{} m)",
+                         format_number(radius), axis, format_number(s.box[a])));
       return;
     }
     if ((*hi)[a] < (*lo)[a]) {
@@ -133,10 +135,10 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
   if (lattice) {
     const std::size_t sites = lattice_site_count(s);
     if (sites < static_cast<std::size_t>(s.particle_count))
-      r.fail("particles.count", fmt::format("{} particles do not fit the {} sites of the lattice "
-                                            "in packing.region (spacing {} m)",
-                                            s.particle_count, sites,
-                                            format_number(s.packing.lattice_spacing)));
+      r.fail("particles.count",
+             fmt::format("{} particles do not fit the {} sites of the lattice "
+                         "in packing.region (spacing {} m)",
+                         s.particle_count, sites, format_number(s.packing.lattice_spacing)));
   } else {
     // Centres within the region: the particles themselves occupy it grown by a radius.
     const Vec3 extent = (s.packing.region_max - s.packing.region_min).array() + s.diameter;
@@ -147,8 +149,8 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
              fmt::format("{} particles of {} m would fill {:.0f} % of packing.region; random "
                          "insertion places at most {:.0f} % (enlarge the region, or use "
                          "packing.method = \"lattice\")",
-                         s.particle_count, format_number(s.diameter),
-                         100.0 * solid / region_volume, 100.0 * max_random_insertion_fraction));
+                         s.particle_count, format_number(s.diameter), 100.0 * solid / region_volume,
+                         100.0 * max_random_insertion_fraction));
   }
 }
 
@@ -157,8 +159,10 @@ void read_liquid(Reader& r, Scene& s) {
   if (auto v = r.real("liquid.relative_volume", 0.0, "")) {
     q.relative_volume = *v;
     if (!(*v >= 0.0 && *v < 1.0))
-      r.fail("liquid.relative_volume", "must lie in [0, 1): V* is the liquid volume per particle "
-                                       "volume, 0 for a dry scene (got " + format_number(*v) + ")");
+      r.fail("liquid.relative_volume",
+             "must lie in [0, 1): V* is the liquid volume per particle "
+             "volume, 0 for a dry scene (got " +
+                 format_number(*v) + ")");
   }
   if (auto v = r.real("liquid.surface_tension", 0.0728, "N/m")) {
     q.surface_tension = *v;
@@ -175,7 +179,9 @@ void read_liquid(Reader& r, Scene& s) {
   }
   if (auto v = r.real("liquid.h_min", 1.0e-5, "m")) {
     q.h_min = *v;
-    if (!(*v > 0.0)) r.fail("liquid.h_min", "must be > 0 m: the viscous force diverges as 1/H (got " + format_number(*v) + ")");
+    if (!(*v > 0.0))
+      r.fail("liquid.h_min",
+             "must be > 0 m: the viscous force diverges as 1/H (got " + format_number(*v) + ")");
   }
   if (auto v = r.choice("liquid.formation", std::string("paper"), {"paper", "contact"}))
     q.formation = *v == "contact" ? BridgeFormation::Contact : BridgeFormation::Paper;
@@ -219,11 +225,12 @@ void check_bridges(Reader& r, const Scene& s, ResolvedCase& out) {
     return;
   }
   if (phi > pendular_warning)
-    out.warnings.push_back(fmt::format("liquid.relative_volume = {}: pair bridges fill {:.0f} degrees of "
-                                       "the sphere at contact, near the end of the pendular regime "
-                                       "({:.0f} degrees, V* = {:.2g})",
-                                       format_number(q.relative_volume), phi * 180.0 / std::numbers::pi,
-                                       pendular_limit * 180.0 / std::numbers::pi, v_limit));
+    out.warnings.push_back(
+        fmt::format("liquid.relative_volume = {}: pair bridges fill {:.0f} degrees of "
+                    "the sphere at contact, near the end of the pendular regime "
+                    "({:.0f} degrees, V* = {:.2g})",
+                    format_number(q.relative_volume), phi * 180.0 / std::numbers::pi,
+                    pendular_limit * 180.0 / std::numbers::pi, v_limit));
   const double h_pair = kernels::rupture_distance(q.contact_angle, v_pair);
   const double h_wall = kernels::rupture_distance(q.contact_angle, c.wall_volume(radius));
   if (!(q.h_min < h_pair)) {
@@ -234,10 +241,11 @@ void check_bridges(Reader& r, const Scene& s, ResolvedCase& out) {
     return;
   }
   if (q.wall_bridges && h_wall <= q.h_min)
-    out.notes.push_back(fmt::format("liquid: the particle-wall rupture distance H_cr = {} m lies at or "
-                                    "below liquid.h_min = {} m: wall bridges exist only at gaps below "
-                                    "H_min, where every force law is evaluated at H_min",
-                                    format_number(h_wall), format_number(q.h_min)));
+    out.notes.push_back(
+        fmt::format("liquid: the particle-wall rupture distance H_cr = {} m lies at or "
+                    "below liquid.h_min = {} m: wall bridges exist only at gaps below "
+                    "H_min, where every force law is evaluated at H_min",
+                    format_number(h_wall), format_number(q.h_min)));
 }
 
 void read_gas(Reader& r, Scene& s, bool geometry_ok) {
@@ -275,13 +283,15 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
   }
   if (auto v = r.real("gas.max_cfl", 0.5, "")) {
     g.max_cfl = *v;
-    if (!(*v >= 0.0)) r.fail("gas.max_cfl", "must be >= 0 (the largest CFL number of a gas solve; 0 = no limit)");
+    if (!(*v >= 0.0))
+      r.fail("gas.max_cfl", "must be >= 0 (the largest CFL number of a gas solve; 0 = no limit)");
   }
   const bool constant = r.has("gas.superficial_velocity");
   toml::node* schedule = r.raw("gas.inflow");
   if (constant && schedule) {
-    r.fail("gas.inflow", "give either gas.superficial_velocity (constant U) or gas.inflow "
-                         "(a schedule), not both");
+    r.fail("gas.inflow",
+           "give either gas.superficial_velocity (constant U) or gas.inflow "
+           "(a schedule), not both");
   } else if (schedule) {
     const toml::array* a = schedule->as_array();
     g.inflow.clear();
@@ -301,8 +311,9 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
       }
     }
     if (!good)
-      r.fail("gas.inflow", "must be a list of [time s, U m/s] points with increasing times, "
-                           "e.g. [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]");
+      r.fail("gas.inflow",
+             "must be a list of [time s, U m/s] points with increasing times, "
+             "e.g. [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]");
   } else if (auto v = r.real("gas.superficial_velocity", 0.0, "m/s")) {
     g.inflow = {{0.0, *v}};
   }
@@ -318,10 +329,12 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
   }
   if (auto v = r.choice("gas.solver", std::string("auto"), {"auto", "cholesky", "cg"}))
     g.solver = *v == "cholesky" ? GasSolverKind::Cholesky
-                                : *v == "cg" ? GasSolverKind::ConjugateGradient : GasSolverKind::Auto;
+               : *v == "cg"     ? GasSolverKind::ConjugateGradient
+                                : GasSolverKind::Auto;
   if (auto v = r.real("gas.tolerance", 1e-10, "")) {
     g.tolerance = *v;
-    if (!(*v > 0.0 && *v < 1e-2)) r.fail("gas.tolerance", "must lie in (0, 1e-2): the relative residual of the iterative solves");
+    if (!(*v > 0.0 && *v < 1e-2))
+      r.fail("gas.tolerance", "must lie in (0, 1e-2): the relative residual of the iterative solves");
   }
   if (auto v = r.integer("gas.max_iterations", 2000)) {
     if (*v < 1) r.fail("gas.max_iterations", "must be >= 1");
@@ -330,17 +343,17 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
   if (geometry_ok && r.ok())
     for (int a = 0; a < 3; ++a)
       if (s.box[a] / g.cells[a] < s.diameter) {
-        r.fail("gas.cells", fmt::format("cells along {} are {} m, smaller than a particle ({} m): the "
-                                        "volume-averaged gas needs cells of a few diameters",
-                                        "xyz"[a], format_number(s.box[a] / g.cells[a]),
-                                        format_number(s.diameter)));
+        r.fail("gas.cells",
+               fmt::format("cells along {} are {} m, smaller than a particle ({} m): the "
+                           "volume-averaged gas needs cells of a few diameters",
+                           "xyz"[a], format_number(s.box[a] / g.cells[a]), format_number(s.diameter)));
         break;
       }
 }
 
 // A list of numbers (e.g. profile heights); nullopt after a reported problem.
-std::optional<std::vector<double>> read_reals(Reader& r, const std::string& key,
-                                              std::vector<double> fallback, const char* what) {
+std::optional<std::vector<double>> read_reals(Reader& r, const std::string& key, std::vector<double> fallback,
+                                              const char* what) {
   toml::node* n = r.raw(key);
   if (!n) {
     toml::array a;
@@ -382,10 +395,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
       an.average_start = 0.5 * s.duration;
       an.average_end = s.duration;
       r.assign("analysis.average", toml::array{an.average_start, an.average_end});
-      out.notes.push_back(fmt::format("analysis.average [{}, {}] s starts after the run's end ({} s): "
-                                      "averaging over [{}, {}] s instead", format_number(t0),
-                                      format_number(t1), format_number(s.duration),
-                                      format_number(an.average_start), format_number(an.average_end)));
+      out.notes.push_back(
+          fmt::format("analysis.average [{}, {}] s starts after the run's end ({} s): "
+                      "averaging over [{}, {}] s instead",
+                      format_number(t0), format_number(t1), format_number(s.duration),
+                      format_number(an.average_start), format_number(an.average_end)));
     } else {
       an.average_start = t0;
       an.average_end = t1;
@@ -428,8 +442,9 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
     if (!good) r.fail("analysis.mixing_cells", "must be three integers >= 1 (sample cells along x, y, z)");
     else {
       for (int a = 0; a < 3; ++a) an.mixing_cells[a] = static_cast<int>((*c)[static_cast<std::size_t>(a)]);
-      r.assign("analysis.mixing_cells", toml::array{std::int64_t{an.mixing_cells[0]}, std::int64_t{an.mixing_cells[1]},
-                                                    std::int64_t{an.mixing_cells[2]}});
+      r.assign("analysis.mixing_cells",
+               toml::array{std::int64_t{an.mixing_cells[0]}, std::int64_t{an.mixing_cells[1]},
+                           std::int64_t{an.mixing_cells[2]}});
     }
   }
   if (auto v = r.integer("analysis.mixing_min_particles", 5)) {
@@ -486,7 +501,8 @@ void read_floor(Reader& r, Scene& s) {
       if (!(*v >= 0.0)) r.fail("walls.vibration_start", "must be >= 0 s (the floor starts at z = 0)");
     }
     // The walls are told apart by which half of the box a particle is in.
-    if (s.box.z() > 0.0 && s.diameter > 0.0 && !(2.0 * s.floor_vibration.amplitude < 0.5 * s.box.z() - s.diameter))
+    if (s.box.z() > 0.0 && s.diameter > 0.0 &&
+        !(2.0 * s.floor_vibration.amplitude < 0.5 * s.box.z() - s.diameter))
       r.fail("walls.vibration_amplitude", "is too large for the box: the floor's top (2 A = " +
                                               format_number(2.0 * s.floor_vibration.amplitude) +
                                               " m) must stay a diameter below half the box height");
@@ -508,8 +524,8 @@ bool read_run_and_neighbours(Reader& r, Scene& s) {
     for (int a = 0; a < 3; ++a)
       if (!(s.box[a] >= 2.0 * s.diameter)) {
         r.fail("box.size", fmt::format("every side must be at least two particle diameters "
-                                       "({} m); side {} is {} m", format_number(2.0 * s.diameter),
-                                       "xyz"[a], format_number(s.box[a])));
+                                       "({} m); side {} is {} m",
+                                       format_number(2.0 * s.diameter), "xyz"[a], format_number(s.box[a])));
         break;
       }
   }
@@ -524,9 +540,10 @@ bool read_run_and_neighbours(Reader& r, Scene& s) {
   if (auto v = r.real("guards.max_overlap", 0.05, "")) {
     s.max_overlap = *v;
     if (!(*v >= 0.0 && *v < 1.0))
-      r.fail("guards.max_overlap", "must lie in [0, 1): the largest overlap as a fraction of the "
-                                   "smaller radius before the run stops (0: no guard; got " +
-                                       format_number(*v) + ")");
+      r.fail("guards.max_overlap",
+             "must lie in [0, 1): the largest overlap as a fraction of the "
+             "smaller radius before the run stops (0: no guard; got " +
+                 format_number(*v) + ")");
   }
   return geometry_ok;
 }
@@ -536,7 +553,8 @@ void read_output(Reader& r, Scene& s, bool physics_ok) {
   if (auto v = r.real("output.timeseries_interval", 1e-3, "s")) {
     s.timeseries_interval = *v;
     if (!(*v > 0.0)) r.fail("output.timeseries_interval", "must be > 0 s");
-    else if (physics_ok && s.dt > 0.0 && *v < s.dt) r.fail("output.timeseries_interval", "must be at least one time step (" + format_number(s.dt) + " s)");
+    else if (physics_ok && s.dt > 0.0 && *v < s.dt)
+      r.fail("output.timeseries_interval", "must be at least one time step (" + format_number(s.dt) + " s)");
   }
   if (auto v = r.real("output.snapshot_interval", s.duration > 0 ? s.duration / 20.0 : 0.0, "s")) {
     s.snapshot_interval = *v;

@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include "io/hdf5.hpp"
 #include "io/engine_identity.hpp"
+#include "io/hdf5.hpp"
 
 namespace wetbed::io {
 
@@ -67,7 +67,8 @@ bool verify_digest(const std::string& path) {
   static const char hdf5_signature[] = "\x89HDF\r\n\x1a\n";
   if (head.compare(0, 8, hdf5_signature, 8) == 0) return false;
   auto damaged = [&](const std::string& why) {
-    return std::runtime_error(path + ": the checkpoint is damaged (" + why + "); it is refused, and the "
+    return std::runtime_error(path + ": the checkpoint is damaged (" + why +
+                              "); it is refused, and the "
                               "run's files are left as they are");
   };
   if (head.size() < user_block || head.compare(0, std::strlen(digest_magic), digest_magic) != 0)
@@ -129,7 +130,8 @@ void write_verified(const std::string& tmp, const Checkpoint& c) {
   if (fd >= 0) ::close(fd);
   if (!synced) throw std::runtime_error(tmp + ": writing it to disk failed: " + std::strerror(err));
   verify_digest(tmp);
-  h5::Handle check(H5Fopen(tmp.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + tmp + " to verify it");
+  h5::Handle check(H5Fopen(tmp.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                   "opening " + tmp + " to verify it");
 }
 
 }  // namespace
@@ -160,14 +162,16 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (H5Lexists(file.get(), "/meta", H5P_DEFAULT) <= 0)
       throw std::runtime_error(path + ": not a wetbed checkpoint (no /meta group)");
     h5::Handle meta(H5Gopen2(file.get(), "/meta", H5P_DEFAULT), H5Gclose, "opening /meta");
-    if (H5Aexists(meta.get(), "format") <= 0 || h5::read_string_attribute(meta.get(), "format") != format_name)
+    if (H5Aexists(meta.get(), "format") <= 0 ||
+        h5::read_string_attribute(meta.get(), "format") != format_name)
       throw std::runtime_error(path + ": not a checkpoint of this format (" + format_name + ")");
     c.case_toml = h5::read_string_attribute(meta.get(), "case");
     c.case_name = h5::read_string_attribute(meta.get(), "case_name");
     c.case_source = h5::read_string_attribute(meta.get(), "case_source");
     c.out_dir = h5::read_string_attribute(meta.get(), "out_dir");
     c.command_line = h5::read_string_attribute(meta.get(), "command_line");
-    if (H5Aexists(meta.get(), "wetbed_build") > 0) c.engine = h5::read_string_attribute(meta.get(), "wetbed_build");
+    if (H5Aexists(meta.get(), "wetbed_build") > 0)
+      c.engine = h5::read_string_attribute(meta.get(), "wetbed_build");
     c.step = h5::read_int_attribute(meta.get(), "step");
     c.time = h5::read_double_attribute(meta.get(), "time");
     c.records = h5::read_int_attribute(meta.get(), "records");

@@ -12,10 +12,14 @@ namespace {
 std::string system_reason() {
   const int e = errno;
   switch (e) {
-    case ENOSPC: case EFBIG: case EDQUOT: case EIO: case EROFS: case EACCES: case EPERM:
-      return std::string(": ") + std::strerror(e);
-    default:
-      return "";
+    case ENOSPC:
+    case EFBIG:
+    case EDQUOT:
+    case EIO:
+    case EROFS:
+    case EACCES:
+    case EPERM: return std::string(": ") + std::strerror(e);
+    default: return "";
   }
 }
 
@@ -43,8 +47,8 @@ void Handle::reset() {
   id_ = H5I_INVALID_HID;
 }
 
-RowSeries::RowSeries(hid_t parent, const std::string& name, hid_t type,
-                     std::vector<hsize_t> row_shape, hsize_t chunk_rows)
+RowSeries::RowSeries(hid_t parent, const std::string& name, hid_t type, std::vector<hsize_t> row_shape,
+                     hsize_t chunk_rows)
     : type_(type), row_shape_(std::move(row_shape)) {
   std::vector<hsize_t> dims{0}, max_dims{H5S_UNLIMITED}, chunk{chunk_rows};
   for (const hsize_t d : row_shape_) {
@@ -52,13 +56,13 @@ RowSeries::RowSeries(hid_t parent, const std::string& name, hid_t type,
     max_dims.push_back(d);
     chunk.push_back(d);
   }
-  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
-               H5Sclose, "dataspace for " + name);
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), H5Sclose,
+               "dataspace for " + name);
   Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "properties for " + name);
   check(H5Pset_chunk(props.get(), static_cast<int>(chunk.size()), chunk.data()), "chunking " + name);
-  dataset_ = Handle(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, props.get(),
-                               H5P_DEFAULT),
-                    H5Dclose, "creating dataset " + name);
+  dataset_ =
+      Handle(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT),
+             H5Dclose, "creating dataset " + name);
 }
 
 RowSeries RowSeries::open(hid_t parent, const std::string& name, hid_t type, hsize_t keep_rows) {
@@ -89,11 +93,10 @@ void RowSeries::append(const void* row) {
   }
   check(H5Dset_extent(dataset_.get(), dims.data()), "growing a dataset");
   Handle file_space(H5Dget_space(dataset_.get()), H5Sclose, "dataspace");
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
-                            nullptr),
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
         "selecting a row");
-  Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
-                   H5Sclose, "memory dataspace");
+  Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose,
+                   "memory dataspace");
   check(H5Dwrite(dataset_.get(), type_, mem_space.get(), file_space.get(), H5P_DEFAULT, row),
         "writing a row");
   ++rows_;
@@ -101,8 +104,7 @@ void RowSeries::append(const void* row) {
 
 File File::create(const std::string& path, hsize_t userblock) {
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
-  check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST),
-        "choosing the file format");
+  check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "choosing the file format");
   Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "file creation properties");
   if (userblock > 0) check(H5Pset_userblock(creation.get(), userblock), "reserving the user block");
   File f;
@@ -145,8 +147,8 @@ void write_attribute(hid_t obj, const std::string& name, const std::string& valu
   check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "string encoding");
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar dataspace");
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-              H5Aclose, "attribute " + name);
+  Handle attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "attribute " + name);
   check(H5Awrite(attr.get(), type.get(), value.empty() ? " " : value.c_str()), "writing attribute " + name);
 }
 
@@ -210,7 +212,8 @@ std::vector<T> read_vector(hid_t parent, const std::string& name) {
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw Error("HDF5: the size of " + name + " is unknown");
   std::vector<T> out(static_cast<std::size_t>(n));
-  if (n > 0) check(H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
+  if (n > 0)
+    check(H5Dread(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
   return out;
 }
 template std::vector<double> read_vector(hid_t, const std::string&);
@@ -234,11 +237,10 @@ void write_array(hid_t parent, const std::string& name, const std::vector<T>& da
   if (total != data.size()) throw Error("HDF5: shape does not match data for " + name);
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                "dataspace for " + name);
-  Handle ds(H5Dcreate2(parent, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT,
-                       H5P_DEFAULT, H5P_DEFAULT),
-            H5Dclose, "creating dataset " + name);
-  check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
-        "writing " + name);
+  Handle ds(
+      H5Dcreate2(parent, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose, "creating dataset " + name);
+  check(H5Dwrite(ds.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "writing " + name);
 }
 
 template void write_array(hid_t, const std::string&, const std::vector<double>&, std::vector<hsize_t>);

@@ -60,11 +60,26 @@ class Handle {
 
 template <class T>
 hid_t native_type();
-template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> inline hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
-template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> inline hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <>
+inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+inline hid_t native_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+inline hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+inline hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+inline hid_t native_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
 
 // A dataset of shape (rows, row_shape...) that grows by whole rows.
 class RowSeries {
@@ -76,7 +91,9 @@ class RowSeries {
   static RowSeries open(hid_t parent, const std::string& name, hid_t type, hsize_t keep_rows);
   void append(const void* row);
   template <class T>
-  void append_value(T v) { append(&v); }
+  void append_value(T v) {
+    append(&v);
+  }
   hsize_t rows() const { return rows_; }
 
  private:
@@ -96,7 +113,7 @@ class File {
   static File open_rw(const std::string& path);
   hid_t id() const { return file_.get(); }
   hid_t group(const std::string& path);  // created on first use, owned by the file
-  void start_swmr();  // after this, no new objects or attributes may be created
+  void start_swmr();                     // after this, no new objects or attributes may be created
   void flush();
   void close();
 

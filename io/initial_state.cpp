@@ -37,8 +37,7 @@ std::vector<hsize_t> dims_of(hid_t ds) {
 }
 
 // Row `frame` of a (frames, n, 3) dataset.
-std::vector<double> read_frame(hid_t file, const std::string& path, const std::string& name,
-                               hsize_t frame) {
+std::vector<double> read_frame(hid_t file, const std::string& path, const std::string& name, hsize_t frame) {
   h5::Handle ds = open_dataset(file, path, name);
   const std::vector<hsize_t> d = dims_of(ds.get());
   if (d.size() != 3 || d[2] != 3 || frame >= d[0])
@@ -60,7 +59,8 @@ SnapshotShape snapshot_shape(const std::string& path) {
   h5::Handle f = open_file(path);
   h5::Handle ds = open_dataset(f.get(), path, "/snapshots/position");
   const std::vector<hsize_t> d = dims_of(ds.get());
-  if (d.size() != 3 || d[2] != 3) throw std::runtime_error(path + ": /snapshots/position has an unexpected shape");
+  if (d.size() != 3 || d[2] != 3)
+    throw std::runtime_error(path + ": /snapshots/position has an unexpected shape");
   return {static_cast<std::int64_t>(d[0]), static_cast<std::int64_t>(d[1])};
 }
 
@@ -69,10 +69,10 @@ ParticleStore load_initial_state(const Scene& scene) {
   const std::string& path = scene.packing.file;
   const SnapshotShape shape = snapshot_shape(path);
   if (shape.particles != scene.particle_count)
-    throw PackingError("packing.file", fmt::format("{} holds {} particles, particles.count is {}",
-                                                   path, shape.particles, scene.particle_count));
-  const std::int64_t k = scene.packing.snapshot < 0 ? shape.frames + scene.packing.snapshot
-                                                    : scene.packing.snapshot;
+    throw PackingError("packing.file", fmt::format("{} holds {} particles, particles.count is {}", path,
+                                                   shape.particles, scene.particle_count));
+  const std::int64_t k =
+      scene.packing.snapshot < 0 ? shape.frames + scene.packing.snapshot : scene.packing.snapshot;
   if (k < 0 || k >= shape.frames)
     throw PackingError("packing.snapshot", fmt::format("{} holds snapshots 0..{} (or -1..-{})", path,
                                                        shape.frames - 1, shape.frames));
@@ -89,8 +89,8 @@ ParticleStore load_initial_state(const Scene& scene) {
     for (std::size_t i = 0; i < radius.size(); ++i)
       if (std::abs(radius[i] - 0.5 * scene.diameter) > 1e-12 * scene.diameter)
         throw PackingError("packing.file", fmt::format("{}: particle {} has radius {} m, the case's "
-                                                       "particles.diameter gives {} m", path, i,
-                                                       radius[i], 0.5 * scene.diameter));
+                                                       "particles.diameter gives {} m",
+                                                       path, i, radius[i], 0.5 * scene.diameter));
   }
   std::vector<Vec3> pos(static_cast<std::size_t>(shape.particles)), vel(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -99,7 +99,8 @@ ParticleStore load_initial_state(const Scene& scene) {
     for (int a = 0; a < 3; ++a)
       if (!(pos[i][a] >= 0.0 && pos[i][a] <= scene.box[a]))
         throw PackingError("packing.file", fmt::format("{}: particle {} lies outside the box along {} "
-                                                       "({} m)", path, i, "xyz"[a], pos[i][a]));
+                                                       "({} m)",
+                                                       path, i, "xyz"[a], pos[i][a]));
   }
   ParticleStore p = particles_at(scene, pos, vel);  // ids 0..n-1 in the file's id order
   for (std::size_t i = 0; i < pos.size(); ++i)

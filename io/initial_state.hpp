@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/state/particle_store.hpp"
 
 namespace wetbed::io {
 

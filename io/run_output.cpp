@@ -100,7 +100,6 @@ const std::vector<XdmfArray>& wet_snapshot_arrays() {
   return arrays;
 }
 
-
 // The run file of a checkpointed run, rewritten whole without what its end added
 // (/summary, /analysis): a run killed while writing leaves its file marked open under
 // SWMR, which HDF5 reopens for reading only, so the objects are copied into a clean file
@@ -118,8 +117,10 @@ void copy_for_resume(const std::string& path) {
       if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     }
     if (id < 0)
-      throw h5::Error(path + ": the run file does not open to resume it; if its writer was killed "
-                             "while closing it, `h5clear -s " + path + "` (hdf5-tools) clears its flags");
+      throw h5::Error(path +
+                      ": the run file does not open to resume it; if its writer was killed "
+                      "while closing it, `h5clear -s " +
+                      path + "` (hdf5-tools) clears its flags");
     h5::Handle src(id, H5Fclose, "opening " + path);
     h5::File dst = h5::File::create(tmp);
     h5::Handle src_root(H5Gopen2(src.get(), "/", H5P_DEFAULT), H5Gclose, "opening /");
@@ -159,7 +160,9 @@ struct RunOutput::Series {
 
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
                      const std::string& command_line, const Checkpoint* resume)
-    : particles_(sim.particles().size()), wet_(sim.wet()), gas_(sim.gas() != nullptr),
+    : particles_(sim.particles().size()),
+      wet_(sim.wet()),
+      gas_(sim.gas() != nullptr),
       analysis_(sim.scene().analysis.enabled),
       series_(std::make_unique<Series>()) {
   std::filesystem::create_directories(directory);
@@ -337,8 +340,8 @@ void RunOutput::record(const Diagnostics& d, const LaceyIndex& mixing) {
 
 void RunOutput::snapshot(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
-  auto write_vectors = [&](h5::RowSeries& s, const ParticleStore::Reals& ax,
-                           const ParticleStore::Reals& ay, const ParticleStore::Reals& az) {
+  auto write_vectors = [&](h5::RowSeries& s, const ParticleStore::Reals& ax, const ParticleStore::Reals& ay,
+                           const ParticleStore::Reals& az) {
     buffer_.resize(3 * particles_);
     for (std::size_t k = 0; k < particles_; ++k) {
       const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));

@@ -41,7 +41,8 @@ void write_toml(std::ostream& out, const toml::table& t, const std::string& pref
     }
   for (const auto& [key, v] : t)
     if (const toml::table* sub = v.as_table()) {
-      const std::string name = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      const std::string name =
+          prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
       out << "\n[" << name << "]\n";
       write_toml(out, *sub, name);
     }

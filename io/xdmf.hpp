@@ -18,15 +18,13 @@ struct XdmfArray {
 // Write `path` (through a temporary file and a rename, so a reader never sees half a
 // file) describing `frame_times.size()` frames of `particles` points stored in `h5_name`
 // (relative to the XDMF file), with geometry at /snapshots/position.
-void write_particle_xdmf(const std::string& path, const std::string& h5_name,
-                         std::size_t particles, const std::vector<double>& frame_times,
-                         const std::vector<XdmfArray>& arrays);
+void write_particle_xdmf(const std::string& path, const std::string& h5_name, std::size_t particles,
+                         const std::vector<double>& frame_times, const std::vector<XdmfArray>& arrays);
 
 // The gas fields of each snapshot (void_fraction, pressure, velocity under
 // /snapshots/gas, cell-centred, [frame][z][y][x]) on a uniform grid of `cells` cells of
 // size `spacing` from the origin.
-void write_gas_xdmf(const std::string& path, const std::string& h5_name,
-                    const std::array<int, 3>& cells, const std::array<double, 3>& spacing,
-                    const std::vector<double>& frame_times);
+void write_gas_xdmf(const std::string& path, const std::string& h5_name, const std::array<int, 3>& cells,
+                    const std::array<double, 3>& spacing, const std::vector<double>& frame_times);
 
 }  // namespace wetbed::io

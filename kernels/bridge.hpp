@@ -53,10 +53,15 @@ inline void sin_cos(double x, double& s, double& c) {
     return;
   }
   const double x2 = x * x;
-  s = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
-      x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
-  c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 + x2 * (-1.0 / 3628800.0 +
-      x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+  s = x * (1.0 + x2 * (-1.0 / 6.0 +
+                       x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 +
+                                                 x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0 +
+                                                                              x2 * (1.0 / 6227020800.0)))))));
+  c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 +
+                               x2 * (-1.0 / 720.0 +
+                                     x2 * (1.0 / 40320.0 +
+                                           x2 * (-1.0 / 3628800.0 +
+                                                 x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
 }
 
 // The contact angle's cosine and sine, computed once per scene.
@@ -76,8 +81,7 @@ inline double meniscus_factor(double phi, const ContactAngle& theta) {
 
 // Capillary force between two spheres (eq. 13), negative (attractive):
 //   F = -2 pi gamma R cos(theta) / (1 + H/(2d)) - 2 pi gamma R sin(phi) sin(phi + theta).
-inline double capillary_force_pp(double h, double r, double volume, double gamma,
-                                 const ContactAngle& theta) {
+inline double capillary_force_pp(double h, double r, double volume, double gamma, const ContactAngle& theta) {
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;
@@ -89,8 +93,7 @@ inline double capillary_force_pp(double h, double r, double volume, double gamma
 
 // Capillary force between a sphere and a plane (eq. 16), negative (attractive):
 //   F = -4 pi gamma R cos(theta) / (1 + H/d) - 2 pi gamma R sin(phi) sin(phi + theta).
-inline double capillary_force_pw(double h, double r, double volume, double gamma,
-                                 const ContactAngle& theta) {
+inline double capillary_force_pw(double h, double r, double volume, double gamma, const ContactAngle& theta) {
   const double d = immersion_height(h, r, volume);
   const double phi = std::sqrt(2.0 * d / r);
   const double c = 2.0 * std::numbers::pi * gamma * r;

@@ -39,8 +39,7 @@ inline double collision_time(double k, double m_eff, double e) {
 //   f = k_n delta_n + eta_n (v_r . n),
 // clamped at zero so that the contact never pulls (MODEL.md 1.1). `clamped` reports
 // whether the clamp acted so the caller can count it.
-inline double normal_contact_force(double k_n, double eta_n, double overlap, double v_rn,
-                                   bool& clamped) {
+inline double normal_contact_force(double k_n, double eta_n, double overlap, double v_rn, bool& clamped) {
   const double f = k_n * overlap + eta_n * v_rn;
   clamped = f < 0.0;
   return clamped ? 0.0 : f;
@@ -53,9 +52,8 @@ inline double normal_contact_force(double k_n, double eta_n, double overlap, dou
 //   v_rt     the tangential part of v_r;
 //   f_n      the (clamped, non-negative) normal force magnitude.
 // Returns the tangential force on i. `sliding` reports whether Coulomb's limit acted.
-inline Vec3 tangential_contact_force(Vec3& delta_t, const Vec3& n, const Vec3& v_rt,
-                                     double k_t, double eta_t, double mu, double f_n,
-                                     double dt, bool& sliding) {
+inline Vec3 tangential_contact_force(Vec3& delta_t, const Vec3& n, const Vec3& v_rt, double k_t, double eta_t,
+                                     double mu, double f_n, double dt, bool& sliding) {
   // Rotate the stored spring into the tangent plane of the current normal.
   const double len2 = delta_t.squaredNorm();
   if (len2 > 0.0) {

@@ -24,23 +24,20 @@ inline double beta_ergun(double rho_g, double mu_g, double eps, double d, double
 inline double beta_wen_yu(double rho_g, double mu_g, double eps, double d, double slip) {
   const double solid = 1.0 - eps;
   const double re = particle_reynolds(rho_g, mu_g, eps, d, slip);
-  const double cd_slip = re < 1000.0
-                             ? 24.0 * mu_g / (rho_g * eps * d) * (1.0 + 0.15 * std::pow(re, 0.687))
-                             : 0.44 * slip;
+  const double cd_slip =
+      re < 1000.0 ? 24.0 * mu_g / (rho_g * eps * d) * (1.0 + 0.15 * std::pow(re, 0.687)) : 0.44 * slip;
   return 0.75 * cd_slip * rho_g * solid * std::pow(eps, -1.65) / d;
 }
 
 // The paper's switch: Ergun below eps = 0.8, Wen-Yu from 0.8 on (discontinuous).
 inline double beta_paper(double rho_g, double mu_g, double eps, double d, double slip) {
-  return eps < 0.8 ? beta_ergun(rho_g, mu_g, eps, d, slip)
-                   : beta_wen_yu(rho_g, mu_g, eps, d, slip);
+  return eps < 0.8 ? beta_ergun(rho_g, mu_g, eps, d, slip) : beta_wen_yu(rho_g, mu_g, eps, d, slip);
 }
 
 // Huilin-Gidaspow smooth blend of the two branches around eps = 0.8 (a case option).
 inline double beta_blend(double rho_g, double mu_g, double eps, double d, double slip) {
   const double phi = 0.5 + std::atan(262.5 * ((1.0 - eps) - 0.2)) / std::numbers::pi;
-  return (1.0 - phi) * beta_wen_yu(rho_g, mu_g, eps, d, slip) +
-         phi * beta_ergun(rho_g, mu_g, eps, d, slip);
+  return (1.0 - phi) * beta_wen_yu(rho_g, mu_g, eps, d, slip) + phi * beta_ergun(rho_g, mu_g, eps, d, slip);
 }
 
 // Ergun's pressure drop per bed length for superficial velocity U (the fixed-bed check):

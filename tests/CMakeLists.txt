@@ -67,6 +67,9 @@ if(WETBED_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND NOT WETBED_SANITIZE)
   set_tests_properties(mpi PROPERTIES TIMEOUT 600)
 endif()
 
+# The house style (.clang-format), where Debian's clang-format 14 is there.
+add_test(NAME format COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # The layers of ARCHITECTURE.md: kernels/ <- engine/ <- io/; never the other way.
 add_test(NAME layers COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
          ${PROJECT_SOURCE_DIR})

@@ -91,8 +91,8 @@ Spectrum welch_spectrum(std::span<const double> series, double dt, std::size_t s
   std::vector<double> window(m), x(m);
   double w2 = 0.0;
   for (std::size_t k = 0; k < m; ++k) {
-    window[k] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(k) /
-                                     static_cast<double>(m));
+    window[k] =
+        0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(m));
     w2 += window[k] * window[k];
   }
   const std::size_t half = m / 2, hop = std::max<std::size_t>(1, m / 2);
@@ -184,8 +184,7 @@ double BinStatistics::theta(std::size_t b) const {
 }
 
 double BinStatistics::mean_count(std::size_t b) const {
-  return total_frames_ > 0 ? static_cast<double>(particles_[b]) / static_cast<double>(total_frames_)
-                           : 0.0;
+  return total_frames_ > 0 ? static_cast<double>(particles_[b]) / static_cast<double>(total_frames_) : 0.0;
 }
 
 MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::span<const double> dp) {
@@ -246,17 +245,17 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
   return best;
 }
 
-double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau,
-                     double fraction) {
+double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau, double fraction) {
   const double target = fraction * plateau;
   for (std::size_t k = 0; k < std::min(t.size(), v.size()); ++k)
     if (v[k] >= target) return t[k];
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames,
-                   double plateau, double fraction) {
-  if (frames <= 0 || m.empty() || !(plateau - m.front() >= 0.5)) return std::numeric_limits<double>::quiet_NaN();
+double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames, double plateau,
+                   double fraction) {
+  if (frames <= 0 || m.empty() || !(plateau - m.front() >= 0.5))
+    return std::numeric_limits<double>::quiet_NaN();
   return time_to_reach(t, m, plateau, fraction);
 }
 
@@ -379,8 +378,8 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
     Estimate e{nan, nan};
     if (dp.size() < 4 || !(w.frame_dt > 0.0)) return e;
     const auto samples = [&](std::size_t limit) {
-      return std::clamp<std::size_t>(static_cast<std::size_t>(std::max(4.0, std::round(seconds / w.frame_dt))),
-                                     4, limit);
+      return std::clamp<std::size_t>(
+          static_cast<std::size_t>(std::max(4.0, std::round(seconds / w.frame_dt))), 4, limit);
     };
     whole = welch_spectrum(dp, w.frame_dt, samples(dp.size()));
     e = with_halves(dp, [&](std::span<const double> v) {

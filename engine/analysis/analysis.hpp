@@ -21,15 +21,14 @@ namespace wetbed {
 // 0 segregated, 1 fully mixed. index_paper is the same M in the paper's printed form,
 // sigma_r^2 = P(1 - P)/N with N the number of sampled cells (MODEL.md 9).
 struct LaceyIndex {
-  double index = 0.0;          // M
-  double index_paper = 0.0;    // M with the paper's sigma_r^2
+  double index = 0.0;        // M
+  double index_paper = 0.0;  // M with the paper's sigma_r^2
   double sigma2 = 0.0, sigma0_2 = 0.0, sigmar_2 = 0.0;
   std::int64_t sampled_cells = 0;
   double mean_per_cell = 0.0;  // n_bar
 };
 LaceyIndex lacey_index(const GasGrid& cells, std::span<const double> x, std::span<const double> y,
-                       std::span<const double> z, std::span<const std::int32_t> tag,
-                       int n_min = 5);
+                       std::span<const double> z, std::span<const std::int32_t> tag, int n_min = 5);
 
 // One-sided periodogram of the mean-removed series sampled every dt (MODEL.md 7.3):
 // frequencies k/(n dt) for k = 0..n/2 and the power at each.
@@ -76,24 +75,23 @@ class BinStatistics {
 // line through all records, and U_mf lies within the ramp.
 struct MinimumFluidisation {
   bool found = false;
-  double velocity = 0.0;     // U_mf, m/s
+  double velocity = 0.0;                // U_mf, m/s
   double intercept = 0.0, slope = 0.0;  // fixed-bed line: a (Pa), b (Pa s/m)
-  double plateau = 0.0;      // c, Pa
-  double rms_residual = 0.0; // of the two-piece fit, Pa
+  double plateau = 0.0;                 // c, Pa
+  double rms_residual = 0.0;            // of the two-piece fit, Pa
 };
 MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::span<const double> dp);
 
 // The first time at which the series reaches `fraction` of `plateau` (MODEL.md 7.4);
 // NaN when it never does.
-double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau,
-                     double fraction);
+double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau, double fraction);
 
 // The mixing time of a series whose window mean (its plateau) is `plateau` over `frames`
 // frames: the first reaching `fraction` of it. NaN for an empty window and for a bed that
 // has not mixed (the plateau less than 0.5 above the first frame's M): a fraction of a
 // low plateau is reached by the first fluctuation.
-double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames,
-                   double plateau, double fraction);
+double mixing_time(std::span<const double> t, std::span<const double> m, std::int64_t frames, double plateau,
+                   double fraction);
 
 // Mean and sample standard deviation of the values whose time lies in [t0, t1].
 struct WindowStats {
@@ -128,10 +126,10 @@ struct WindowSeries {
   std::span<const double> time, pressure_drop, face_pressure_drop, bed_height, mixing, mixing_paper;
 };
 struct WindowSettings {
-  double t0 = 0.0, t1 = 0.0;    // s
-  double frame_dt = 1e-3;       // s
-  double segment = 2.0;         // s, Welch segment of the spectrum
-  double long_segment = 5.0;    // s, Welch segment of the fine spectrum (clamped to the window)
+  double t0 = 0.0, t1 = 0.0;  // s
+  double frame_dt = 1e-3;     // s
+  double segment = 2.0;       // s, Welch segment of the spectrum
+  double long_segment = 5.0;  // s, Welch segment of the fine spectrum (clamped to the window)
 };
 struct WindowFigures {
   std::int64_t frames = 0;

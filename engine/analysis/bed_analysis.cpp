@@ -8,9 +8,7 @@ namespace wetbed {
 
 namespace {
 
-int bin_count(double extent, double bin) {
-  return std::max(1, static_cast<int>(std::lround(extent / bin)));
-}
+int bin_count(double extent, double bin) { return std::max(1, static_cast<int>(std::lround(extent / bin))); }
 
 std::vector<double> centres(int n, double extent) {
   std::vector<double> c(static_cast<std::size_t>(n));
@@ -21,7 +19,9 @@ std::vector<double> centres(int n, double extent) {
 }  // namespace
 
 BedAnalysis::BedAnalysis(const Scene& scene)
-    : settings_(scene.analysis), gas_(scene.gas), box_(scene.box),
+    : settings_(scene.analysis),
+      gas_(scene.gas),
+      box_(scene.box),
       frame_dt_(scene.timeseries_interval),
       cells_(scene.box, scene.analysis.mixing_cells) {
   bins_x_ = bin_count(box_.x(), settings_.bin);
@@ -75,8 +75,7 @@ LaceyIndex BedAnalysis::observe(const ParticleStore& p, const Diagnostics& d) {
   mixing_paper_.push_back(m.index_paper);
   // Half a frame of slack so that records at the window's ends count.
   const double slack = 0.5 * frame_dt_;
-  if (d.time >= settings_.average_start - slack && d.time <= settings_.average_end + slack)
-    accumulate(p);
+  if (d.time >= settings_.average_start - slack && d.time <= settings_.average_end + slack) accumulate(p);
   return m;
 }
 
@@ -108,7 +107,8 @@ void BedAnalysis::accumulate(const ParticleStore& p) {
   for (std::size_t i = 0; i < n; ++i) {
     const int k = std::clamp(static_cast<int>(std::floor(p.z[i] / wz)), 0, bins_z_ - 1);
     add(static_cast<std::size_t>(k) * static_cast<std::size_t>(bins_x_) +
-            static_cast<std::size_t>(x_bin(p.x[i])), i);
+            static_cast<std::size_t>(x_bin(p.x[i])),
+        i);
   }
   map_.add_frame(sx_, sy_, sz_, n_);
 }
@@ -123,10 +123,11 @@ BedResults BedAnalysis::results() const {
   const double slack = 0.5 * frame_dt_;
   const double t0 = r.window_start - slack, t1 = r.window_end + slack;
   const WindowSeries series{time_, pressure_drop_, face_pressure_drop_, bed_height_, mixing_, mixing_paper_};
-  r.figures = window_figures(series, {t0, t1, frame_dt_, settings_.spectrum_segment, settings_.spectrum_segment_long});
+  r.figures = window_figures(
+      series, {t0, t1, frame_dt_, settings_.spectrum_segment, settings_.spectrum_segment_long});
   r.mixing_start = mixing_.empty() ? 0.0 : mixing_.front();
-  r.mixing_time = mixing_time(time_, mixing_, r.figures.frames, r.figures.mixing_final.value,
-                              settings_.mixing_plateau);
+  r.mixing_time =
+      mixing_time(time_, mixing_, r.figures.frames, r.figures.mixing_final.value, settings_.mixing_plateau);
 
   // The ramp: the last segment of the inflow schedule along which U falls.
   const auto& in = gas_.inflow;

@@ -21,8 +21,7 @@ void CellGrid::configure(const Vec3& box, double min_width) {
     for (int iy = 0; iy < n_[1]; ++iy)
       for (int ix = 0; ix < n_[0]; ++ix) {
         const int lin = (iz * n_[1] + iy) * n_[0] + ix;
-        code[lin] = kernels::morton_code(static_cast<std::uint32_t>(ix),
-                                         static_cast<std::uint32_t>(iy),
+        code[lin] = kernels::morton_code(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy),
                                          static_cast<std::uint32_t>(iz));
       }
   std::iota(by_code.begin(), by_code.end(), 0);

@@ -109,8 +109,7 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
     const double v_rn = vr_x * nx + vr_y * ny + vr_z * nz;
     const double vt_x = vr_x - v_rn * nx, vt_y = vr_y - v_rn * ny, vt_z = vr_z - v_rn * nz;
     // Equal spheres: the same operations on the same masses, once.
-    const double sqrt_m =
-        Uniform ? sqrt_m_u : std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
+    const double sqrt_m = Uniform ? sqrt_m_u : std::sqrt(L.m_i[c] * L.m_j[c] / (L.m_i[c] + L.m_j[c]));
 
     // Normal force, clamped at zero.
     const double f_trial = k_n * -gap + eta_n1 * sqrt_m * v_rn;
@@ -224,9 +223,8 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
 // before its epilogues; apart(k) may touch only pair k's own state (not what the screen
 // reads: positions, radii, the list). Without Bridges v_rn is not stored.
 template <bool Bridges, class Apart, class Epilogue>
-void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
-                   FirstMembers& first, ContactLanes& L, Apart&& apart,
-                   Epilogue&& epilogue) {
+void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
+                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;

@@ -54,10 +54,9 @@ void place_random(const Scene& scene, ParticleStore& p, Random& rng) {
   std::size_t attempts = 0;
   for (std::size_t i = 0; i < p.size();) {
     if (++attempts > max_attempts)
-      throw PackingError("particles.count",
-                         "random insertion placed only " + std::to_string(i) + " of " +
-                             std::to_string(p.size()) +
-                             " particles; enlarge packing.region or use fewer particles");
+      throw PackingError("particles.count", "random insertion placed only " + std::to_string(i) + " of " +
+                                                std::to_string(p.size()) +
+                                                " particles; enlarge packing.region or use fewer particles");
     const Vec3 q(rng.uniform(pk.region_min.x(), pk.region_max.x()),
                  rng.uniform(pk.region_min.y(), pk.region_max.y()),
                  rng.uniform(pk.region_min.z(), pk.region_max.z()));
@@ -89,8 +88,7 @@ std::size_t lattice_site_count(const Scene& scene) {
   const Packing& pk = scene.packing;
   std::size_t total = 1;
   for (int a = 0; a < 3; ++a)
-    total *= static_cast<std::size_t>(
-        sites_along(pk.region_min[a], pk.region_max[a], pk.lattice_spacing));
+    total *= static_cast<std::size_t>(sites_along(pk.region_min[a], pk.region_max[a], pk.lattice_spacing));
   return total;
 }
 
@@ -99,13 +97,13 @@ void place_particles(const Scene& scene, ParticleStore& p) {
   set_constants(scene, p);
   Random rng(scene.packing.seed);
   if (scene.packing.method == PackingMethod::File)
-    throw PackingError("packing.method", "a snapshot file is loaded by the case runner "
-                                         "(io/initial_state), not by the engine");
+    throw PackingError("packing.method",
+                       "a snapshot file is loaded by the case runner "
+                       "(io/initial_state), not by the engine");
   if (scene.packing.method == PackingMethod::Lattice) {
     if (lattice_site_count(scene) < p.size())
       throw PackingError("particles.count", "the lattice in packing.region holds only " +
-                                                std::to_string(lattice_site_count(scene)) +
-                                                " sites");
+                                                std::to_string(lattice_site_count(scene)) + " sites");
     place_lattice(scene, p);
   } else {
     place_random(scene, p, rng);

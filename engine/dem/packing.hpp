@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/state/particle_store.hpp"
 
 namespace wetbed {
 

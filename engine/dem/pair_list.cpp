@@ -35,8 +35,8 @@ void index_second_members(std::size_t n, PairList& list) {
     list.rev_pair[--list.rev_offset[list.second[k]]] = static_cast<std::int32_t>(k);
 }
 
-void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach,
-                     PairList& list, PairListWorkspace& work) {
+void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach, PairList& list,
+                     PairListWorkspace& work) {
   const std::size_t n = particles.size();
   const std::size_t nb = block_count(n, particles_per_block);
   work.block_partners.resize(nb);
@@ -48,8 +48,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   // higher Morton rank (each pair of neighbouring cells is visited from one side only).
   // Particles are stored in cell order at each reorder, so the first member is mostly the
   // one earlier in memory, as the force passes like it.
-  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
-                                             std::size_t b) {
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     std::vector<std::int32_t>& out = work.block_partners[b];
     out.clear();
     // Raw pointers: the writes to `out` would otherwise make the compiler reload every
@@ -93,8 +92,8 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
           const std::int32_t j = member[m];
           const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
           const double cut = ri + radius[j] + reach;
-          const bool keep = (dx * dx + dy * dy + dz * dz < cut * cut) &
-                            (!own_cell | (static_cast<std::size_t>(j) > i));
+          const bool keep =
+              (dx * dx + dy * dy + dz * dz < cut * cut) & (!own_cell | (static_cast<std::size_t>(j) > i));
           found_at[found] = j;
           found += keep;
         }
@@ -111,19 +110,16 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   std::partial_sum(list.offset.begin(), list.offset.end(), list.offset.begin());
   const std::size_t total = static_cast<std::size_t>(list.offset[n]);
   list.second.resize(total);
-  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end,
-                                             std::size_t b) {
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     const std::vector<std::int32_t>& partners = work.block_partners[b];
     std::size_t src = 0;
     for (std::size_t i = begin; i < end; ++i)
-      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
-        list.second[k] = partners[src++];
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) list.second[k] = partners[src++];
   });
   index_second_members(n, list);
 }
 
-void build_pair_list_brute_force(const ParticleStore& particles, double reach,
-                                 PairList& list) {
+void build_pair_list_brute_force(const ParticleStore& particles, double reach, PairList& list) {
   const std::size_t n = particles.size();
   list.second.clear();
   list.offset.assign(n + 1, 0);

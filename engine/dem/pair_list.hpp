@@ -32,8 +32,12 @@ struct PairForce {
   float fx, fy, fz, tx, ty, tz;
   PairForce() = default;
   constexpr PairForce(double f_x, double f_y, double f_z, double t_x, double t_y, double t_z)
-      : fx(static_cast<float>(f_x)), fy(static_cast<float>(f_y)), fz(static_cast<float>(f_z)),
-        tx(static_cast<float>(t_x)), ty(static_cast<float>(t_y)), tz(static_cast<float>(t_z)) {}
+      : fx(static_cast<float>(f_x)),
+        fy(static_cast<float>(f_y)),
+        fz(static_cast<float>(f_z)),
+        tx(static_cast<float>(t_x)),
+        ty(static_cast<float>(t_y)),
+        tz(static_cast<float>(t_z)) {}
 };
 
 struct PairList {
@@ -63,7 +67,10 @@ class FirstMembers {
  public:
   static constexpr std::size_t window = 256;
   FirstMembers(const PairList& list, std::size_t from)
-      : offset_(list.offset.data()), total_(list.size()), begin_(from), end_(from),
+      : offset_(list.offset.data()),
+        total_(list.size()),
+        begin_(from),
+        end_(from),
         last_(from < list.size() ? list.first_of(from) : 0) {}
   std::int32_t operator()(std::size_t k) {
     assert(k >= begin_ && k < total_);
@@ -102,13 +109,12 @@ struct PairListWorkspace {
 
 // Cell-list build. `grid` must be binned for the current positions and its cells at
 // least 2 R_max + reach wide.
-void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach,
-                     PairList& list, PairListWorkspace& work);
+void build_pair_list(const ParticleStore& particles, const CellGrid& grid, double reach, PairList& list,
+                     PairListWorkspace& work);
 
 // O(N^2) reference build with the same inclusion rule, pairs as (i, j), i < j, ordered by
 // i, then j. A test oracle (compared as a set of unordered pairs).
-void build_pair_list_brute_force(const ParticleStore& particles, double reach,
-                                 PairList& list);
+void build_pair_list_brute_force(const ParticleStore& particles, double reach, PairList& list);
 
 // Fill the reverse index from first/second (used by both builds).
 void index_second_members(std::size_t particle_count, PairList& list);

@@ -67,8 +67,7 @@ void PairCarry::sort(std::span<const std::int32_t> place_of, std::size_t new_pai
   from_.resize(new_pairs);
 }
 
-bool PairCarry::find(std::int32_t i, std::int32_t j, std::int32_t id_i, std::int32_t id_j,
-                     std::size_t k) {
+bool PairCarry::find(std::int32_t i, std::int32_t j, std::int32_t id_i, std::int32_t id_j, std::size_t k) {
   const std::int32_t g = std::min(i, j), other = i < j ? id_j : id_i;
   for (std::int32_t at = group_[g]; at < group_[g + 1]; ++at) {
     Record r;

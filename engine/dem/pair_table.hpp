@@ -62,8 +62,8 @@ class PairCarry {
  public:
   // Step 1. Entry k of `table` is pair k of `pairs`, whose particles `id` names; `buffer`
   // has at least table.size() entries. Returns the number of live entries.
-  std::size_t collect(const PairTable& table, const PairList& pairs,
-                      std::span<const std::int32_t> id, std::span<PairForce> buffer);
+  std::size_t collect(const PairTable& table, const PairList& pairs, std::span<const std::int32_t> id,
+                      std::span<PairForce> buffer);
   // Step 2. `place_of` maps an id to its place now (ids 0..place_of.size()-1); the new
   // list has `new_pairs` pairs.
   void sort(std::span<const std::int32_t> place_of, std::size_t new_pairs);
@@ -82,14 +82,14 @@ class PairCarry {
   struct Live {  // step 1: a live entry's ids and its index in the old table
     std::int32_t id_a, id_b, entry, unused;
   };
-  struct Record {  // step 2: a live entry in the group of one particle
+  struct Record {           // step 2: a live entry in the group of one particle
     std::int32_t other_id;  // the pair's other particle
     std::int32_t entry;     // its index in the old table
   };
   std::byte* bytes_ = nullptr;  // the buffer
   std::size_t capacity_ = 0;    // its size, bytes
   std::size_t live_ = 0;
-  std::vector<std::int32_t> group_;  // place p's records: [group_[p], group_[p + 1])
+  std::vector<std::int32_t> group_;   // place p's records: [group_[p], group_[p + 1])
   AlignedVector<std::int32_t> from_;  // new pair k's old entry, or -1
   AlignedVector<double> spare_;       // step 4's spare columns
   AlignedVector<std::uint8_t> spare_flags_;

@@ -38,17 +38,16 @@ struct WallTally {
   double floor_force = 0.0;   // normal force of the floor on the block, N
   Vec3 force = Vec3::Zero();  // all wall forces on the block, N
   std::int32_t contacts = 0;
-  std::int64_t clamps = 0;    // normal forces clamped at 0
+  std::int64_t clamps = 0;  // normal forces clamped at 0
   BridgeTally bridges;
   WorstOverlap worst;
 };
 
 // Particle i against the nearer wall of axis A, adding to its force f and torque t.
 template <int A, bool WallBridges>
-inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size_t i,
-                                                     const WallPass& w, double r, const Vec3& pos,
-                                                     const Vec3& v, const Vec3& omega,
-                                                     double wall_volume, double wall_h_cr,
+inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size_t i, const WallPass& w,
+                                                     double r, const Vec3& pos, const Vec3& v,
+                                                     const Vec3& omega, double wall_volume, double wall_h_cr,
                                                      WallTally& tally, Vec3& f, Vec3& t) {
   const bool low = pos[A] < 0.5 * w.box[A];
   const bool floor = A == 2 && low;
@@ -78,8 +77,7 @@ inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size
   double f_n = 0.0;
   Vec3 f_t = Vec3::Zero();
   if (gap < 0.0) {
-    if (-gap > tally.worst.fraction * r)
-      tally.worst = {-gap / r, static_cast<std::int64_t>(3 * i) + A};
+    if (-gap > tally.worst.fraction * r) tally.worst = {-gap / r, static_cast<std::int64_t>(3 * i) + A};
     bool clamped = false;
     const double sqrt_m = std::sqrt(p.mass[i]);  // here only: most particles touch no wall
     const ContactConstants& c = w.c;
@@ -89,16 +87,16 @@ inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size
     s[a1] = spring_1;
     s[a2] = spring_2;
     bool sliding = false;
-    f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu,
-                                            f_n, w.spring_dt, sliding);
+    f_t = kernels::tangential_contact_force(s, n, v_rt, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                            w.spring_dt, sliding);
     spring_1 = s[a1];
     spring_2 = s[a2];
     ++tally.contacts;
   }
   if constexpr (WallBridges) {
     if (bridged) {
-      const BridgeForce bf = wall_bridge_force(w.bc, w.implicit, r, gap, wall_volume, v_rn, v_rt,
-                                               w.spring_dt, tally.bridges);
+      const BridgeForce bf =
+          wall_bridge_force(w.bc, w.implicit, r, gap, wall_volume, v_rn, v_rt, w.spring_dt, tally.bridges);
       f_n += bf.f_n;
       f_t += bf.f_t;
     }
@@ -113,9 +111,9 @@ inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size
 // Particle i against the walls of the axes whose bit is set in `axes` (bit a: axis a), in
 // the order x, y, z.
 template <bool WallBridges>
-inline __attribute__((always_inline)) void wall_contacts(ParticleStore& p, std::size_t i,
-                                                         std::int64_t axes, const WallPass& w,
-                                                         WallTally& tally, Vec3& f, Vec3& t) {
+inline __attribute__((always_inline)) void wall_contacts(ParticleStore& p, std::size_t i, std::int64_t axes,
+                                                         const WallPass& w, WallTally& tally, Vec3& f,
+                                                         Vec3& t) {
   const double r = p.radius[i];
   const Vec3 pos = p.position(i);
   const Vec3 v = p.velocity(i);

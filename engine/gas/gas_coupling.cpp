@@ -80,9 +80,8 @@ void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
   std::fill(solid_volume_.begin(), solid_volume_.end(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double v = sphere_volume(p.radius[i]);
-    for_cells(stencil(p.x[i], p.y[i], p.z[i]), [&](int c, double w) {
-      solid_volume_[static_cast<std::size_t>(c)] += w * v;
-    });
+    for_cells(stencil(p.x[i], p.y[i], p.z[i]),
+              [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; });
   }
   const double vc = grid_.cell_volume();
   std::vector<double>& eps = solver_.eps;
@@ -269,20 +268,23 @@ void GasCoupling::solve(double t, double dt, const FaceFields*& u, const FaceFie
 Vec3 GasCoupling::gas_velocity_at(const Vec3& x) const {
   Vec3 u = Vec3::Zero();
   for (int a = 0; a < 3; ++a)
-    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
+    for_faces(stencil(x.x(), x.y(), x.z()), a,
+              [&](int f, double w) { u[a] += w * solver_.u[a][static_cast<std::size_t>(f)]; });
   return u;
 }
 
 Vec3 GasCoupling::pressure_gradient_at(const Vec3& x) const {
   Vec3 g = Vec3::Zero();
   for (int a = 0; a < 3; ++a)
-    for_faces(stencil(x.x(), x.y(), x.z()), a, [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
+    for_faces(stencil(x.x(), x.y(), x.z()), a,
+              [&](int f, double w) { g[a] += w * solver_.grad_p[a][static_cast<std::size_t>(f)]; });
   return g;
 }
 
 double GasCoupling::void_fraction_at(const Vec3& x) const {
   double e = 0.0;
-  for_cells(stencil(x.x(), x.y(), x.z()), [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
+  for_cells(stencil(x.x(), x.y(), x.z()),
+            [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
   return e;
 }
 

@@ -24,8 +24,8 @@
 
 #include "engine/gas/gas_grid.hpp"
 #include "engine/gas/gas_solver.hpp"
-#include "engine/state/particle_store.hpp"
 #include "engine/scene.hpp"
+#include "engine/state/particle_store.hpp"
 #include "engine/state/state_archive.hpp"
 #include "kernels/cic.hpp"
 
@@ -33,18 +33,18 @@ namespace wetbed {
 
 struct GasReport {
   GasStepStats solve;
-  double time = 0.0;                  // start of the gas step, s
-  double superficial_velocity = 0.0;  // U at that time, m/s
-  double pressure_drop = 0.0;         // bottom minus top cell layer, Pa
-  double face_pressure_drop = 0.0;    // distributor face minus outlet face, Pa
-  double min_eps = 1.0, max_eps = 1.0;  // over cells, after the clamp
-  std::int64_t eps_clamps = 0;        // cells clamped at eps_min, summed over steps
+  double time = 0.0;                      // start of the gas step, s
+  double superficial_velocity = 0.0;      // U at that time, m/s
+  double pressure_drop = 0.0;             // bottom minus top cell layer, Pa
+  double face_pressure_drop = 0.0;        // distributor face minus outlet face, Pa
+  double min_eps = 1.0, max_eps = 1.0;    // over cells, after the clamp
+  std::int64_t eps_clamps = 0;            // cells clamped at eps_min, summed over steps
   Vec3 drag_on_particles = Vec3::Zero();  // sum of particle drag forces, N
   Vec3 drag_on_gas = Vec3::Zero();        // sum over faces of V_f (A u - B), N
-  std::int64_t steps = 0;             // gas steps so far
-  std::int64_t cfl_substepped = 0;    // of them, solved in sub-steps (gas.max_cfl)
-  std::int64_t solves = 0;            // gas solves so far, sub-steps counted
-  int last_substeps = 1;              // sub-steps of the last gas step
+  std::int64_t steps = 0;                 // gas steps so far
+  std::int64_t cfl_substepped = 0;        // of them, solved in sub-steps (gas.max_cfl)
+  std::int64_t solves = 0;                // gas solves so far, sub-steps counted
+  int last_substeps = 1;                  // sub-steps of the last gas step
 };
 
 class GasCoupling {
@@ -79,7 +79,7 @@ class GasCoupling {
   template <class F>
   void for_faces(const Stencil& s, int a, F&& f) const;  // f(face, weight), 8 corners
   template <class F>
-  void for_cells(const Stencil& s, F&& f) const;         // f(cell, weight), void fraction
+  void for_cells(const Stencil& s, F&& f) const;  // f(cell, weight), void fraction
   void deposit_void_fraction(const ParticleStore& p);
   // Step 4: the gas solve(s) of a step; returns the fields the particles feel.
   using FaceFields = std::array<std::vector<double>, 3>;
@@ -88,8 +88,8 @@ class GasCoupling {
   Scene scene_;
   GasGrid grid_;
   GasSolver solver_;
-  std::vector<double> c_p_, eps_p_;    // per particle: drag coefficient c_i, eps_i
-  std::vector<double> solid_volume_;   // per cell, m^3
+  std::vector<double> c_p_, eps_p_;   // per particle: drag coefficient c_i, eps_i
+  std::vector<double> solid_volume_;  // per cell, m^3
   std::vector<Vec3> block_drag_;
   std::vector<double> eps_start_, eps_end_;  // sub-stepping buffers
   FaceFields u_mean_, grad_p_mean_;

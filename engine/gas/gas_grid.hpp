@@ -10,8 +10,8 @@
 namespace wetbed {
 
 struct GasGrid {
-  std::array<int, 3> n{0, 0, 0};       // cells per axis
-  std::array<double, 3> h{0, 0, 0};    // cell size per axis, m
+  std::array<int, 3> n{0, 0, 0};     // cells per axis
+  std::array<double, 3> h{0, 0, 0};  // cell size per axis, m
 
   GasGrid() = default;
   GasGrid(const Vec3& box, const int cells[3]) {
@@ -47,9 +47,13 @@ struct GasGrid {
   bool free_face(int a, int m) const { return m >= first_free(a) && m <= last_free(a); }
   // f(idx, flat) over every cell, or every face of component a, in storage order (x fastest).
   template <class F>
-  void for_each_cell(F&& f) const { for_each_index(n, f); }
+  void for_each_cell(F&& f) const {
+    for_each_index(n, f);
+  }
   template <class F>
-  void for_each_face(int a, F&& f) const { for_each_index(face_dims(a), f); }
+  void for_each_face(int a, F&& f) const {
+    for_each_index(face_dims(a), f);
+  }
 
   // Control volume of a face (the half cell of the outlet face), m^3.
   double face_volume(int a, int m) const {

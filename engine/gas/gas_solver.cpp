@@ -47,7 +47,9 @@ void GasSolver::build_patterns() {
         std::array<int, 3> nb = idx;
         ++nb[b];
         const bool exists = b == a ? nb[a] <= grid_.last_free(a) : nb[b] < grid_.n[b];
-        if (exists) edges.emplace_back(r, row_of_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]);
+        if (exists)
+          edges.emplace_back(r,
+                             row_of_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]);
       }
     });
     // The velocity rows are dominated by rho eps/dt + A: Jacobi-preconditioned CG needs a
@@ -195,8 +197,7 @@ std::vector<double> GasSolver::continuity_residual(double dt, double superficial
         double flux = 0.0;
         if (grid_.free_face(a, q[a]))
           flux = face_eps(eps, a, q) * u[a][static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]))];
-        else if (a == 2 && q[a] == 0)
-          flux = superficial_velocity;
+        else if (a == 2 && q[a] == 0) flux = superficial_velocity;
         r += (side ? flux : -flux) / grid_.h[a];
       }
     res[cs] = r;
@@ -245,9 +246,8 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
       std::array<int, 3> lo = idx;
       --lo[a];
       const double phi_lo = phi_[grid_.cell(lo[0], lo[1], lo[2])];
-      const double grad = idx[a] < n[a]
-                              ? (phi_[grid_.cell(idx[0], idx[1], idx[2])] - phi_lo) / h[a]
-                              : -phi_lo / (0.5 * h[a]);
+      const double grad =
+          idx[a] < n[a] ? (phi_[grid_.cell(idx[0], idx[1], idx[2])] - phi_lo) / h[a] : -phi_lo / (0.5 * h[a]);
       const std::size_t fs = static_cast<std::size_t>(f);
       u[a][fs] -= face_eps(eps, a, idx) / momentum_diag_[a][fs] * grad;
     });
@@ -263,8 +263,9 @@ void GasSolver::update_pressure_gradient() {
       --lo[a];
       const double p_lo = p[static_cast<std::size_t>(grid_.cell(lo[0], lo[1], lo[2]))];
       grad_p[a][static_cast<std::size_t>(f)] =
-          idx[a] < n[a] ? (p[static_cast<std::size_t>(grid_.cell(idx[0], idx[1], idx[2]))] - p_lo) / grid_.h[a]
-                        : -p_lo / (0.5 * grid_.h[a]);
+          idx[a] < n[a]
+              ? (p[static_cast<std::size_t>(grid_.cell(idx[0], idx[1], idx[2]))] - p_lo) / grid_.h[a]
+              : -p_lo / (0.5 * grid_.h[a]);
     });
 }
 

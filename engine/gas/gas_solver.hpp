@@ -25,18 +25,18 @@
 #include <vector>
 
 #include "engine/gas/gas_grid.hpp"
-#include "engine/scene.hpp"
 #include "engine/gas/sparse_spd.hpp"
+#include "engine/scene.hpp"
 
 namespace wetbed {
 
 struct GasStepStats {
-  int momentum_iterations = 0;   // summed over the three components
+  int momentum_iterations = 0;     // summed over the three components
   double momentum_residual = 0.0;  // largest relative residual of the three
   int pressure_iterations = 0;
   double pressure_residual = 0.0;
-  double mass_residual = 0.0;    // max over cells of |d(eps)/dt + div(eps u)| h_z, m/s
-  double cfl = 0.0;              // max over faces of |u| dt / h
+  double mass_residual = 0.0;  // max over cells of |d(eps)/dt + div(eps u)| h_z, m/s
+  double cfl = 0.0;            // max over faces of |u| dt / h
   bool converged = true;
 };
 

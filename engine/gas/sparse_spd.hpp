@@ -37,8 +37,7 @@ class SparseSpd {
 
   // Writes the refilled values into the matrix and solves A x = b (x holds the initial
   // guess for the iterative solvers). Returns false if the solver failed.
-  bool solve(const Vector& b, Vector& x, double tolerance, int max_iterations,
-             LinearSolveStats& stats);
+  bool solve(const Vector& b, Vector& x, double tolerance, int max_iterations, LinearSolveStats& stats);
 
   const Matrix& matrix() const { return a_; }
 

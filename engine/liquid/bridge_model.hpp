@@ -15,7 +15,7 @@ struct BridgeConstants {
   double liquid_per_volume = 0.0;  // V*
   double half_bridges = 12.0;      // 1 / the bridge volume fraction (12 exactly for 1/12)
   double gamma = 0.0, theta = 0.0, mu = 0.0, h_min = 0.0;
-  kernels::ContactAngle angle;  // cos and sin of theta
+  kernels::ContactAngle angle;     // cos and sin of theta
   bool contact_formation = false;  // BridgeFormation::Contact
   bool reduced_lubrication = false;
   bool wall_bridges = false;
@@ -50,9 +50,9 @@ struct BridgeConstants {
       c.uniform_wall_volume = c.wall_volume(uniform_radius);
       c.uniform_wall_h_cr = kernels::rupture_distance(c.theta, c.uniform_wall_volume);
       const double r = uniform_radius;
-      c.pair_at_h_min = c.at_h_min<false>(kernels::bridge_radius(r, r),
-                                          kernels::lubrication_radius(r, r, c.reduced_lubrication),
-                                          c.uniform_volume);
+      c.pair_at_h_min =
+          c.at_h_min<false>(kernels::bridge_radius(r, r),
+                            kernels::lubrication_radius(r, r, c.reduced_lubrication), c.uniform_volume);
       c.wall_at_h_min = c.at_h_min<true>(r, r, c.uniform_wall_volume);
     }
     return c;
@@ -121,8 +121,8 @@ struct BridgeConstants {
 // (contact convention: positive pushes apart) and the tangential viscous force, with the
 // power each part takes out of the relative motion.
 struct BridgeForce {
-  double f_n = 0.0;        // capillary + normal viscous, N
-  Vec3 f_t = Vec3::Zero(); // tangential viscous, N
+  double f_n = 0.0;              // capillary + normal viscous, N
+  Vec3 f_t = Vec3::Zero();       // tangential viscous, N
   double capillary_power = 0.0;  // -(work rate of the capillary force), W
   double viscous_power = 0.0;    // -(work rate of the viscous forces), W (>= 0)
   double c_n = 0.0, c_t = 0.0;   // the viscous coefficients at this gap, N s/m
@@ -133,8 +133,8 @@ struct BridgeForce {
 // Viscous = false (implicit lubrication, Simulation::relax_lubrication): the capillary
 // force only, with the viscous coefficients returned for the implicit update.
 template <bool Wall, bool Viscous = true>
-inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, double r_lub,
-                                double volume, double v_rn, const Vec3& v_rt) {
+inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, double r_lub, double volume,
+                                double v_rn, const Vec3& v_rt) {
   const double h_eff = std::max(h, c.h_min);
   BridgeForce b;
   const BridgeConstants::AtHmin& at = Wall ? c.wall_at_h_min : c.pair_at_h_min;

@@ -12,9 +12,9 @@ namespace wetbed {
 // same gap returns.
 struct BridgeTally {
   std::int64_t formed = 0, ruptured = 0;
-  std::int64_t alive = 0;        // at the last step (not summed over steps)
-  std::int64_t evaluations = 0;  // bridge force evaluations (proves a dry scene has none)
-  std::int64_t h_min_clamps = 0; // evaluations at a gap below H_min (forces use H_min)
+  std::int64_t alive = 0;         // at the last step (not summed over steps)
+  std::int64_t evaluations = 0;   // bridge force evaluations (proves a dry scene has none)
+  std::int64_t h_min_clamps = 0;  // evaluations at a gap below H_min (forces use H_min)
   double capillary_work = 0.0, viscous_work = 0.0;
 
   // One bridge's step: whether it was there before and is now.
@@ -51,8 +51,8 @@ struct BridgeTally {
 
 // The bridge of one pair within reach (gap h between spheres r_i, r_j): whether it exists
 // after this step, counted in the tally; `volume` is set for its force.
-inline bool pair_bridge_exists(const BridgeConstants& bc, double r_i, double r_j, double h,
-                               bool before, BridgeTally& tally, double& volume) {
+inline bool pair_bridge_exists(const BridgeConstants& bc, double r_i, double r_j, double h, bool before,
+                               BridgeTally& tally, double& volume) {
   double h_cr = 0.0;
   bc.pair_geometry(r_i, r_j, volume, h_cr);
   const bool now = bc.exists(h, h_cr, before);
@@ -63,9 +63,9 @@ inline bool pair_bridge_exists(const BridgeConstants& bc, double r_i, double r_j
 // The force of an existing pair bridge, tallied for a step of dt. Implicit lubrication
 // (Simulation::relax_lubrication) takes the viscous part: the force is then capillary only
 // and c_n, c_t carry the coefficients.
-inline BridgeForce pair_bridge_force(const BridgeConstants& bc, bool implicit, double r_i,
-                                     double r_j, double h, double volume, double v_rn,
-                                     const Vec3& v_rt, double dt, BridgeTally& tally) {
+inline BridgeForce pair_bridge_force(const BridgeConstants& bc, bool implicit, double r_i, double r_j,
+                                     double h, double volume, double v_rn, const Vec3& v_rt, double dt,
+                                     BridgeTally& tally) {
   const double r_b = kernels::bridge_radius(r_i, r_j);
   const double r_lub = kernels::lubrication_radius(r_i, r_j, bc.reduced_lubrication);
   const BridgeForce bf = implicit ? bridge_force<false, false>(bc, h, r_b, r_lub, volume, v_rn, v_rt)

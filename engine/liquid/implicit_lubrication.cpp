@@ -7,8 +7,8 @@
 
 namespace wetbed {
 
-void ImplicitLubrication::relax(double h, ParticleStore& p, const PairList& pairs,
-                                const BridgeConstants& bc, const Vec3& box, bool rotation) {
+void ImplicitLubrication::relax(double h, ParticleStore& p, const PairList& pairs, const BridgeConstants& bc,
+                                const Vec3& box, bool rotation) {
   // Serial, in list order and then particle order: each bridge sees the velocities its
   // predecessors left, so the result is the same for any thread count, and a particle
   // held by many bridges is relaxed by each in turn (every update only takes energy out:
@@ -66,7 +66,7 @@ void ImplicitLubrication::relax(double h, ParticleStore& p, const PairList& pair
         Vec3 n = Vec3::Zero();
         n[a] = low ? -1.0 : 1.0;
         relax_one(i, i, true, n, kernels::viscous_normal_coefficient(h_eff, r, bc.mu),
-              kernels::viscous_tangential_coefficient(h_eff, r, bc.mu));
+                  kernels::viscous_tangential_coefficient(h_eff, r, bc.mu));
       }
     }
   }

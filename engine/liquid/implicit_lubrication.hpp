@@ -28,8 +28,8 @@ class ImplicitLubrication {
   // Every bridge's viscous impulse over h: the pairs in list order, then the wall bridges
   // in particle order, one after another (each sees the velocities its predecessors left:
   // the same result for any thread count). Adds the energy taken out to work().
-  void relax(double h, ParticleStore& p, const PairList& pairs, const BridgeConstants& bc,
-             const Vec3& box, bool rotation);
+  void relax(double h, ParticleStore& p, const PairList& pairs, const BridgeConstants& bc, const Vec3& box,
+             bool rotation);
 
   double work() const { return work_; }  // J since t = 0
   // The state a checkpoint holds.

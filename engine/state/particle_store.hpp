@@ -45,10 +45,20 @@ class ParticleStore {
   double inverse_inertia(std::size_t i) const { return inverse_inertia_of(mass[i], radius[i]); }
   // 1/I of a solid sphere: the one expression every pass uses, so that all give the same bits.
   static double inverse_inertia_of(double m, double r) { return 1.0 / (0.4 * m * r * r); }
-  void set_position(std::size_t i, const Vec3& p) { x[i] = p.x(); y[i] = p.y(); z[i] = p.z(); }
-  void set_velocity(std::size_t i, const Vec3& v) { vx[i] = v.x(); vy[i] = v.y(); vz[i] = v.z(); }
+  void set_position(std::size_t i, const Vec3& p) {
+    x[i] = p.x();
+    y[i] = p.y();
+    z[i] = p.z();
+  }
+  void set_velocity(std::size_t i, const Vec3& v) {
+    vx[i] = v.x();
+    vy[i] = v.y();
+    vz[i] = v.z();
+  }
   void set_angular_velocity(std::size_t i, const Vec3& w) {
-    wx[i] = w.x(); wy[i] = w.y(); wz[i] = w.z();
+    wx[i] = w.x();
+    wy[i] = w.y();
+    wz[i] = w.z();
   }
 
   // Permute every array together: afterwards, new index k holds what old index
@@ -67,12 +77,12 @@ class ParticleStore {
   // allocated, so a dry scene carries none.
   template <class F>
   void for_each_named_array(F&& f) {
-    static const char* const names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy",
-                                        "fz", "tx", "ty", "tz", "radius", "mass", "x_ref",
-                                        "y_ref", "z_ref"};
+    static const char* const names[] = {"x",  "y",      "z",    "vx",    "vy",    "vz",   "wx",
+                                        "wy", "wz",     "fx",   "fy",    "fz",    "tx",   "ty",
+                                        "tz", "radius", "mass", "x_ref", "y_ref", "z_ref"};
     int k = 0;
-    for (Reals* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                     &radius, &mass, &x_ref, &y_ref, &z_ref})
+    for (Reals* a : {&x,  &y,  &z,  &vx, &vy, &vz,     &wx,   &wy,    &wz,    &fx,
+                     &fy, &fz, &tx, &ty, &tz, &radius, &mass, &x_ref, &y_ref, &z_ref})
       f(names[k++], *a);
     static const char* const springs[3][2] = {{"wall_spring_xy", "wall_spring_xz"},
                                               {"wall_spring_yz", "wall_spring_yx"},

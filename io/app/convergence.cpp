@@ -15,13 +15,13 @@
 
 #include "engine/analysis/analysis.hpp"
 #include "io/analysis_output.hpp"
-#include "io/case_file.hpp"
-#include "io/hdf5.hpp"
 #include "io/app/interrupt.hpp"
-#include "io/json.hpp"
-#include "io/text_file.hpp"
 #include "io/app/runner.hpp"
 #include "io/app/sweep_plan.hpp"
+#include "io/case_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/json.hpp"
+#include "io/text_file.hpp"
 
 namespace wetbed::io {
 
@@ -36,10 +36,10 @@ struct Setting {
   std::string out_dir, h5;
   double wall = 0.0;
   bool ok = false;
-  bool earlier = false;    // completed by an earlier study with the same resolved case
+  bool earlier = false;  // completed by an earlier study with the same resolved case
   std::vector<std::pair<std::string, double>> observables;  // name, value or NaN
   std::vector<double> profile;                              // v_z at ~20 mm
-  double pressure_drop_se = std::nan("");  // standard error of the windowed mean, Pa
+  double pressure_drop_se = std::nan("");                   // standard error of the windowed mean, Pa
 };
 
 std::vector<std::string> split(const std::string& s, char c) {
@@ -101,7 +101,8 @@ struct Study {
 
 std::optional<Study> parse_vary(const ConvergenceOptions& options) {
   if (options.vary.size() != 1) {
-    fmt::print(stderr, "wetbed convergence: give exactly one --vary KEY=V1,V2,... (got {})\n", options.vary.size());
+    fmt::print(stderr, "wetbed convergence: give exactly one --vary KEY=V1,V2,... (got {})\n",
+               options.vary.size());
     return std::nullopt;
   }
   const std::string& spec = options.vary[0];
@@ -134,7 +135,8 @@ std::optional<Study> parse_vary(const ConvergenceOptions& options) {
     st.settings.push_back(s);
   }
   if (st.settings.size() < 3) {
-    fmt::print(stderr, "wetbed convergence: --vary needs at least three values (a reference and two to compare)\n");
+    fmt::print(stderr,
+               "wetbed convergence: --vary needs at least three values (a reference and two to compare)\n");
     return std::nullopt;
   }
   std::sort(st.settings.begin(), st.settings.end(),
@@ -164,7 +166,8 @@ std::vector<Entry> plan_runs(const std::string& case_path, const ConvergenceOpti
       if (!e.note.empty()) fmt::print(stderr, "[convergence] {}: {}\n", e.name, e.note);
       entries.push_back(std::move(e));
     } catch (const CaseError& e) {
-      for (const auto& p : e.problems()) problems.push_back(fmt::format("{} (with {} = {})", p, st.key, st.settings[k].text));
+      for (const auto& p : e.problems())
+        problems.push_back(fmt::format("{} (with {} = {})", p, st.key, st.settings[k].text));
     }
   }
   if (problems.empty()) return entries;
@@ -188,8 +191,8 @@ int run_settings(const ConvergenceOptions& options, Study& st, std::vector<Entry
       s.ok = s.earlier = true;
       s.wall = read_run_report(s.h5).wall_seconds;
       if (!options.quiet)
-        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", st.key, s.text, k + 1,
-                   st.settings.size(), s.wall);
+        fmt::print(stderr, "[convergence] {} = {} ({} of {}): done earlier ({:.1f} s)\n", st.key, s.text,
+                   k + 1, st.settings.size(), s.wall);
     } else {
       if (!options.quiet)
         fmt::print(stderr, "[convergence] {} = {} ({} of {})\n", st.key, s.text, k + 1, st.settings.size());
@@ -198,8 +201,8 @@ int run_settings(const ConvergenceOptions& options, Study& st, std::vector<Entry
     }
     if (s.ok) observe(s, particles);
     if (interrupt_signal() != 0) {  // Ctrl-C stops the study, not just the current run
-      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n", signal_name(interrupt_signal()),
-                 st.key, s.text);
+      fmt::print(stderr, "wetbed convergence: stopped by {} during {} = {}\n",
+                 signal_name(interrupt_signal()), st.key, s.text);
       return 128 + interrupt_signal();
     }
   }
@@ -290,8 +293,8 @@ Json table_row(const Errors& e, std::size_t k, std::string& csv) {
     const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
     const double o = e.order(k, q);
     fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
-                                 : fmt::format("{}{} ({})", e.below_noise(k, q) ? "~" : "", number(e.err[k][q]),
-                                               number(o)));
+                                 : fmt::format("{}{} ({})", e.below_noise(k, q) ? "~" : "",
+                                               number(e.err[k][q]), number(o)));
     csv += fmt::format(",{},{},{}", number(value), number(e.err[k][q]), number(o));
     run[e.names[q]] = json_number(value);
     run[e.names[q] + "_error"] = json_number(e.err[k][q]);
@@ -319,8 +322,8 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
   json["key"] = st.key;
   json["reference"] = st.settings.front().text;
   json["runs"] = Json::array();
-  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, st.key, st.settings.size(), st.key,
-             st.settings.front().text);
+  fmt::print("wetbed convergence {}: {} over {} (reference {} = {})\n", case_path, st.key, st.settings.size(),
+             st.key, st.settings.front().text);
   fmt::print("  {:>14} {:>10}", st.key, "wall (s)");
   for (const auto& n : e.names) fmt::print(" {:>26}", n + " err (order)");
   if (e.has_pressure_drop()) fmt::print(" {:>22}", "pressure_drop noise");
@@ -338,14 +341,19 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
   const std::string json_path = (fs::path(out) / "convergence.json").string();
   write_text_file((fs::path(out) / "convergence.csv").string(), csv);
   write_text_file(json_path, json_text(json));
-  fmt::print("  order on a row: from its error and the next coarser row's, log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
+  fmt::print(
+      "  order on a row: from its error and the next coarser row's, "
+      "log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
   if (e.has_pressure_drop())
-    fmt::print("  ~: below the noise, twice the standard error of the difference of two independent windowed "
-               "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
-               "order means nothing; an error far below it says the runs have not yet decorrelated from "
-               "their common start, not that they converged\n");
+    fmt::print(
+        "  ~: below the noise, twice the standard error of the difference of two independent windowed "
+        "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
+        "order means nothing; an error far below it says the runs have not yet decorrelated from "
+        "their common start, not that they converged\n");
   if (std::any_of(st.settings.begin(), st.settings.end(), [](const Setting& s) { return s.earlier; }))
-    fmt::print("  *: completed by an earlier study with the same resolved case, reused (its wall time as recorded)\n");
+    fmt::print(
+        "  *: completed by an earlier study with the same resolved case, reused (its wall time as "
+        "recorded)\n");
   fmt::print("  table   {}/convergence.csv, {}\n", out, json_path);
   return json_path;
 }
@@ -355,7 +363,8 @@ void draw_diagram(const std::string& json_path, const std::string& out) {
   const std::string script = std::string(WETBED_SOURCE_DIR) + "/scripts/plot_convergence.py";
   const std::string png = (fs::path(out) / "convergence.png").string();
   if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) return;
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
+  const std::string cmd =
+      fmt::format("/usr/bin/python3 '{}' '{}' -o '{}' > /dev/null 2>&1", script, json_path, png);
   if (std::system(cmd.c_str()) == 0) fmt::print("  diagram {}\n", png);
   else fmt::print("  diagram not drawn ({} failed; needs python3-matplotlib)\n", script);
 }
@@ -372,7 +381,8 @@ int run_convergence(const std::string& case_path, const ConvergenceOptions& opti
   if (entries.empty()) return exit_bad_input;
   if (const int rc = run_settings(options, st, entries); rc != exit_ok) return rc;
   if (!st.settings.front().ok) {
-    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", st.key, st.settings.front().text);
+    fmt::print(stderr, "wetbed convergence: the reference run ({} = {}) failed\n", st.key,
+               st.settings.front().text);
     return exit_run_failed;
   }
   const Errors errors(st);

@@ -44,8 +44,10 @@ bool FolderLock::acquire(const std::string& folder, std::string& why) {
     if (err == ENOLCK || err == ENOSYS || err == EOPNOTSUPP || err == EINVAL) {
       // A filesystem without locks (some network and FUSE mounts): the run goes on
       // unguarded rather than not at all.
-      why = fmt::format("{}: the filesystem cannot lock {} ({}): a second run into this folder "
-                        "would not be refused", folder, path, std::strerror(err));
+      why = fmt::format(
+          "{}: the filesystem cannot lock {} ({}): a second run into this folder "
+          "would not be refused",
+          folder, path, std::strerror(err));
       unlocked_ = true;
       if (fd_ >= 0) ::close(fd_);
       fd_ = fd;
@@ -55,15 +57,16 @@ bool FolderLock::acquire(const std::string& folder, std::string& why) {
     const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
     ::close(fd);
     if (err == EWOULDBLOCK)
-      why = fmt::format("{} is in use by another wetbed run (pid {}); wait for it to end, or stop it "
-                        "(a run stopped by SIGINT/SIGTERM continues with wetbed run --resume)",
-                        folder, n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown");
-    else
-      why = fmt::format("{}: cannot lock {}: {}", folder, path, std::strerror(err));
+      why = fmt::format(
+          "{} is in use by another wetbed run (pid {}); wait for it to end, or stop it "
+          "(a run stopped by SIGINT/SIGTERM continues with wetbed run --resume)",
+          folder, n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown");
+    else why = fmt::format("{}: cannot lock {}: {}", folder, path, std::strerror(err));
     return false;
   }
   const std::string pid = std::to_string(::getpid());
-  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+  if (::ftruncate(fd, 0) != 0 ||
+      ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     // The lock holds without the pid; a second writer is still refused.
   }
   if (fd_ >= 0) ::close(fd_);

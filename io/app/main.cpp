@@ -13,20 +13,20 @@
 #include <optional>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
-#include "io/case_file.hpp"
-#include "io/checkpoint.hpp"
 #include "io/app/convergence.hpp"
-#include "io/hdf5.hpp"
 #include "io/app/report.hpp"
 #include "io/app/runner.hpp"
 #include "io/app/sweep.hpp"
 #include "io/app/sweep_mpi.hpp"
+#include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/hdf5.hpp"
 #include "io/text_file.hpp"
 
 namespace {
@@ -46,12 +46,16 @@ struct Command {
 void define_run(CLI::App& app, Command& c) {
   c.run = app.add_subcommand("run", "run a case, or continue one from its checkpoint");
   CLI::Option* case_opt = c.run->add_option("case", c.case_path, "case file (TOML)");
-  c.run->add_option("--resume", c.resume_path,
-                    "continue the run of a checkpoint (<out>/<case>.checkpoint.h5) where it stopped")
+  c.run
+      ->add_option("--resume", c.resume_path,
+                   "continue the run of a checkpoint (<out>/<case>.checkpoint.h5) where it stopped")
       ->excludes(case_opt);
   c.run->add_option("--set", c.overrides, "override a case key, e.g. --set run.duration=0.1")
-      ->take_all()->expected(1)->allow_extra_args(false);
-  c.run->add_option("--threads", c.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+      ->take_all()
+      ->expected(1)
+      ->allow_extra_args(false);
+  c.run->add_option("--threads", c.threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 4096));
   c.run->add_option("--out", c.out_dir, "output directory (default runs/<case name>)");
   c.run->add_flag("--quiet", c.quiet, "no progress line and no summary");
 
@@ -76,11 +80,14 @@ void define_studies(CLI::App& app, Command& c) {
   c.report->add_option("runs", c.report_files, "run files (.h5)")->required();
   c.report->add_flag("--json", c.json, "machine-readable output");
 
-  c.convergence = app.add_subcommand("convergence", "one case over numerical settings: error against wall time");
+  c.convergence =
+      app.add_subcommand("convergence", "one case over numerical settings: error against wall time");
   c.convergence->add_option("case", c.case_path, "case file (TOML)")->required();
   c.convergence->add_option("--vary", c.vary, "KEY=V1,V2,... (dt, gas.dt, grid=AxBxC,..., or any case key)")
       ->required();
-  c.convergence->add_option("--set", c.overrides, "override a case key in every run")->take_all()->expected(1);
+  c.convergence->add_option("--set", c.overrides, "override a case key in every run")
+      ->take_all()
+      ->expected(1);
   c.convergence->add_option("--out", c.out_dir, "output directory (default runs/<case>-convergence)");
   c.convergence->add_option("--threads", c.threads, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
@@ -102,9 +109,10 @@ int sweep_command(const Command& c) {
 #ifdef WETBED_HAVE_MPI
       return run_sweep_mpi(c.sweep_path, so);
 #else
-      fmt::print(stderr, "wetbed sweep: started by an MPI launcher, but this wetbed was built without MPI "
-                         "(every rank would run the whole sweep); rebuild with OpenMPI installed "
-                         "(scripts/deps.sh) or run the sweep without mpirun\n");
+      fmt::print(stderr,
+                 "wetbed sweep: started by an MPI launcher, but this wetbed was built without MPI "
+                 "(every rank would run the whole sweep); rebuild with OpenMPI installed "
+                 "(scripts/deps.sh) or run the sweep without mpirun\n");
       return exit_bad_input;
 #endif
     }
@@ -130,7 +138,8 @@ int convergence_command(const Command& c) {
 // it cannot be continued (said on stderr).
 std::optional<Checkpoint> resume_checkpoint(Command& c, int& rc) {
   if (!c.overrides.empty()) {
-    fmt::print(stderr, "wetbed run --resume: --set cannot change a checkpointed case (it continues as it was)\n");
+    fmt::print(stderr,
+               "wetbed run --resume: --set cannot change a checkpointed case (it continues as it was)\n");
     rc = exit_bad_input;
     return std::nullopt;
   }
@@ -143,8 +152,10 @@ std::optional<Checkpoint> resume_checkpoint(Command& c, int& rc) {
     return std::nullopt;
   }
   if (!checkpoint->verified)
-    fmt::print(stderr, "wetbed run --resume: note: {} was written before checkpoints carried a digest; "
-                       "it is continued unverified\n", c.resume_path);
+    fmt::print(stderr,
+               "wetbed run --resume: note: {} was written before checkpoints carried a digest; "
+               "it is continued unverified\n",
+               c.resume_path);
   if (c.out_dir.empty()) c.out_dir = checkpoint->out_dir;
   return checkpoint;
 }
@@ -181,8 +192,8 @@ int run_command(Command& c) {
     return exit_ok;
   }
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, thread_limit(c));
-  RunOptions options{c.out_dir, c.threads, c.quiet, c.command_line, {}, checkpoint ? &*checkpoint : nullptr,
-                     c.resume_path};
+  RunOptions options{
+      c.out_dir, c.threads, c.quiet, c.command_line, {}, checkpoint ? &*checkpoint : nullptr, c.resume_path};
   try {
     return run_case(rc, options);
   } catch (const wetbed::io::h5::Error& e) {

@@ -15,8 +15,7 @@ std::string format_duration(double s) {
   return fmt::format("{}:{:02}:{:02}", total / 3600, (total / 60) % 60, total % 60);
 }
 
-Progress::Progress(std::string label, double end_time, std::size_t particles, bool quiet,
-                   double start_time)
+Progress::Progress(std::string label, double end_time, std::size_t particles, bool quiet, double start_time)
     : label_(std::move(label)),
       end_time_(end_time),
       start_time_(start_time),
@@ -26,9 +25,7 @@ Progress::Progress(std::string label, double end_time, std::size_t particles, bo
       start_(Clock::now()),
       last_print_(start_) {}
 
-double Progress::elapsed() const {
-  return std::chrono::duration<double>(Clock::now() - start_).count();
-}
+double Progress::elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
 void Progress::update(double time, std::int64_t steps_done, const std::string& extra) {
   if (quiet_) return;
@@ -37,14 +34,15 @@ void Progress::update(double time, std::int64_t steps_done, const std::string& e
   if (since < (tty_ ? 1.0 : 10.0)) return;
   last_print_ = now;
   const double wall = elapsed();
-  const double rate = wall > 0 ? static_cast<double>(steps_done) * static_cast<double>(particles_) / wall : 0.0;
+  const double rate =
+      wall > 0 ? static_cast<double>(steps_done) * static_cast<double>(particles_) / wall : 0.0;
   const double fraction = end_time_ > 0 ? time / end_time_ : 1.0;
   // From the rate since this process started (a resumed run began at start_time_).
   const double done = end_time_ > start_time_ ? (time - start_time_) / (end_time_ - start_time_) : 1.0;
   const double eta = done > 0 ? wall * (1.0 - done) / done : NAN;
   const std::string line =
-      fmt::format("[{}] t = {:.4f} / {:.4f} s ({:5.1f} %)  {:.3g} particle-steps/s  ETA {}  {}",
-                  label_, time, end_time_, 100.0 * fraction, rate, format_duration(eta), extra);
+      fmt::format("[{}] t = {:.4f} / {:.4f} s ({:5.1f} %)  {:.3g} particle-steps/s  ETA {}  {}", label_, time,
+                  end_time_, 100.0 * fraction, rate, format_duration(eta), extra);
   if (tty_) fmt::print(stderr, "\r{}\033[K", line);
   else fmt::print(stderr, "{}\n", line);
   std::fflush(stderr);

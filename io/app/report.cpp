@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include "io/analysis_output.hpp"
+#include "io/app/runner.hpp"
 #include "io/hdf5.hpp"
 #include "io/json.hpp"
-#include "io/app/runner.hpp"
 
 namespace wetbed::io {
 
@@ -39,33 +39,41 @@ Row estimate(const char* label, const char* key, const char* format, double scal
 const std::vector<Row>& rows() {
   static const std::vector<Row> list = {
       {"liquid V*", "relative_volume", [](const RunReport& r) { return r.relative_volume; }, "{:.3g}"},
-      {"U at start (m/s)", "superficial_velocity", [](const RunReport& r) { return r.superficial_velocity; }, "{:.3g}"},
+      {"U at start (m/s)", "superficial_velocity", [](const RunReport& r) { return r.superficial_velocity; },
+       "{:.3g}"},
       {"simulated (s)", "duration", [](const RunReport& r) { return r.duration; }, "{:.4g}"},
-      {"window from (s)", "window_start", [](const RunReport& r) { return figure(r, "window_start"); }, "{:.4g}"},
+      {"window from (s)", "window_start", [](const RunReport& r) { return figure(r, "window_start"); },
+       "{:.4g}"},
       {"window to (s)", "window_end", [](const RunReport& r) { return figure(r, "window_end"); }, "{:.4g}"},
       estimate("pressure drop (Pa)", "pressure_drop_mean", "{:.1f}"),
       estimate("  std (Pa)", "pressure_drop_std", "{:.1f}"),
       {"  / bed weight per area", "pressure_drop_over_weight",
        [](const RunReport& r) {
          return r.weight_per_area > 0 ? figure(r, "pressure_drop_mean") / r.weight_per_area : std::nan("");
-       }, "{:.3f}"},
+       },
+       "{:.3f}"},
       estimate("distributor dp (Pa)", "face_pressure_drop_mean", "{:.1f}"),
       estimate("  std (Pa)", "face_pressure_drop_std", "{:.1f}"),
       {"  / bed weight per area", "face_pressure_drop_over_weight",
        [](const RunReport& r) {
-         return r.weight_per_area > 0 ? figure(r, "face_pressure_drop_mean") / r.weight_per_area : std::nan("");
-       }, "{:.3f}"},
+         return r.weight_per_area > 0 ? figure(r, "face_pressure_drop_mean") / r.weight_per_area
+                                      : std::nan("");
+       },
+       "{:.3f}"},
       estimate("bed height (mm)", "bed_height_mean", "{:.2f}", 1e3),
       estimate("  std (mm)", "bed_height_std", "{:.2f}", 1e3),
       estimate("dominant frequency (Hz)", "dominant_frequency", "{:.3g}"),
       estimate("  long segments (Hz)", "dominant_frequency_long", "{:.3g}"),
       estimate("final mixing index", "mixing_final", "{:.3f}"),
       estimate("  paper's sigma_r", "mixing_final_paper", "{:.3f}"),
-      {"mixing time (s)", "mixing_time", [](const RunReport& r) { return figure(r, "mixing_time"); }, "{:.3f}"},
+      {"mixing time (s)", "mixing_time", [](const RunReport& r) { return figure(r, "mixing_time"); },
+       "{:.3f}"},
       {"U_mf (m/s)", "u_mf", [](const RunReport& r) { return figure(r, "u_mf"); }, "{:.4f}"},
-      {"defluidised at (s)", "defluidisation_time", [](const RunReport& r) { return figure(r, "defluidisation_time"); }, "{:.3f}"},
+      {"defluidised at (s)", "defluidisation_time",
+       [](const RunReport& r) { return figure(r, "defluidisation_time"); }, "{:.3f}"},
       {"wall time (s)", "wall_seconds", [](const RunReport& r) { return r.wall_seconds; }, "{:.1f}"},
-      {"particle-steps/s", "particle_steps_per_second", [](const RunReport& r) { return r.particle_steps_per_second; }, "{:.3g}"},
+      {"particle-steps/s", "particle_steps_per_second",
+       [](const RunReport& r) { return r.particle_steps_per_second; }, "{:.3g}"},
   };
   return list;
 }
@@ -123,10 +131,11 @@ int run_report(const std::vector<std::string>& files, bool json) {
   }
   for (const RunReport& r : runs)
     if (r.from_series)
-      fmt::print("note: {} has no /analysis yet ({}): its figures come from the time series so far "
-                 "(no U_mf, profiles or maps)\n", r.path, r.status);
-    else if (!r.has_analysis)
-      fmt::print("note: {} has no /analysis (a run without analyses)\n", r.path);
+      fmt::print(
+          "note: {} has no /analysis yet ({}): its figures come from the time series so far "
+          "(no U_mf, profiles or maps)\n",
+          r.path, r.status);
+    else if (!r.has_analysis) fmt::print("note: {} has no /analysis (a run without analyses)\n", r.path);
   return exit_ok;
 }
 

@@ -16,24 +16,23 @@
 #include <toml++/toml.h>
 
 #include "engine/errors.hpp"
+#include "io/app/folder_lock.hpp"
+#include "io/app/interrupt.hpp"
+#include "io/app/progress.hpp"
+#include "io/app/runner.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/engine_identity.hpp"
-#include "io/app/folder_lock.hpp"
 #include "io/hdf5.hpp"
-#include "io/app/interrupt.hpp"
 #include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "io/toml_text.hpp"
-#include "io/app/progress.hpp"
-#include "io/app/runner.hpp"
 
 namespace wetbed::io {
 
 namespace {
 
 namespace fs = std::filesystem;
-
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
@@ -45,7 +44,9 @@ std::string read_text(const fs::path& p) {
 std::string safe_word(std::string s) {
   std::string out;
   for (const char c : s)
-    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_') ? c : '_';
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_')
+               ? c
+               : '_';
   return out;
 }
 
@@ -120,23 +121,29 @@ struct SweepReader {
     if (s.contains("key") || s.contains("values"))
       problems.push_back(path + ": sweep: give either key and values or runs with sweep.case, not both");
     if (!runs || runs->empty())
-      problems.push_back(path + ": sweep.runs: must be a non-empty array of {name = \"...\", set = [...]} tables");
+      problems.push_back(path +
+                         ": sweep.runs: must be a non-empty array of {name = \"...\", set = [...]} tables");
     if (!c || !runs) return;
     for (std::size_t k = 0; k < runs->size(); ++k) {
       const toml::table* r = runs->get(k)->as_table();
       const std::optional<std::string> name = r ? (*r)["name"].value<std::string>() : std::nullopt;
       if (!name || name->empty() || safe_word(*name) != *name || *name == "." || *name == "..") {
-        problems.push_back(fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
-                                       "and '_' (its output directory)", path, k));
+        problems.push_back(
+            fmt::format("{}: sweep.runs: element {} needs a name of letters, digits, '.', '-', '+' "
+                        "and '_' (its output directory)",
+                        path, k));
         continue;
       }
       Entry e = entry(*c, *name);
       for (auto&& [rk, rv] : *r)
         if (rk.str() != "name" && rk.str() != "set")
-          problems.push_back(fmt::format("{}: sweep.runs: run {}: unknown key {} (name, set)", path, *name, rk.str()));
+          problems.push_back(
+              fmt::format("{}: sweep.runs: run {}: unknown key {} (name, set)", path, *name, rk.str()));
       if (const toml::node* set = r->get("set"); set && !strings(set, e.overrides))
-        problems.push_back(fmt::format("{}: sweep.runs: run {}: set must be an array of \"key=value\" "
-                                       "strings", path, *name));
+        problems.push_back(
+            fmt::format("{}: sweep.runs: run {}: set must be an array of \"key=value\" "
+                        "strings",
+                        path, *name));
       entries.push_back(std::move(e));
     }
   }
@@ -155,7 +162,8 @@ struct SweepReader {
     for (std::size_t k = 0; k < values->size(); ++k) {
       const std::string text = toml_value_text(*values->get(k));
       if (text.empty()) {
-        problems.push_back(fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
+        problems.push_back(
+            fmt::format("{}: sweep.values: element {} must be a number, string or boolean", path, k));
         continue;
       }
       Entry e = entry(*c, fs::path(*c).stem().string() + "-" + leaf + "-" + safe_word(text));
@@ -166,19 +174,22 @@ struct SweepReader {
 };
 
 // The sweep's [sweep] table, with its keys checked; nullptr when there is none.
-const toml::table* sweep_table(const std::string& path, const toml::table& t, std::vector<std::string>& problems) {
+const toml::table* sweep_table(const std::string& path, const toml::table& t,
+                               std::vector<std::string>& problems) {
   const toml::table* s = t["sweep"].as_table();
   if (!s) {
     problems.push_back(path + ": sweep: is required (a [sweep] table)");
     return nullptr;
   }
   for (auto&& [k, v] : t)
-    if (k.str() != "sweep") problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
+    if (k.str() != "sweep")
+      problems.push_back(fmt::format("{}: {}: unknown table (a sweep file holds [sweep])", path, k.str()));
   for (auto&& [k, v] : *s) {
     const std::string key(k.str());
     if (key != "cases" && key != "case" && key != "key" && key != "values" && key != "runs" && key != "set" &&
         key != "out")
-      problems.push_back(fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, runs, set, out)", path, key));
+      problems.push_back(
+          fmt::format("{}: sweep.{}: unknown key (cases, case, key, values, runs, set, out)", path, key));
   }
   return s;
 }
@@ -202,8 +213,8 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
   try {
     t = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    problems.push_back(fmt::format("{}:{}:{}: {}", path, e.source().begin.line, e.source().begin.column,
-                                   e.description()));
+    problems.push_back(
+        fmt::format("{}:{}:{}: {}", path, e.source().begin.line, e.source().begin.column, e.description()));
     return entries;
   }
   const toml::table* s = sweep_table(path, t, problems);
@@ -215,7 +226,8 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
   out_dir = sweep_out(path, *s, problems);
   const bool list = s->contains("cases"), one = s->contains("case");
   if (list && s->contains("runs")) {
-    problems.push_back(path + ": sweep.runs: goes with sweep.case (one case under named overrides), not sweep.cases");
+    problems.push_back(
+        path + ": sweep.runs: goes with sweep.case (one case under named overrides), not sweep.cases");
     return entries;
   }
   if (list == one) {
@@ -283,15 +295,16 @@ int run_entry(Entry& e, int threads, const SweepOptions& options,
       ckpt = read_checkpoint(ckpt_file);
       if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
       else if (!options.other_builds && ckpt->engine != engine_identity()) {
-        fmt::print(stderr, "\nwetbed: run {}: its checkpoint is from another build of wetbed ({}; this is {}), "
-                           "starting afresh (--keep-other-builds continues it)\n",
+        fmt::print(stderr,
+                   "\nwetbed: run {}: its checkpoint is from another build of wetbed ({}; this is {}), "
+                   "starting afresh (--keep-other-builds continues it)\n",
                    e.name, ckpt->engine.empty() ? "unrecorded" : ckpt->engine, engine_identity());
         ckpt.reset();
       }
     } catch (const std::exception& err) {
       // Not started afresh: that would overwrite the run's outputs so far.
-      fmt::print(stderr, "\nwetbed: run {}: not continued: {}; remove {} to run it afresh\n", e.name, err.what(),
-                 ckpt_file);
+      fmt::print(stderr, "\nwetbed: run {}: not continued: {}; remove {} to run it afresh\n", e.name,
+                 err.what(), ckpt_file);
       e.status = "failed";
       return exit_run_failed;
     }
@@ -343,11 +356,12 @@ int finish_sweep(const SweepPlan& plan, const SweepOptions& options) {
     return std::count_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.status == status; });
   };
   if (!options.quiet) {
-    fmt::print("wetbed sweep {}: {} completed, {} failed, {} done earlier{}\n", plan.path, count("completed"),
-               count("failed"), count("done earlier"),
-               count("interrupted") + count("not started") > 0
-                   ? fmt::format(", {} interrupted, {} not started", count("interrupted"), count("not started"))
-                   : std::string());
+    fmt::print(
+        "wetbed sweep {}: {} completed, {} failed, {} done earlier{}\n", plan.path, count("completed"),
+        count("failed"), count("done earlier"),
+        count("interrupted") + count("not started") > 0
+            ? fmt::format(", {} interrupted, {} not started", count("interrupted"), count("not started"))
+            : std::string());
     for (const Entry& e : entries)
       fmt::print("  {:<36} {:<13} {}\n", e.name, e.status,
                  e.status == "done earlier" || e.status == "not started"

@@ -52,8 +52,9 @@ struct MpiSession {
     int provided = 0;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
     if (provided < MPI_THREAD_FUNNELED) {
-      fmt::print(stderr, "wetbed sweep: this MPI does not allow threads next to MPI calls "
-                         "(MPI_THREAD_FUNNELED); rank 0 runs no cases of its own\n");
+      fmt::print(stderr,
+                 "wetbed sweep: this MPI does not allow threads next to MPI calls "
+                 "(MPI_THREAD_FUNNELED); rank 0 runs no cases of its own\n");
       funneled = false;
     }
   }
@@ -86,16 +87,18 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
   MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   if (!all_ok) {
     if (ok && rank == 0)
-      fmt::print(stderr, "wetbed sweep: another rank could not read the sweep (are the files on a file "
-                         "system every node sees?)\n");
+      fmt::print(stderr,
+                 "wetbed sweep: another rank could not read the sweep (are the files on a file "
+                 "system every node sees?)\n");
     return exit_bad_input;
   }
   install_interrupt_handlers();
   if (rank == 0 && !options.quiet) {
-    fmt::print("wetbed sweep {} on {} MPI ranks: {} runs ({} done earlier), one at a time per rank on {} "
-               "thread{} each; output in {}\n",
-               path, size, plan.entries.size(), plan.entries.size() - plan.todo.size(), threads,
-               threads > 1 ? "s" : "", plan.out_dir);
+    fmt::print(
+        "wetbed sweep {} on {} MPI ranks: {} runs ({} done earlier), one at a time per rank on {} "
+        "thread{} each; output in {}\n",
+        path, size, plan.entries.size(), plan.entries.size() - plan.todo.size(), threads,
+        threads > 1 ? "s" : "", plan.out_dir);
     std::fflush(stdout);
   }
 
@@ -108,7 +111,7 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
       if (next < 0) break;
       Entry& e = plan.entries[static_cast<std::size_t>(next)];
       const int code = run_entry(e, threads, quiet, {});
-      r.v = {static_cast<double>(next), static_cast<double>(code), e.wall, e.rate, e.resumed_from,
+      r.v = {static_cast<double>(next),          static_cast<double>(code), e.wall, e.rate, e.resumed_from,
              interrupt_signal() == 0 ? 1.0 : 0.0};
     }
     return interrupt_signal() ? 128 + interrupt_signal() : exit_ok;

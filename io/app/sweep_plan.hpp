@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "io/case_file.hpp"
 #include "io/app/sweep.hpp"
+#include "io/case_file.hpp"
 
 namespace wetbed::io {
 
@@ -17,14 +17,13 @@ struct Entry {
   std::vector<std::string> overrides;
   ResolvedCase rc;
   std::string out_dir;
-  bool done = false;       // completed earlier with the same resolved case and build
-  std::string note;        // why a completed earlier run is run again (another build)
-  std::string status;      // completed, failed, interrupted, not started, done earlier
+  bool done = false;           // completed earlier with the same resolved case and build
+  std::string note;            // why a completed earlier run is run again (another build)
+  std::string status;          // completed, failed, interrupted, not started, done earlier
   double resumed_from = -1.0;  // s, when continued from a checkpoint
   int rank = -1;               // the MPI rank that ran it (MPI sweeps)
   double wall = 0.0, rate = 0.0;
 };
-
 
 struct SweepPlan {
   std::string path, out_dir;

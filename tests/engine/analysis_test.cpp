@@ -100,7 +100,8 @@ TEST(Spectrum, SineGivesItsFrequency) {
   // 3.25 Hz (the Müller bed's bubbling range) sampled every 1 ms for 8 s: the bins are
   // 0.125 Hz apart and 3.25 Hz is one of them, so the peak is exact.
   std::vector<double> s;
-  for (int k = 0; k < 8000; ++k) s.push_back(180.0 + 25.0 * std::sin(2.0 * std::numbers::pi * 3.25 * k * 1e-3));
+  for (int k = 0; k < 8000; ++k)
+    s.push_back(180.0 + 25.0 * std::sin(2.0 * std::numbers::pi * 3.25 * k * 1e-3));
   const Spectrum p = power_spectrum(s, 1e-3);
   EXPECT_DOUBLE_EQ(p.dominant, 3.25);
   // Parseval: the one-sided PSD integrates to the variance 25^2/2.
@@ -118,7 +119,8 @@ TEST(Spectrum, WelchFindsTheFrequencyUnderNoise) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> noise(0.0, 30.0);
   std::vector<double> s;
-  for (int k = 0; k < 10000; ++k) s.push_back(150.0 + 20.0 * std::sin(2.0 * std::numbers::pi * 3.0 * k * 1e-3) + noise(rng));
+  for (int k = 0; k < 10000; ++k)
+    s.push_back(150.0 + 20.0 * std::sin(2.0 * std::numbers::pi * 3.0 * k * 1e-3) + noise(rng));
   const Spectrum w = welch_spectrum(s, 1e-3, 2000);
   EXPECT_DOUBLE_EQ(w.frequency[1], 0.5);
   EXPECT_DOUBLE_EQ(w.dominant, 3.0);
@@ -148,7 +150,8 @@ TEST(Spectrum, LongSegmentsResolveTwoTonesOneAndAHalfHertzApart) {
   EXPECT_NEAR(fine.dominant, 3.24, 0.2);
   double second = 0.0, second_f = 0.0;  // the largest peak above 4 Hz
   for (std::size_t k = 0; k < fine.power.size(); ++k)
-    if (fine.frequency[k] > 4.0 && fine.power[k] > second) second = fine.power[k], second_f = fine.frequency[k];
+    if (fine.frequency[k] > 4.0 && fine.power[k] > second)
+      second = fine.power[k], second_f = fine.frequency[k];
   EXPECT_NEAR(second_f, 4.74, 0.2);
   EXPECT_LT(power_at(4.0), 0.1 * second);  // the valley between the tones
   const WindowSeries series{t, s, {}, {}, {}, {}};
@@ -315,8 +318,10 @@ TEST(MeanError, MatchesTheSpreadOfCorrelatedMeans) {
     }
     const double spread = std::sqrt(sum_mean2 / replicates - std::pow(sum_mean / replicates, 2));
     const double se = sum_se / replicates, tau_est = sum_tau / replicates;
-    std::printf("  a = %.1f: tau %.2f (exact %.2f); standard error %.4f, spread of the means %.4f "
-                "(exact %.4f)\n", a, tau_est, tau, se, spread, std::sqrt(tau / n));
+    std::printf(
+        "  a = %.1f: tau %.2f (exact %.2f); standard error %.4f, spread of the means %.4f "
+        "(exact %.4f)\n",
+        a, tau_est, tau, se, spread, std::sqrt(tau / n));
     EXPECT_NEAR(tau_est / tau, 1.0, 0.15);
     EXPECT_NEAR(se / spread, 1.0, 0.15);
   }

@@ -44,8 +44,7 @@ void expect_same_state(Simulation& a, Simulation& b) {
   a.save_state(sa);
   b.save_state(sb);
   ASSERT_EQ(sa.reals.size(), sb.reals.size());
-  for (const auto& [name, values] : sa.reals)
-    EXPECT_TRUE(same_bytes(values, sb.reals.at(name))) << name;
+  for (const auto& [name, values] : sa.reals) EXPECT_TRUE(same_bytes(values, sb.reals.at(name))) << name;
   for (const auto& [name, values] : sa.ints) EXPECT_EQ(values, sb.ints.at(name)) << name;
 }
 
@@ -132,7 +131,8 @@ TEST(Checkpoint, LoadsTheOlderLayoutAndRefusesAPermutedSlotIndex) {
   run.advance(300);
   resumed.advance(300);
   EXPECT_EQ(std::memcmp(run.particles().x.data(), resumed.particles().x.data(),
-                        run.particles().size() * sizeof(double)), 0);
+                        run.particles().size() * sizeof(double)),
+            0);
   ASSERT_GT(slot.size(), 2u);
   StateArchive wrong_first = old_layout;
   std::swap(slot[0], slot[1]);

@@ -40,10 +40,13 @@ struct Star {
   ContactLaneArgs args() {
     list.offset.assign(x.size() + 1, static_cast<std::int32_t>(list.second.size()));
     list.offset[0] = 0;
-    return ContactLaneArgs{x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(),
-                           wx.data(), wy.data(), wz.data(), radius.data(), mass.data(),
-                           id.data(), list.second.data(), sx.data(), sy.data(), sz.data(),
-                           k_n, k_t, mu, eta_n1, eta_t1, dt, 0.0, R, M};
+    // The arguments in ContactLaneArgs' groups:
+    // clang-format off
+    return ContactLaneArgs{
+        x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), wx.data(), wy.data(), wz.data(),
+        radius.data(), mass.data(), id.data(), list.second.data(), sx.data(), sy.data(), sz.data(),
+        k_n, k_t, mu, eta_n1, eta_t1, dt, 0.0, R, M};
+    // clang-format on
   }
 };
 
@@ -59,8 +62,8 @@ Result scalar_law(const Star& st, std::size_t k) {
   const double l = std::sqrt(d.squaredNorm());
   const double gap = l - (st.radius[i] + st.radius[j]);
   const Vec3 n = d / l;
-  const Vec3 w_sum = st.radius[i] * Vec3(st.wx[i], st.wy[i], st.wz[i]) +
-                     st.radius[j] * Vec3(st.wx[j], st.wy[j], st.wz[j]);
+  const Vec3 w_sum =
+      st.radius[i] * Vec3(st.wx[i], st.wy[i], st.wz[i]) + st.radius[j] * Vec3(st.wx[j], st.wy[j], st.wz[j]);
   const Vec3 v_r = Vec3(st.vx[i] - st.vx[j], st.vy[i] - st.vy[j], st.vz[i] - st.vz[j]) + w_sum.cross(n);
   const double v_rn = v_r.dot(n);
   const Vec3 v_rt = v_r - v_rn * n;
@@ -69,8 +72,8 @@ Result scalar_law(const Star& st, std::size_t k) {
   const double f_n = kernels::normal_contact_force(k_n, eta_n1 * sqrt_m, -gap, v_rn, clamped);
   const double side = st.id[i] < st.id[j] ? 1.0 : -1.0;
   Vec3 spring = side * Vec3(st.sx[k], st.sy[k], st.sz[k]);
-  const Vec3 f_t = kernels::tangential_contact_force(spring, n, v_rt, k_t, eta_t1 * sqrt_m, mu,
-                                                     f_n, dt, sliding);
+  const Vec3 f_t =
+      kernels::tangential_contact_force(spring, n, v_rt, k_t, eta_t1 * sqrt_m, mu, f_n, dt, sliding);
   const Vec3 f = -f_n * n + f_t;
   const Vec3 t = n.cross(f_t);
   return Result{{side * spring.x(), side * spring.y(), side * spring.z()},
@@ -106,11 +109,11 @@ std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false) {
         const double got_s[3] = {st.sx[k], st.sy[k], st.sz[k]};
         const double got_f[6] = {L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
         for (int q = 0; q < 3; ++q)
-          EXPECT_TRUE(same_bits(got_s[q], e.s[q])) << "pair " << k << " spring " << q << ": "
-                                                  << got_s[q] << " vs " << e.s[q];
+          EXPECT_TRUE(same_bits(got_s[q], e.s[q]))
+              << "pair " << k << " spring " << q << ": " << got_s[q] << " vs " << e.s[q];
         for (int q = 0; q < 6; ++q)
-          EXPECT_TRUE(same_bits(got_f[q], e.f[q])) << "pair " << k << " force " << q << ": "
-                                                  << got_f[q] << " vs " << e.f[q];
+          EXPECT_TRUE(same_bits(got_f[q], e.f[q]))
+              << "pair " << k << " force " << q << ": " << got_f[q] << " vs " << e.f[q];
       });
   return expected;
 }
@@ -168,8 +171,8 @@ TEST(ContactLanes, EveryApartPairIsReportedOnceInOrderAcrossFullApartLists) {
     for (int q = 0; q < n; ++q) {
       want_within.push_back(st.list.size());
       const double a = 0.37 * q;
-      st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3)), {0.01 * q, 0, -0.02}, {0, 1, 0},
-             1000 + q, {1e-7 * q, 0, 0});
+      st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3)), {0.01 * q, 0, -0.02}, {0, 1, 0}, 1000 + q,
+             {1e-7 * q, 0, 0});
     }
   };
   far(600);
@@ -191,8 +194,8 @@ TEST(ContactLanes, FetchingAheadKeepsTheScalarBitsAndStaysInTheList) {
   Star st;
   for (int q = 0; q < 400; ++q) {  // pairs (0, 1..400), all touching: several full chunks
     const double a = 0.37 * q;
-    st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3 - 0.001 * q)), {0.01 * (q % 7), 0, -0.02},
-           {0, 1, 0}, 1000 + q, {1e-7 * (q % 5), 0, 0});
+    st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3 - 0.001 * q)), {0.01 * (q % 7), 0, -0.02}, {0, 1, 0},
+           1000 + q, {1e-7 * (q % 5), 0, 0});
   }
   Paths paths;
   run(st, paths, true);

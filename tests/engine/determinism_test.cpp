@@ -38,10 +38,9 @@ TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
     ParticleStore& a = runs[0]->mutable_particles();
     ParticleStore& b = runs[r]->mutable_particles();
     EXPECT_EQ(a.id, b.id) << "run " << r;
-    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z,
-                       &ParticleStore::vx, &ParticleStore::vy, &ParticleStore::vz,
-                       &ParticleStore::wx, &ParticleStore::wy, &ParticleStore::wz,
-                       &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz})
+    for (auto field : {&ParticleStore::x, &ParticleStore::y, &ParticleStore::z, &ParticleStore::vx,
+                       &ParticleStore::vy, &ParticleStore::vz, &ParticleStore::wx, &ParticleStore::wy,
+                       &ParticleStore::wz, &ParticleStore::fx, &ParticleStore::fy, &ParticleStore::fz})
       EXPECT_TRUE(same_bytes(a.*field, b.*field)) << "run " << r;
   }
 }
@@ -74,8 +73,7 @@ void expect_vector_pass_bits(const Scene& s) {
     EXPECT_GT(springs, 20) << "round " << round;
     ParticleStore& pa = vector.mutable_particles();
     ParticleStore& pb = scalar.mutable_particles();
-    for (auto field : motion_and_forces)
-      EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
   }
   const Diagnostics dv = vector.diagnostics(), ds = scalar.diagnostics();
   EXPECT_GT(ds.normal_force_clamps, 1000);
@@ -120,8 +118,7 @@ void expect_fetch_ahead_bits(const Scene& s) {
     off.advance(2000);
     ParticleStore& pa = on.mutable_particles();
     ParticleStore& pb = off.mutable_particles();
-    for (auto field : motion_and_forces)
-      EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
   }
   const Diagnostics d = off.diagnostics();
   EXPECT_GT(d.normal_force_clamps, 1000);
@@ -196,8 +193,8 @@ TEST(Determinism, IdenticalBytesWithGas) {
   for (std::size_t r = 1; r < runs.size(); ++r) {
     ParticleStore& a = runs[0]->mutable_particles();
     ParticleStore& b = runs[r]->mutable_particles();
-    for (auto field : {&ParticleStore::x, &ParticleStore::vz, &ParticleStore::gas_fx,
-                       &ParticleStore::gas_fz, &ParticleStore::fz})
+    for (auto field : {&ParticleStore::x, &ParticleStore::vz, &ParticleStore::gas_fx, &ParticleStore::gas_fz,
+                       &ParticleStore::fz})
       EXPECT_TRUE(same_bytes(a.*field, b.*field)) << "run " << r;
     const GasSolver& ga = runs[0]->gas()->solver();
     const GasSolver& gb = runs[r]->gas()->solver();

@@ -18,8 +18,9 @@ std::string head_on_error(double v, double limit) {
   Scene s = test::paper_particle_scene();
   s.particle_count = 2;
   s.max_overlap = limit;
-  Simulation sim(s, particles_at(s, {Vec3(0.009, 0.01, 0.01), Vec3(0.011, 0.01, 0.01)},
-                                 {Vec3(v, 0, 0), Vec3(-v, 0, 0)}), 1);
+  Simulation sim(
+      s, particles_at(s, {Vec3(0.009, 0.01, 0.01), Vec3(0.011, 0.01, 0.01)}, {Vec3(v, 0, 0), Vec3(-v, 0, 0)}),
+      1);
   try {
     sim.advance(static_cast<std::int64_t>(0.004 / s.dt));
   } catch (const SimulationError& e) {
@@ -45,7 +46,8 @@ TEST(Guards, WallOverlapNamesTheParticleAndWall) {
     sim.advance(static_cast<std::int64_t>(0.004 / s.dt));
     FAIL() << "a 3 m/s wall impact (peak overlap ~27 % R) ran through";
   } catch (const SimulationError& e) {
-    EXPECT_THAT(std::string(e.what()), testing::ContainsRegex("particle 0 overlaps the z wall by 5\\.[0-9]+ %"));
+    EXPECT_THAT(std::string(e.what()),
+                testing::ContainsRegex("particle 0 overlaps the z wall by 5\\.[0-9]+ %"));
   }
 }
 

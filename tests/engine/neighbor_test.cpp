@@ -6,9 +6,9 @@
 #include <set>
 
 #include "engine/dem/cell_grid.hpp"
+#include "engine/dem/packing.hpp"
 #include "engine/dem/pair_list.hpp"
 #include "engine/random.hpp"
-#include "engine/dem/packing.hpp"
 #include "engine/simulation.hpp"
 #include "test_support.hpp"
 
@@ -121,9 +121,9 @@ TEST(PairList, FirstMembersWalkAnyStartAcrossWindows) {
     while (static_cast<std::size_t>(l.offset[i + 1]) <= k) ++i;
     return static_cast<std::int32_t>(i);
   };
-  for (const std::size_t from : {std::size_t{0}, std::size_t{1}, FirstMembers::window - 1,
-                                 FirstMembers::window, FirstMembers::window + 1, total / 2,
-                                 total - FirstMembers::window, total - 1}) {
+  for (const std::size_t from :
+       {std::size_t{0}, std::size_t{1}, FirstMembers::window - 1, FirstMembers::window,
+        FirstMembers::window + 1, total / 2, total - FirstMembers::window, total - 1}) {
     FirstMembers walk(l, from);
     for (std::size_t k = from; k < total; ++k) {
       ASSERT_EQ(walk(k), truth(k)) << "from " << from << ", pair " << k;

@@ -19,8 +19,10 @@ TEST(PairForce, ARestingOverlapGetsHookesForceRoundedOnceToSinglePrecision) {
   s.particle_count = 2;
   const double r = 0.5 * s.diameter;
   const double d = 2.0 * r - 0.01 * r;
-  Simulation sim(s, particles_at(s, {Vec3(0.01 - 0.5 * d, 0.01, 0.01), Vec3(0.01 + 0.5 * d, 0.01, 0.01)},
-                                 {Vec3::Zero(), Vec3::Zero()}), 1);
+  Simulation sim(s,
+                 particles_at(s, {Vec3(0.01 - 0.5 * d, 0.01, 0.01), Vec3(0.01 + 0.5 * d, 0.01, 0.01)},
+                              {Vec3::Zero(), Vec3::Zero()}),
+                 1);
   sim.advance(1);
   const ParticleStore& p = sim.particles();
   const auto a = static_cast<std::size_t>(p.index_of(0)), b = static_cast<std::size_t>(p.index_of(1));

@@ -50,8 +50,8 @@ TEST(PairCarry, CarriesLiveStateByIdsAndZeroesTheRest) {
   std::vector<PairForce> buffer(5);
   PairCarry carry;
   EXPECT_EQ(carry.collect(old_table, old_list, id, buffer), 3u);  // pairs 0, 3, 4
-  const std::vector<std::int32_t> place_of = {2, 0, 3, 1};  // id -> place
-  const std::vector<std::int32_t> id_at = {1, 3, 0, 2};     // place -> id
+  const std::vector<std::int32_t> place_of = {2, 0, 3, 1};        // id -> place
+  const std::vector<std::int32_t> id_at = {1, 3, 0, 2};           // place -> id
   carry.sort(place_of, 4);
 
   // The new list, by places: ids (0,3) = places (2,1); ids (1,2) = (0,3), not live;
@@ -95,7 +95,7 @@ TEST(PairCarry, FindsEveryPairOfABusyParticleInAFullBuffer) {
   old_table.resize(n - 1);
   std::vector<std::int32_t> id(n), place_of(n);
   for (int a = 0; a < n; ++a) id[a] = (7 * a + 3) % n;  // 7 and 40 are coprime
-  for (int a = 0; a < n; ++a) place_of[id[a]] = a;     // not reordered
+  for (int a = 0; a < n; ++a) place_of[id[a]] = a;      // not reordered
   // Place 0 pairs with every other: first member 0 for odd places, the other for even.
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
   for (int a = 1; a < n; a += 2) pairs.emplace_back(0, a);
@@ -184,8 +184,7 @@ TEST(PairTable, HistorySurvivesRebuildAndReordering) {
 
   // Scramble the store so that the next rebuild really moves particles around.
   std::vector<std::int32_t> order(p.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = static_cast<std::int32_t>(order.size() - 1 - k);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::int32_t>(order.size() - 1 - k);
   auto springs_by_key = [&] {
     std::map<PairTable::Key, Vec3> out;
     const PairTable& t = sim.pair_table();

@@ -49,13 +49,15 @@ TEST(OwnedBlocks, EveryBlockRunsOnceInEveryRun) {
   // than cores, and than blocks for the short loops); loops of no block, one block, fewer
   // blocks than threads, a partial last block, and many blocks.
   for (const int threads : {1, 2, 3, 8}) {
-    for (const std::size_t n : {std::size_t{0}, std::size_t{7}, std::size_t{5 * 64}, std::size_t{100 * 64 + 13}}) {
+    for (const std::size_t n :
+         {std::size_t{0}, std::size_t{7}, std::size_t{5 * 64}, std::size_t{100 * 64 + 13}}) {
       for (const std::size_t slow : {std::size_t{0}, std::size_t{40}}) {
         const int runs = 60;
         const std::vector<int> calls = calls_per_block(threads, n, 64, runs, slow);
         ASSERT_EQ(calls.size(), block_count(n, 64));
         for (std::size_t b = 0; b < calls.size(); ++b)
-          ASSERT_EQ(calls[b], runs) << threads << " threads, n = " << n << ", slow " << slow << ", block " << b;
+          ASSERT_EQ(calls[b], runs) << threads << " threads, n = " << n << ", slow " << slow << ", block "
+                                    << b;
       }
     }
   }
@@ -66,11 +68,13 @@ TEST(OwnedBlocks, ALoopThatChangesSizeStillRunsEveryBlockOnce) {
   tbb::task_arena arena(2);
   OwnedBlocks owned;
   arena.execute([&] {
-    for (const std::size_t n : {std::size_t{1000}, std::size_t{37}, std::size_t{5000}, std::size_t{64}, std::size_t{3}}) {
+    for (const std::size_t n :
+         {std::size_t{1000}, std::size_t{37}, std::size_t{5000}, std::size_t{64}, std::size_t{3}}) {
       std::vector<std::atomic<int>> calls(block_count(n, 16));
       for (int r = 0; r < 10; ++r)
         owned.run(n, 16, [&](std::size_t, std::size_t, std::size_t b) { calls[b].fetch_add(1); });
-      for (std::size_t b = 0; b < calls.size(); ++b) ASSERT_EQ(calls[b].load(), 10) << "n = " << n << ", block " << b;
+      for (std::size_t b = 0; b < calls.size(); ++b)
+        ASSERT_EQ(calls[b].load(), 10) << "n = " << n << ", block " << b;
     }
   });
 }

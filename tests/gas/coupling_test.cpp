@@ -107,8 +107,10 @@ void check_continuity_and_momentum(GasSolverKind solver, double mass_tolerance) 
       });
     worst_momentum = std::max(worst_momentum, (on_particles - on_gas).norm() / scale);
   }
-  std::printf("  continuity: max |d(eps)/dt + div(eps u)| h_z = %.2e m/s (U = 0.5 m/s); "
-              "momentum imbalance %.2e of sum |drag|\n", worst_mass, worst_momentum);
+  std::printf(
+      "  continuity: max |d(eps)/dt + div(eps u)| h_z = %.2e m/s (U = 0.5 m/s); "
+      "momentum imbalance %.2e of sum |drag|\n",
+      worst_mass, worst_momentum);
   EXPECT_LT(worst_mass, mass_tolerance);
   // Both sums hold the same products in a different order: round-off, a few ulp per term.
   EXPECT_LT(worst_momentum, 1e-12);
@@ -172,18 +174,22 @@ TEST(GasCoupling, FixedBedPressureDropFollowsErgun) {
     EXPECT_LT(steps, 500) << "the fixed bed did not reach a steady state";
     // The void fraction the gas crosses between the two layer centres.
     const double eps = 0.25 * layer_mean(g.eps, 1) + 0.5 * layer_mean(g.eps, 2) + 0.25 * layer_mean(g.eps, 3);
-    const double ergun = kernels::ergun_pressure_gradient(s.gas.density, s.gas.viscosity, eps,
-                                                          s.diameter, u_in);
-    std::printf("  U = %.1f m/s: eps %.4f, -dp/dz %.1f Pa/m vs Ergun %.1f Pa/m (ratio %.4f) after "
-                "%d gas steps\n", u_in, eps, gradient, ergun, gradient / ergun, steps);
+    const double ergun =
+        kernels::ergun_pressure_gradient(s.gas.density, s.gas.viscosity, eps, s.diameter, u_in);
+    std::printf(
+        "  U = %.1f m/s: eps %.4f, -dp/dz %.1f Pa/m vs Ergun %.1f Pa/m (ratio %.4f) after "
+        "%d gas steps\n",
+        u_in, eps, gradient, ergun, gradient / ergun, steps);
     EXPECT_NEAR(eps, 0.41, 0.02);
     EXPECT_NEAR(gradient / ergun, 1.0, 0.05);
     // The manometer's reading (distributor face to outlet) spans the whole bed, to 3 %:
     // the bed's surface lies a particle radius (0.6 mm of 20) above the top centres. The
     // bottom cell layer's centre misses at least its lowest half cell (2 mm of 20: 10 %).
     const double whole = gradient * bed, face = g.face_pressure_drop(), centre = g.pressure_drop();
-    std::printf("    across the bed %.2f Pa: distributor face %.2f Pa (%.4f), bottom cell centre %.2f Pa "
-                "(%.4f)\n", whole, face, face / whole, centre, centre / whole);
+    std::printf(
+        "    across the bed %.2f Pa: distributor face %.2f Pa (%.4f), bottom cell centre %.2f Pa "
+        "(%.4f)\n",
+        whole, face, face / whole, centre, centre / whole);
     EXPECT_NEAR(face / whole, 1.0, 0.03);
     EXPECT_LT(centre / whole, 1.0 - 0.5 * grid.h[2] / bed + 0.01);
   }
@@ -226,9 +232,10 @@ TEST(GasCoupling, CflLimitSubStepsTheGasStep) {
     return d;
   };
   const double d_split = max_diff(split.uz, short_steps.uz), d_whole = max_diff(whole.uz, short_steps.uz);
-  std::printf("  one step of %.3g s: CFL %.2f whole -> %d sub-steps (each CFL %.3f); max |u_z| "
-              "difference from %d short steps: split %.2e m/s, whole %.2e m/s\n",
-              long_dt, whole.report.solve.cfl, n, split.report.solve.cfl, n, d_split, d_whole);
+  std::printf(
+      "  one step of %.3g s: CFL %.2f whole -> %d sub-steps (each CFL %.3f); max |u_z| "
+      "difference from %d short steps: split %.2e m/s, whole %.2e m/s\n",
+      long_dt, whole.report.solve.cfl, n, split.report.solve.cfl, n, d_split, d_whole);
   EXPECT_EQ(split.report.cfl_substepped, 1);
   EXPECT_EQ(split.report.solves, n);
   // The start velocities (uniform U/eps ~ 0.5 m/s on 2.5 mm faces) predict the count.
@@ -263,10 +270,11 @@ TEST(GasCoupling, CflSubStepsKeepContinuityAndMomentum) {
     worst_balance = std::max(worst_balance, d.drag_imbalance);
   }
   const Diagnostics d = sim.diagnostics();
-  std::printf("  %lld gas steps, %lld sub-stepped, %lld solves; mass residual %.2e m/s, drag "
-              "imbalance %.2e, last CFL %.3f\n", static_cast<long long>(d.gas_steps),
-              static_cast<long long>(d.gas_cfl_substepped), static_cast<long long>(d.gas_solves), worst_mass,
-              worst_balance, d.gas_cfl);
+  std::printf(
+      "  %lld gas steps, %lld sub-stepped, %lld solves; mass residual %.2e m/s, drag "
+      "imbalance %.2e, last CFL %.3f\n",
+      static_cast<long long>(d.gas_steps), static_cast<long long>(d.gas_cfl_substepped),
+      static_cast<long long>(d.gas_solves), worst_mass, worst_balance, d.gas_cfl);
   EXPECT_EQ(d.gas_cfl_substepped, d.gas_steps);
   EXPECT_GT(d.gas_solves, 4 * d.gas_steps);
   EXPECT_LT(worst_mass, 1e-13);  // direct solver: round-off, as unsplit
@@ -280,7 +288,7 @@ TEST(GasCoupling, SingleSphereReachesTerminalVelocity) {
   Scene s = gas_scene(Vec3(0.010, 0.010, 0.100), {5, 5, 10}, 0.0);
   s.diameter = 1e-4;
   s.skin = 2e-3;  // one particle: a wide skin keeps the cell grid small and rebuilds rare
-  s.dt = 1e-5;  // nothing to collide with: the step only has to resolve the drag
+  s.dt = 1e-5;    // nothing to collide with: the step only has to resolve the drag
   s.gas.substeps = 10;
   s.particle_count = 1;
   Simulation sim(s, particles_at(s, {Vec3(0.005, 0.005, 0.095)}, {Vec3::Zero()}), 1);
@@ -296,13 +304,15 @@ TEST(GasCoupling, SingleSphereReachesTerminalVelocity) {
   double lo = 0.0, hi = 10.0;
   for (int it = 0; it < 200; ++it) {
     const double w = 0.5 * (lo + hi);
-    const double drag = vp * kernels::beta_paper(s.gas.density, s.gas.viscosity, eps, s.diameter, w) /
-                        (1.0 - eps) * w;
+    const double drag =
+        vp * kernels::beta_paper(s.gas.density, s.gas.viscosity, eps, s.diameter, w) / (1.0 - eps) * w;
     (drag > weight ? hi : lo) = w;
   }
   const double expected = 0.5 * (lo + hi);
-  std::printf("  terminal slip %.5f m/s (particle %.5f m/s), drag law %.5f m/s, eps %.7f, "
-              "fell %.1f mm\n", slip.z(), -p.velocity(0).z(), expected, eps, 1e3 * (0.095 - x.z()));
+  std::printf(
+      "  terminal slip %.5f m/s (particle %.5f m/s), drag law %.5f m/s, eps %.7f, "
+      "fell %.1f mm\n",
+      slip.z(), -p.velocity(0).z(), expected, eps, 1e3 * (0.095 - x.z()));
   EXPECT_NEAR(slip.z() / expected, 1.0, 0.02);
   EXPECT_LT(std::abs(slip.x()) + std::abs(slip.y()), 1e-3 * expected);
   // Still gas: the sphere itself moves at nearly the slip.

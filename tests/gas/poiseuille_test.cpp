@@ -40,7 +40,8 @@ ChannelResult channel(int nx, GasSolverKind solver) {
     const GasStepStats st = s.step(dt, u_in);
     r.mass_residual = std::max(r.mass_residual, st.mass_residual);
     double change = 0.0;
-    for (std::size_t f = 0; f < before.size(); ++f) change = std::max(change, std::abs(s.u[2][f] - before[f]));
+    for (std::size_t f = 0; f < before.size(); ++f)
+      change = std::max(change, std::abs(s.u[2][f] - before[f]));
     if (change < 1e-14) break;
   }
   // Profile across x at 3/4 of the height (15 mm from the inlet, far past the entry).

@@ -9,7 +9,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-
 namespace wetbed::io {
 namespace {
 
@@ -55,7 +54,7 @@ TEST(CaseFile, ValidCaseResolvesWithDefaults) {
   EXPECT_EQ(rc.name, "my_case");
   EXPECT_EQ(rc.scene.particle_count, 100);
   EXPECT_DOUBLE_EQ(rc.scene.wall_material.friction, 0.1);  // walls default to the particles
-  EXPECT_DOUBLE_EQ(rc.scene.skin, 0.12e-3);                 // 0.1 d
+  EXPECT_DOUBLE_EQ(rc.scene.skin, 0.12e-3);                // 0.1 d
   EXPECT_DOUBLE_EQ(rc.scene.gravity.z(), -9.81);
   // Automatic dt: t_c/20 of the particle-particle contact (7.47e-5 s).
   EXPECT_NEAR(rc.scene.dt, 7.471e-5 / 20.0, 1e-9);
@@ -77,10 +76,9 @@ TEST(CaseFile, ResolvedCaseReproducesTheScene) {
 }
 
 TEST(CaseFile, OverridesTakeTomlValuesAndBareWords) {
-  const ResolvedCase rc = load_case_text(
-      valid_case, "a.toml",
-      {"run.duration=0.5", "packing.method=lattice", "packing.lattice_spacing=1.25e-3",
-       "box.size=[0.05, 0.02, 0.1]"});
+  const ResolvedCase rc = load_case_text(valid_case, "a.toml",
+                                         {"run.duration=0.5", "packing.method=lattice",
+                                          "packing.lattice_spacing=1.25e-3", "box.size=[0.05, 0.02, 0.1]"});
   EXPECT_DOUBLE_EQ(rc.scene.duration, 0.5);
   EXPECT_EQ(rc.scene.packing.method, PackingMethod::Lattice);
   EXPECT_DOUBLE_EQ(rc.scene.box.y(), 0.02);
@@ -110,7 +108,8 @@ TEST(CaseFile, RefusesNonPhysicalValues) {
   expect_refused({"material.tangential_stiffness=0"}, "material.tangential_stiffness", "must be > 0 N/m");
   expect_refused({"walls.normal_stiffness=0"}, "walls.normal_stiffness", "must be > 0 N/m");
   expect_refused({"material.restitution=0"}, "material.restitution", "must lie in \\(0, 1\\]");
-  expect_refused({"material.restitution=1.2"}, "material.restitution", "must lie in \\(0, 1\\] \\(got 1.2\\)");
+  expect_refused({"material.restitution=1.2"}, "material.restitution",
+                 "must lie in \\(0, 1\\] \\(got 1.2\\)");
   expect_refused({"material.friction=-0.1"}, "material.friction", "must be >= 0");
   expect_refused({"particles.count=0"}, "particles.count", "must be between 1 and");
   expect_refused({"particles.count=1.5"}, "particles.count", "must be an integer");
@@ -182,16 +181,20 @@ TEST(CaseFile, OverlapGuardDefaultsToFivePercent) {
 
 TEST(CaseFile, RefusesNonPhysicalLiquid) {
   expect_refused({"liquid.relative_volume=-1e-4"}, "liquid.relative_volume", "must lie in \\[0, 1\\)");
-  expect_refused({"liquid.relative_volume=1.0"}, "liquid.relative_volume", "must lie in \\[0, 1\\).*got 1\\)");
+  expect_refused({"liquid.relative_volume=1.0"}, "liquid.relative_volume",
+                 "must lie in \\[0, 1\\).*got 1\\)");
   expect_refused({"liquid.surface_tension=-0.07"}, "liquid.surface_tension", "must be >= 0 N/m");
   expect_refused({"liquid.viscosity=-1e-3"}, "liquid.viscosity", "must be >= 0 Pa s");
   expect_refused({"liquid.contact_angle=-0.1"}, "liquid.contact_angle", "must lie in \\[0, pi/2\\] rad");
-  expect_refused({"liquid.contact_angle=1.6"}, "liquid.contact_angle", "must lie in \\[0, pi/2\\] rad \\(got 1.6\\)");
+  expect_refused({"liquid.contact_angle=1.6"}, "liquid.contact_angle",
+                 "must lie in \\[0, pi/2\\] rad \\(got 1.6\\)");
   expect_refused({"liquid.h_min=0"}, "liquid.h_min", "must be > 0 m");
-  expect_refused({"liquid.formation=\"always\""}, "liquid.formation", "must be one of \"paper\", \"contact\"");
+  expect_refused({"liquid.formation=\"always\""}, "liquid.formation",
+                 "must be one of \"paper\", \"contact\"");
   expect_refused({"liquid.lubrication_radius=\"half\""}, "liquid.lubrication_radius",
                  "must be one of \"paper\", \"reduced\"");
-  expect_refused({"liquid.bridge_volume_fraction=0"}, "liquid.bridge_volume_fraction", "must lie in \\(0, 0.5\\]");
+  expect_refused({"liquid.bridge_volume_fraction=0"}, "liquid.bridge_volume_fraction",
+                 "must lie in \\(0, 0.5\\]");
   expect_refused({"liquid.bridge_volume_fraction=0.6"}, "liquid.bridge_volume_fraction", "got 0.6\\)");
 }
 
@@ -207,8 +210,8 @@ TEST(CaseFile, BridgeVolumeFractionSetsTheBridgeVolumes) {
   // The resolved case, read again, gives the same bits.
   const ResolvedCase again = load_case_text(paper.resolved_toml, "resolved.toml");
   EXPECT_EQ(BridgeConstants::from(again.scene.liquid).pair_volume(r, r), c.pair_volume(r, r));
-  const ResolvedCase ligggths = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-4",
-                                                                       "liquid.bridge_volume_fraction=0.05"});
+  const ResolvedCase ligggths = load_case_text(
+      valid_case, "wet.toml", {"liquid.relative_volume=1e-4", "liquid.bridge_volume_fraction=0.05"});
   const BridgeConstants l = BridgeConstants::from(ligggths.scene.liquid);
   EXPECT_NEAR(l.pair_volume(r, r), 0.05 * 2.0 * v_liq, 1e-15 * v_liq);
   EXPECT_NEAR(l.wall_volume(r), 0.05 * v_liq, 1e-15 * v_liq);
@@ -232,7 +235,8 @@ TEST(CaseFile, NotesBridgesThatRuptureInsideHmin) {
   EXPECT_EQ(notes_with("1e-5", "particle-particle"), 0);
   expect_refused({"liquid.relative_volume=1e-5", "liquid.h_min=2e-5"}, "liquid.h_min",
                  "not below the pair bridges' rupture distance H_cr = 1.1[0-9]*e-05 m");
-  expect_refused({"liquid.relative_volume=1e-4", "liquid.h_min=1e300"}, "liquid.h_min", "1e\\+300 m is not below");
+  expect_refused({"liquid.relative_volume=1e-4", "liquid.h_min=1e300"}, "liquid.h_min",
+                 "1e\\+300 m is not below");
 }
 
 // The pendular bridge model's bound (MODEL.md 2): a half-filling angle at contact
@@ -248,7 +252,8 @@ TEST(CaseFile, RefusesBridgesBeyondThePendularRegime) {
   EXPECT_THAT(big.warnings[0], testing::HasSubstr("fill 18 degrees"));
   EXPECT_TRUE(load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=0.005"}).warnings.empty());
   // With half the liquid per bridge the bound doubles.
-  EXPECT_TRUE(problems(valid_case, {"liquid.relative_volume=0.15", "liquid.bridge_volume_fraction=0.04"}).empty());
+  EXPECT_TRUE(
+      problems(valid_case, {"liquid.relative_volume=0.15", "liquid.bridge_volume_fraction=0.04"}).empty());
 }
 
 TEST(CaseFile, LiquidDefaultsFollowModelMd) {
@@ -277,20 +282,21 @@ TEST(CaseFile, ViscousLiquidBoundsTheTimeStep) {
   // With explicit lubrication the viscous force bounds the step (10 m_eff/c_n(H_min)/20).
   const double r = 0.6e-3, m = 1000.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double c_n = 6.0 * std::numbers::pi * 1.0 * r * r / 1e-5;  // mu = 1 Pa s
-  const ResolvedCase rc = load_case_text(valid_case, "honey.toml",
-                                         {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0",
-                                          "liquid.lubrication=explicit"});
+  const ResolvedCase rc =
+      load_case_text(valid_case, "honey.toml",
+                     {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "liquid.lubrication=explicit"});
   EXPECT_EQ(rc.scene.dt_bound, TimeStepBound::Viscous);
   EXPECT_FALSE(rc.scene.liquid.implicit_lubrication);
   EXPECT_NEAR(rc.scene.dt, 10.0 * 0.5 * m / c_n / 20.0, 1e-12 * rc.scene.dt);
-  expect_refused({"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "liquid.lubrication=explicit",
-                  "run.dt=2e-6"}, "run.dt", "above the stability bound .*lubrication");
+  expect_refused(
+      {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0", "liquid.lubrication=explicit", "run.dt=2e-6"},
+      "run.dt", "above the stability bound .*lubrication");
 }
 
 TEST(CaseFile, AutoLubricationGoesImplicitOnlyWhenTheViscousBoundWouldBind) {
   // mu = 1 Pa s: implicit, and the step is the contact's t_c/20 (with a note saying why).
-  const ResolvedCase honey = load_case_text(valid_case, "honey.toml",
-                                            {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0"});
+  const ResolvedCase honey =
+      load_case_text(valid_case, "honey.toml", {"liquid.relative_volume=1e-4", "liquid.viscosity=1.0"});
   EXPECT_TRUE(honey.scene.liquid.implicit_lubrication);
   EXPECT_EQ(honey.scene.dt_bound, TimeStepBound::Contact);
   const ResolvedCase dry = load_case_text(valid_case, "dry.toml");
@@ -366,7 +372,8 @@ TEST(CaseFile, RefusesBadGasInput) {
   refused("cells = [12, 3, 24]\neps_min = 1.5\n", "gas.eps_min", "must lie in");
   refused("cells = [12, 3, 24]\ndrag = \"stokes\"\n", "gas.drag", "must be one of");
   refused("cells = [12, 3, 24]\ninflow = [[1.0, 0.9], [0.5, 0.0]]\n", "gas.inflow", "increasing times");
-  refused("cells = [12, 3, 24]\ninflow = [[0.0, 0.9]]\nsuperficial_velocity = 0.9\n", "gas.inflow", "not both");
+  refused("cells = [12, 3, 24]\ninflow = [[0.0, 0.9]]\nsuperficial_velocity = 0.9\n", "gas.inflow",
+          "not both");
   refused("cells = [12, 3, 24]\nsolverr = \"cg\"\n", "gas.solverr", "did you mean gas.solver");
   refused("cells = [12, 3, 24]\nmax_cfl = -0.5\n", "gas.max_cfl", "must be >= 0");
   // A given particle step must divide the gas step.
@@ -389,21 +396,24 @@ namespace {
 // The vibrating floor (issue 7's vib protocol): resolved into the scene; refused where the
 // engine cannot honour it, naming the key.
 TEST(CaseFile, FloorVibrationResolvesAndIsRefusedWhereItCannotWork) {
-  const ResolvedCase rc = load_case_text(valid_case, "vib.toml",
-                                         {"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02",
-                                          "walls.vibration_start=0.1"});
+  const ResolvedCase rc = load_case_text(
+      valid_case, "vib.toml",
+      {"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "walls.vibration_start=0.1"});
   EXPECT_EQ(rc.scene.floor_vibration.amplitude, 3e-4);
   EXPECT_EQ(rc.scene.floor_vibration.period, 0.02);
   EXPECT_EQ(rc.scene.floor_vibration.start, 0.1);
   EXPECT_FALSE(load_case_text(valid_case, "still.toml").scene.floor_vibration.enabled());
   expect_refused({"walls.vibration_amplitude=3e-4"}, "walls.vibration_period", "is required");
-  expect_refused({"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "walls.vibration_start=-1"},
-                 "walls.vibration_start", "must be >= 0 s");
-  expect_refused({"walls.vibration_amplitude=0.03", "walls.vibration_period=0.02"}, "walls.vibration_amplitude",
-                 "too large for the box");
-  expect_refused({"walls.vibration_period=0.02"}, "walls.vibration_period", "needs walls.vibration_amplitude > 0");
-  expect_refused({"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "liquid.relative_volume=1e-4"},
-                 "walls.vibration_amplitude", "dry scenes without gas only");
+  expect_refused(
+      {"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "walls.vibration_start=-1"},
+      "walls.vibration_start", "must be >= 0 s");
+  expect_refused({"walls.vibration_amplitude=0.03", "walls.vibration_period=0.02"},
+                 "walls.vibration_amplitude", "too large for the box");
+  expect_refused({"walls.vibration_period=0.02"}, "walls.vibration_period",
+                 "needs walls.vibration_amplitude > 0");
+  expect_refused(
+      {"walls.vibration_amplitude=3e-4", "walls.vibration_period=0.02", "liquid.relative_volume=1e-4"},
+      "walls.vibration_amplitude", "dry scenes without gas only");
 }
 
 }  // namespace

@@ -28,9 +28,7 @@ double naive_pw(double h, double v, double g, double th) {
   return -4.0 * pi * g * R * std::cos(th) / (1.0 + h / naive_d(h, v)) -
          2.0 * pi * g * R * std::sin(naive_phi(h, v)) * std::sin(naive_phi(h, v) + th);
 }
-double naive_h_cr(double v, double th) {
-  return R * (1.0 + 0.5 * th) * std::pow(v / (R * R * R), 1.0 / 3.0);
-}
+double naive_h_cr(double v, double th) { return R * (1.0 + 0.5 * th) * std::pow(v / (R * R * R), 1.0 / 3.0); }
 
 BridgeConstants liquid(double v_star, double gamma, double theta, BridgeFormation rule) {
   Liquid q;
@@ -126,9 +124,9 @@ TEST(BridgeKernels, WallBridgeHasHalfTheVolume) {
   const double v_liq = 1e-3 * 4.0 / 3.0 * pi * R * R * R;
   EXPECT_NEAR(c.pair_volume(R, R), v_liq / 6.0, 1e-15 * v_liq);
   EXPECT_NEAR(c.wall_volume(R), v_liq / 12.0, 1e-15 * v_liq);
-  EXPECT_NEAR(kernels::rupture_distance(0.0, c.wall_volume(R)) /
-                  kernels::rupture_distance(0.0, c.pair_volume(R, R)),
-              std::cbrt(0.5), 1e-14);
+  EXPECT_NEAR(
+      kernels::rupture_distance(0.0, c.wall_volume(R)) / kernels::rupture_distance(0.0, c.pair_volume(R, R)),
+      std::cbrt(0.5), 1e-14);
   // Unequal radii: the harmonic mean, which is R for equal spheres.
   EXPECT_DOUBLE_EQ(kernels::bridge_radius(R, R), R);
   EXPECT_NEAR(kernels::bridge_radius(R, 2 * R), 4.0 / 3.0 * R, 1e-18);
@@ -149,8 +147,7 @@ TEST(BridgeKernels, HalfFillingAngleKeepsPrecisionAtBothExtremes) {
     EXPECT_NEAR(kernels::immersion_height(h, R, v), d_series, 1e-14 * d_series) << h;
   }
   // The printed form is off by far more than that at H = 1 m: it would fail the test.
-  EXPECT_GT(std::abs(naive_phi(1.0, v) - std::sqrt(2.0 * q / (2.0 * R))) /
-                std::sqrt(2.0 * q / (2.0 * R)),
+  EXPECT_GT(std::abs(naive_phi(1.0, v) - std::sqrt(2.0 * q / (2.0 * R))) / std::sqrt(2.0 * q / (2.0 * R)),
             1e-6);
   EXPECT_DOUBLE_EQ(kernels::immersion_height(0.0, R, v), std::sqrt(q));
   EXPECT_DOUBLE_EQ(kernels::half_filling_angle(0.0, R, v), std::sqrt(2.0 * std::sqrt(q) / R));
@@ -166,9 +163,9 @@ TEST(BridgeKernels, ViscousCoefficientsMatchEquations17And18) {
   EXPECT_NEAR(kernels::viscous_normal_coefficient(h, R, mu), 6 * pi * mu * R * R / h, 1e-15);
   EXPECT_NEAR(kernels::viscous_tangential_coefficient(h, R, mu),
               6 * pi * mu * R * (8.0 / 15.0 * std::log(R / h) + 0.9588), 1e-15);
-  EXPECT_NEAR(kernels::viscous_normal_coefficient(h, R / 2, mu) /
-                  kernels::viscous_normal_coefficient(h, R, mu),
-              0.25, 1e-15);
+  EXPECT_NEAR(
+      kernels::viscous_normal_coefficient(h, R / 2, mu) / kernels::viscous_normal_coefficient(h, R, mu), 0.25,
+      1e-15);
   // The engine's bridge force opposes the relative motion, normal and tangential, and the
   // power it dissipates is c_n v_n^2 + c_t |v_t|^2.
   const BridgeConstants c = liquid(1e-4, 0.0, 0.0, BridgeFormation::Paper);  // no capillarity

@@ -50,8 +50,7 @@ TEST(ContactKernel, TangentialSpringOpposesSlipAndSlidesAtCoulombLimit) {
   Vec3 spring = Vec3::Zero();
   bool sliding = true;
   // Small slip, large normal force: the spring sticks; force opposite to slip.
-  Vec3 f = tangential_contact_force(spring, n, Vec3(1e-3, 0, 0), 229.0, 0.0, 0.1, 1.0,
-                                    1e-5, sliding);
+  Vec3 f = tangential_contact_force(spring, n, Vec3(1e-3, 0, 0), 229.0, 0.0, 0.1, 1.0, 1e-5, sliding);
   EXPECT_FALSE(sliding);
   EXPECT_NEAR(spring.x(), 1e-8, 1e-20);
   EXPECT_NEAR(f.x(), -229.0 * 1e-8, 1e-18);

@@ -54,7 +54,8 @@ Collision collide(const Scene& scene, const std::vector<Vec3>& x, const std::vec
 // solution is met to about 0.1 % (first-order damping error of the half-step velocity).
 double fine_dt(const Scene& s, double m_eff) {
   return kernels::collision_time(s.particle_material.normal_stiffness, m_eff,
-                                 s.particle_material.restitution) / 200.0;
+                                 s.particle_material.restitution) /
+         200.0;
 }
 
 TEST(HeadOnCollision, ParticleParticleRestitutionAndContactTime) {
@@ -102,8 +103,7 @@ TEST(HeadOnCollision, RestitutionHoldsOverTheRangeOfE) {
     s.dt = fine_dt(s, m);
     const Collision c = collide(s, {Vec3(0.01, 0.01, 0.0007)}, {Vec3(0, 0, -0.3)}, {}, true);
     const ClampedContact exact = clamped_linear_contact(800.0, m, e);
-    EXPECT_NEAR(c.v_after[0].z() / 0.3, exact.restitution, 2e-3 * exact.restitution)
-        << "e = " << e;
+    EXPECT_NEAR(c.v_after[0].z() / 0.3, exact.restitution, 2e-3 * exact.restitution) << "e = " << e;
   }
 }
 
@@ -143,8 +143,7 @@ TEST(ObliqueCollision, WallSlidingFollowsCoulombImpulse) {
     const double m = particle_mass(s), r = 0.6e-3, mu = 0.1, v_n = 0.4;
     s.dt = fine_dt(s, m);
     const double v_t = 3.0 * 7.0 * mu * v_n;
-    const Collision c =
-        collide(s, {Vec3(0.01, 0.01, 0.0007)}, {Vec3(v_t, 0, -v_n)}, {}, true);
+    const Collision c = collide(s, {Vec3(0.01, 0.01, 0.0007)}, {Vec3(v_t, 0, -v_n)}, {}, true);
     const Vec3 v = c.v_after[0], w = c.w_after[0];
     const double normal_dv = v.z() + v_n;  // (1 + e_measured) v_n
     EXPECT_NEAR(v.x(), v_t - mu * normal_dv, 1e-3 * mu * normal_dv) << "e = " << e;
@@ -169,10 +168,9 @@ TEST(ObliqueCollision, PairStickingAndSliding) {
     const double t_mid = gap / v_n + 0.5 * kernels::collision_time(800.0, 0.5 * m, 1.0);
     const double dy = v_c * t_mid;
     const Collision c = collide(s, {Vec3(0.008, 0.01, 0.01), Vec3(0.00925, 0.01 + dy, 0.01)},
-                                {Vec3(0.5 * v_n, 0.5 * v_c, 0), Vec3(-0.5 * v_n, -0.5 * v_c, 0)},
-                                {}, false);
+                                {Vec3(0.5 * v_n, 0.5 * v_c, 0), Vec3(-0.5 * v_n, -0.5 * v_c, 0)}, {}, false);
     // Tangential impulse J on particle 0 along y; its expected value per regime.
-    const double j_expected = ratio < 3.5 ? -2.0 * (m / 7.0) * v_c   // sticking: v_c' = -v_c
+    const double j_expected = ratio < 3.5 ? -2.0 * (m / 7.0) * v_c        // sticking: v_c' = -v_c
                                           : -mu * (m / 2.0) * 2.0 * v_n;  // sliding, e = 1
     const double j = m * (c.v_after[0].y() - 0.5 * v_c);
     EXPECT_NEAR(j, j_expected, 0.01 * std::abs(j_expected)) << "ratio " << ratio;

@@ -9,9 +9,9 @@ namespace wetbed {
 namespace {
 
 struct Settled {
-  Diagnostics d;            // at the end
-  double floor_mean;        // floor force averaged over the last window, N
-  double support_mean;      // all wall support averaged over the last window, N
+  Diagnostics d;        // at the end
+  double floor_mean;    // floor force averaged over the last window, N
+  double support_mean;  // all wall support averaged over the last window, N
   double weight;
   double peak_kinetic_energy;
 };
@@ -61,8 +61,7 @@ TEST(SettledMullerBed, WallsCarryTheWeightAndTheBedIsAbout30mm) {
   EXPECT_NEAR(s.d.bed_height, 0.030, 0.002);
   EXPECT_EQ(s.d.history_lost, 0);
   std::printf("settled: floor %.5f, walls %.5f of the weight; bed height %.2f mm; KE %.3g J\n",
-              s.floor_mean / s.weight, s.support_mean / s.weight, 1e3 * s.d.bed_height,
-              s.d.kinetic_energy);
+              s.floor_mean / s.weight, s.support_mean / s.weight, 1e3 * s.d.bed_height, s.d.kinetic_energy);
 }
 
 // With frictionless walls nothing hangs on the side walls: the floor carries it all.
@@ -90,12 +89,13 @@ TEST(SettledMullerBed, WetBedSettlesStablyWithBridges) {
   EXPECT_GT(s.d.wall_bridges, 300);
   EXPECT_EQ(s.d.history_lost, 0);
   EXPECT_GT(s.d.viscous_work, 0.0);
-  std::printf("wet settled: walls %.5f of the weight; bed height %.2f mm; KE %.3g J; %lld bridges "
-              "(%.2f per particle), %lld wall bridges; %lld formed, %lld ruptured\n",
-              s.support_mean / s.weight, 1e3 * s.d.bed_height, s.d.kinetic_energy,
-              static_cast<long long>(s.d.bridges), 2.0 * static_cast<double>(s.d.bridges) / 9240.0,
-              static_cast<long long>(s.d.wall_bridges), static_cast<long long>(s.d.bridges_formed),
-              static_cast<long long>(s.d.bridges_ruptured));
+  std::printf(
+      "wet settled: walls %.5f of the weight; bed height %.2f mm; KE %.3g J; %lld bridges "
+      "(%.2f per particle), %lld wall bridges; %lld formed, %lld ruptured\n",
+      s.support_mean / s.weight, 1e3 * s.d.bed_height, s.d.kinetic_energy,
+      static_cast<long long>(s.d.bridges), 2.0 * static_cast<double>(s.d.bridges) / 9240.0,
+      static_cast<long long>(s.d.wall_bridges), static_cast<long long>(s.d.bridges_formed),
+      static_cast<long long>(s.d.bridges_ruptured));
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ Ride ride(double amplitude, double period, double periods) {
 
 TEST(VibratingFloor, HeightAndVelocityOfTheSchedule) {
   Scene::FloorVibration v{0.3e-3, 0.02, 0.01};
-  EXPECT_EQ(v.height(0.005), 0.0);  // at rest before the start
+  EXPECT_EQ(v.height(0.005), 0.0);                    // at rest before the start
   EXPECT_NEAR(v.height(0.01 + 0.01), 0.6e-3, 1e-15);  // top at half a period: 2 A
   EXPECT_NEAR(v.velocity(0.01 + 0.005), 0.3e-3 * 2.0 * std::numbers::pi / 0.02, 1e-12);
 }

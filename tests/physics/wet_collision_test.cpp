@@ -54,9 +54,7 @@ using State = std::array<double, 2>;  // H, w
 struct Region {
   bool contact, bridge, clamped_h;  // H < 0, H < H_cr, H < H_min
 };
-Region region_of(const Pair& p, const State& y) {
-  return {y[0] < 0.0, y[0] < p.h_cr, y[0] < p.h_min};
-}
+Region region_of(const Pair& p, const State& y) { return {y[0] < 0.0, y[0] < p.h_cr, y[0] < p.h_min}; }
 State rhs(const Pair& p, const Region& r, const State& y) {
   double f = 0.0;
   if (r.contact) f += std::max(0.0, p.k_n * -y[0] + p.eta_n * y[1]);
@@ -70,14 +68,12 @@ State rhs(const Pair& p, const Region& r, const State& y) {
 
 // One Dormand-Prince 5(4) step: the 5th-order solution and an error estimate.
 std::pair<State, double> dp_step(const Pair& p, const Region& r, const State& y, double h) {
-  static constexpr double a21 = 1.0 / 5, a31 = 3.0 / 40, a32 = 9.0 / 40, a41 = 44.0 / 45,
-                          a42 = -56.0 / 15, a43 = 32.0 / 9, a51 = 19372.0 / 6561,
-                          a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729,
-                          a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                          a64 = 49.0 / 176, a65 = -5103.0 / 18656, b1 = 35.0 / 384,
-                          b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
-                          b6 = 11.0 / 84, e1 = 71.0 / 57600, e3 = -71.0 / 16695,
-                          e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
+  static constexpr double a21 = 1.0 / 5, a31 = 3.0 / 40, a32 = 9.0 / 40, a41 = 44.0 / 45, a42 = -56.0 / 15,
+                          a43 = 32.0 / 9, a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
+                          a54 = -212.0 / 729, a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
+                          a64 = 49.0 / 176, a65 = -5103.0 / 18656, b1 = 35.0 / 384, b3 = 500.0 / 1113,
+                          b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84, e1 = 71.0 / 57600,
+                          e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
                           e7 = -1.0 / 40;
   auto add = [&](std::initializer_list<std::pair<double, const State*>> terms) {
     State out = y;
@@ -94,11 +90,9 @@ std::pair<State, double> dp_step(const Pair& p, const Region& r, const State& y,
   const State y5 = add({{b1, &k1}, {b3, &k3}, {b4, &k4}, {b5, &k5}, {b6, &k6}});
   const State k7 = rhs(p, r, y5);
   double err = 0.0;
-  const double scale[2] = {1e-12 * p.h_cr + 1e-10 * std::abs(y[0]),
-                           1e-12 + 1e-10 * std::abs(y[1])};
+  const double scale[2] = {1e-12 * p.h_cr + 1e-10 * std::abs(y[0]), 1e-12 + 1e-10 * std::abs(y[1])};
   for (int i = 0; i < 2; ++i) {
-    const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] +
-                          e7 * k7[i]);
+    const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
     err = std::max(err, std::abs(e) / scale[i]);
   }
   return {y5, err};
@@ -256,7 +250,6 @@ TEST(WetHeadOn, CaptureThresholdAgreesWithTheReference) {
   EXPECT_NEAR(v_engine, v_ref, 0.02 * v_ref);
 }
 
-
 // A viscous liquid (mu_lb = 1 Pa s, 1000 x water): the lubrication time m_eff/c_n falls to
 // ~1e-6 s near contact, below the contact's step t_c/20 = 3.7e-6 s. The pair approaches at
 // 5 cm/s, the bridge forms at H_cr, the viscous force stops the approach within
@@ -289,10 +282,12 @@ TEST(ViscousBridge, ImplicitIsStableWhereExplicitBlowsUpAndFollowsTheReference) 
   try {
     const Trajectory ex = run(dt0, false);
     for (std::size_t k = 0; k < ref.h.size(); ++k)
-      explicit_error = std::max(explicit_error, std::isfinite(ex.h[k]) ? std::abs(ex.h[k] - ref.h[k]) / p.h_cr
-                                                                       : 1e300);
-    std::printf("explicit lubrication, dt = t_c/20: max |H - H_ref| = %.3g H_cr, final H %.3g H_cr "
-                "(reference %.3g)\n", explicit_error, ex.h.back() / p.h_cr, ref.h.back() / p.h_cr);
+      explicit_error =
+          std::max(explicit_error, std::isfinite(ex.h[k]) ? std::abs(ex.h[k] - ref.h[k]) / p.h_cr : 1e300);
+    std::printf(
+        "explicit lubrication, dt = t_c/20: max |H - H_ref| = %.3g H_cr, final H %.3g H_cr "
+        "(reference %.3g)\n",
+        explicit_error, ex.h.back() / p.h_cr, ref.h.back() / p.h_cr);
   } catch (const SimulationError& e) {
     explicit_error = 1e300;
     std::printf("explicit lubrication, dt = t_c/20: stopped: %s\n", e.what());
@@ -306,9 +301,10 @@ TEST(ViscousBridge, ImplicitIsStableWhereExplicitBlowsUpAndFollowsTheReference) 
       max_h_err = std::max(max_h_err, std::abs(im.h[k] - ref.h[k]));
       max_w = std::max(max_w, std::abs(im.w[k]));
     }
-    std::printf("implicit lubrication, dt = t_c/%.0f: max |H - H_ref| = %.3g H_cr (H_ref from %.3g to "
-                "%.3g H_cr), max speed %.3g m/s\n", t_c(base) / dt, max_h_err / p.h_cr,
-                ref.h.front() / p.h_cr, ref.h.back() / p.h_cr, max_w);
+    std::printf(
+        "implicit lubrication, dt = t_c/%.0f: max |H - H_ref| = %.3g H_cr (H_ref from %.3g to "
+        "%.3g H_cr), max speed %.3g m/s\n",
+        t_c(base) / dt, max_h_err / p.h_cr, ref.h.front() / p.h_cr, ref.h.back() / p.h_cr, max_w);
     EXPECT_LE(max_w, w0 * (1.0 + 1e-9));  // stable: never faster than the approach
     errors.push_back(max_h_err / p.h_cr);
   }

@@ -27,8 +27,8 @@ Scene ceiling_scene(double gamma) {
 // proportional to gamma).
 double threshold_gamma(const Scene& s) {
   const double v_liq = s.liquid.relative_volume * particle_mass(s) / s.density;
-  const double f_unit = -kernels::capillary_force_pw(s.liquid.h_min, R, v_liq / 12.0, 1.0,
-                                                     s.liquid.contact_angle);
+  const double f_unit =
+      -kernels::capillary_force_pw(s.liquid.h_min, R, v_liq / 12.0, 1.0, s.liquid.contact_angle);
   return particle_mass(s) * 9.81 / f_unit;
 }
 
@@ -43,10 +43,9 @@ double gap_after(const Scene& s, double seconds) {
 
 TEST(WetCeiling, HangsWhenTheCapillaryForceExceedsTheWeight) {
   const double g_c = threshold_gamma(ceiling_scene(0.0728));
-  const double h_cr = kernels::rupture_distance(
-      0.0, 1e-3 * particle_mass(ceiling_scene(0.0)) / 1000.0 / 12.0);
-  std::printf("threshold surface tension %.5g N/m (water: %.4g x the weight)\n", g_c,
-              0.0728 / g_c);
+  const double h_cr =
+      kernels::rupture_distance(0.0, 1e-3 * particle_mass(ceiling_scene(0.0)) / 1000.0 / 12.0);
+  std::printf("threshold surface tension %.5g N/m (water: %.4g x the weight)\n", g_c, 0.0728 / g_c);
   // 2 % either side of the threshold: the net force is 2 % of the weight, which moves
   // the particle past the rupture distance well within 0.3 s against the lubrication
   // force (terminal speed 0.02 m g / c_n(H_min) ~ 2.6e-4 m/s, and c_n falls as 1/H).
