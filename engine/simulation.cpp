@@ -9,9 +9,10 @@
 #include <string>
 
 #include "engine/analysis/analysis.hpp"
+#include "engine/dem/packing.hpp"
+#include "engine/dispatch.hpp"
 #include "engine/errors.hpp"
 #include "engine/guards.hpp"
-#include "engine/dem/packing.hpp"
 #include "engine/parallel.hpp"
 #include "kernels/bridge.hpp"
 
@@ -20,13 +21,11 @@ namespace wetbed {
 namespace {
 
 std::unique_ptr<tbb::task_arena> make_arena(int threads) {
-  return threads > 0 ? std::make_unique<tbb::task_arena>(threads)
-                     : std::make_unique<tbb::task_arena>();
+  return threads > 0 ? std::make_unique<tbb::task_arena>(threads) : std::make_unique<tbb::task_arena>();
 }
 }  // namespace
 
-Simulation::Simulation(const Scene& scene, int threads)
-    : scene_(scene), arena_(make_arena(threads)) {
+Simulation::Simulation(const Scene& scene, int threads) : scene_(scene), arena_(make_arena(threads)) {
   place_particles(scene_, p_);
   initialise();
 }
@@ -170,8 +169,8 @@ namespace {
 // maximum does not depend on the order it is taken in (a NaN is ignored by both, and is
 // caught as outside), so the results are the same bits.
 template <bool Kick, bool Drift, bool Rotation>
-void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, double dt,
-                      const Vec3& box, double& max_d2, bool& outside) {
+void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, double dt, const Vec3& box,
+                      double& max_d2, bool& outside) {
   constexpr std::size_t C = 64;
   const double h = 0.5 * dt;
   const double lx = box.x(), ly = box.y(), lz = box.z();
@@ -224,8 +223,7 @@ void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, doub
         const double d2 = dx * dx + dy * dy + dz * dz;
         lane_d2[c] = d2 > lane_d2[c] ? d2 : lane_d2[c];
         // Written so that NaN counts as outside.
-        const bool inside = (xi >= 0.0) & (xi <= lx) & (yi >= 0.0) & (yi <= ly) & (zi >= 0.0) &
-                            (zi <= lz);
+        const bool inside = (xi >= 0.0) & (xi <= lx) & (yi >= 0.0) & (yi <= ly) & (zi >= 0.0) & (zi <= lz);
         lane_out[c] |= static_cast<std::int64_t>(!inside);
       }
     }
@@ -249,8 +247,7 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
   const Vec3 box = scene_.box;
   ParticleStore& p = p_;
   auto run = [&]<bool Kick, bool Drift, bool Rotation>() {
-    owned_->kick_drift.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
-                                                         std::size_t b) {
+    owned_->kick_drift.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
       double max_d2 = 0.0;
       bool outside = false;
       kick_drift_block<Kick, Drift, Rotation>(p, begin, end, dt, box, max_d2, outside);
@@ -260,16 +257,7 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
       }
     });
   };
-  const bool rotation = scene_.rotation;
-  if (kick && drift) {
-    if (rotation) run.template operator()<true, true, true>();
-    else run.template operator()<true, true, false>();
-  } else if (kick) {
-    if (rotation) run.template operator()<true, false, true>();
-    else run.template operator()<true, false, false>();
-  } else if (drift) {
-    run.template operator()<false, true, false>();
-  }
+  if (kick || drift) dispatch(run, kick, drift, kick && scene_.rotation);  // no kick: no spin to update
 }
 
 void Simulation::relax_lubrication(double h) {
@@ -300,9 +288,8 @@ void Simulation::rebuild_reordered(std::span<const std::int32_t> order) {
     if (permutation) seen[q] = true;
   }
   if (!permutation)
-    throw std::invalid_argument("Simulation::rebuild_reordered: the order (" +
-                                std::to_string(order.size()) + " entries for " +
-                                std::to_string(p_.size()) +
+    throw std::invalid_argument("Simulation::rebuild_reordered: the order (" + std::to_string(order.size()) +
+                                " entries for " + std::to_string(p_.size()) +
                                 " particles) is not a permutation of the particles");
   rebuild_impl(order);
 }
@@ -310,9 +297,11 @@ void Simulation::rebuild_reordered(std::span<const std::int32_t> order) {
 void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   // The old list names the particles by their places: a store resized or permuted behind
   // the simulation's back (mutable_particles) would carry spring history to wrong pairs.
-  if (!nb_.pairs.offset.empty() && (nb_.pairs.offset.size() != p_.size() + 1 || p_.generation() != nb_.generation))
-    throw std::logic_error("Simulation::rebuild: the particle store was resized or reordered "
-                           "since the pair list was built (use rebuild_reordered)");
+  if (!nb_.pairs.offset.empty() &&
+      (nb_.pairs.offset.size() != p_.size() + 1 || p_.generation() != nb_.generation))
+    throw std::logic_error(
+        "Simulation::rebuild: the particle store was resized or reordered "
+        "since the pair list was built (use rebuild_reordered)");
   // The live pair state, by stable ids, into the pair forces (dead until the next pair
   // pass), while the old list still names the particles by their places in memory.
   pair_out_.force.resize(std::max(pair_out_.force.size(), nb_.table.size()));
@@ -321,8 +310,7 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
 
   equal_ = EqualSpheres::of(p_);  // radii and masses may be set between builds (tests, set-up)
   nb_.grid.bin(p_);
-  if (scene_.reorder_every > 0 && nb_.rebuilds % scene_.reorder_every == 0 &&
-      !nb_.grid.particles_sorted()) {
+  if (scene_.reorder_every > 0 && nb_.rebuilds % scene_.reorder_every == 0 && !nb_.grid.particles_sorted()) {
     p_.reorder(nb_.grid.cell_particles());
     nb_.grid.bin(p_);
   }
@@ -389,7 +377,8 @@ Diagnostics Simulation::diagnostics() {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int a = 0; a < 3; ++a) {
       const double q = p.position(i)[a];
-      d.max_overlap = std::max(d.max_overlap, p.radius[i] - std::min(q - (a == 2 ? floor_z : 0.0), scene_.box[a] - q));
+      d.max_overlap =
+          std::max(d.max_overlap, p.radius[i] - std::min(q - (a == 2 ? floor_z : 0.0), scene_.box[a] - q));
     }
   d.wall_contacts = sum_in_order(walls_.contacts);
   d.floor_force = sum_in_order(walls_.floor_force);
@@ -400,12 +389,12 @@ Diagnostics Simulation::diagnostics() {
   std::vector<double> heights(p.z.begin(), p.z.end());
   if (!heights.empty()) {
     const std::size_t q = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(heights.size()))) - 1;
-    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(q),
-                     heights.end());
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(q), heights.end());
     d.bed_height = heights[q];
   }
   d.rebuilds = nb_.rebuilds;
-  d.normal_force_clamps = pair_out_.clamps_total + sum_in_order(pair_out_.clamps) + sum_in_order(walls_.clamps);
+  d.normal_force_clamps =
+      pair_out_.clamps_total + sum_in_order(pair_out_.clamps) + sum_in_order(walls_.clamps);
   d.history_lost = nb_.history_lost;
   d.wet = wet_;
   if (wet_) {
@@ -455,7 +444,8 @@ std::vector<std::int32_t> Simulation::bridge_counts() const {
     }
   });
   if (!p_.wall_bridge.empty())
-    for (std::size_t i = 0; i < p_.size(); ++i) count[i] += std::popcount(static_cast<std::uint32_t>(p_.wall_bridge[i]));
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      count[i] += std::popcount(static_cast<std::uint32_t>(p_.wall_bridge[i]));
   return count;
 }
 
@@ -467,7 +457,9 @@ std::size_t Simulation::bridge_state_bytes() const {
 std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() const {
   std::vector<std::pair<std::string, std::size_t>> parts;
   std::size_t bytes = 0;
-  auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  auto add = [&](const auto& v) {
+    bytes += v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
+  };
   auto part = [&](const char* name) {
     parts.emplace_back(name, bytes);
     bytes = 0;

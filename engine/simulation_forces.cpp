@@ -13,6 +13,7 @@
 
 #include "engine/dem/contact_lanes.hpp"
 #include "engine/dem/wall_contact.hpp"
+#include "engine/dispatch.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/bridge.hpp"
@@ -30,13 +31,12 @@ auto Simulation::start_marking_live_particles() -> MarkLive {
 }
 
 void Simulation::pair_pass(double spring_dt) {
-  if (!vector_pair_pass_) {
-    if (wet_) pair_pass_impl<true>(spring_dt);
-    else pair_pass_impl<false>(spring_dt);
-  } else {
-    if (wet_) vector_pair_pass<true>(spring_dt);
-    else vector_pair_pass<false>(spring_dt);
-  }
+  dispatch(
+      [&]<bool Vector, bool Wet>() {
+        if constexpr (Vector) vector_pair_pass<Wet>(spring_dt);
+        else pair_pass_impl<Wet>(spring_dt);
+      },
+      vector_pair_pass_, wet_);
   pair_out_.current = true;
 }
 
@@ -55,13 +55,15 @@ template <bool Wet>
 void Simulation::vector_pair_pass(double spring_dt) {
   const ParticleStore& p = p_;
   PairTable& table = nb_.table;
-  const ContactLaneArgs args{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
-                             p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
-                             p.radius.data(), p.mass.data(), p.id.data(), nb_.pairs.second.data(), table.spring_x.data(),
-                             table.spring_y.data(), table.spring_z.data(), laws_.pp.k_n, laws_.pp.k_t,
-                             laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
-                             Wet ? laws_.h_cr_max : 0.0, equal_.radius, equal_.mass,
-                             fetch_ahead_active()};
+  // The arguments in ContactLaneArgs' groups:
+  // clang-format off
+  const ContactLaneArgs args{
+      p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
+      p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(), p.id.data(),
+      nb_.pairs.second.data(), table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
+      laws_.pp.k_n, laws_.pp.k_t, laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
+      Wet ? laws_.h_cr_max : 0.0, equal_.radius, equal_.mass, fetch_ahead_active()};
+  // clang-format on
   const BridgeConstants bc = laws_.bridge;
   const bool implicit = Wet && implicit_lubrication_;
   if (implicit) {
@@ -71,8 +73,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
   PairForce* const force = pair_out_.force.data();
   const bool forces_current = pair_out_.current;
   const auto mark = start_marking_live_particles();
-  owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
-                                                   std::size_t b) {
+  owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     PairBlockTally counts;
     ContactLanes lanes;
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
@@ -88,44 +89,45 @@ void Simulation::vector_pair_pass(double spring_dt) {
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
     FirstMembers first(nb_.pairs, begin);
-    contact_lanes<Wet>(args, begin, end, first, lanes, apart, [&](std::size_t k, const ContactLanes& L, std::size_t c)
-                                               __attribute__((always_inline)) {
-      counts.clamps += L.clamped[c] != 0.0;
-      const bool touch = L.touch[c] != 0.0;
-      if (touch) {
-        // The overlap guard keeps the first pair of the largest overlap / smaller radius.
-        const double r_small = std::min(L.r_i[c], L.r_j[c]);
-        if (-L.gap[c] > counts.worst.fraction * r_small)
-          counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
-      }
-      PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
-      std::uint8_t fl = touch ? pair_flag::contact : 0;
-      if constexpr (Wet) {
-        // Within reach (contact_lanes' apart() takes the others).
-        double volume = 0.0;
-        if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
-                               counts.bridges, volume)) {
-          const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
-          const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
-          const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
-                                                   L.v_rn[c], v_rt, spring_dt, counts.bridges);
-          if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
-          const double f_n = L.f_n[c] + bf.f_n;
-          const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
-          fl |= pair_flag::bridge;
-          const Vec3 fv = -f_n * n + f_t;
-          const Vec3 t = n.cross(f_t);
-          f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
-        }
-      }
-      flags[k] = fl;
-      force[k] = f;
-      counts.live += fl != 0;
-      if (fl != 0) {
-        mark(L.i[c]);
-        mark(L.j[c]);
-      }
-    });
+    contact_lanes<Wet>(
+        args, begin, end, first, lanes,
+        apart, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
+          counts.clamps += L.clamped[c] != 0.0;
+          const bool touch = L.touch[c] != 0.0;
+          if (touch) {
+            // The overlap guard keeps the first pair of the largest overlap / smaller radius.
+            const double r_small = std::min(L.r_i[c], L.r_j[c]);
+            if (-L.gap[c] > counts.worst.fraction * r_small)
+              counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
+          }
+          PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
+          std::uint8_t fl = touch ? pair_flag::contact : 0;
+          if constexpr (Wet) {
+            // Within reach (contact_lanes' apart() takes the others).
+            double volume = 0.0;
+            if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
+                                   counts.bridges, volume)) {
+              const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
+              const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
+              const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
+                                                       L.v_rn[c], v_rt, spring_dt, counts.bridges);
+              if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
+              const double f_n = L.f_n[c] + bf.f_n;
+              const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
+              fl |= pair_flag::bridge;
+              const Vec3 fv = -f_n * n + f_t;
+              const Vec3 t = n.cross(f_t);
+              f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
+            }
+          }
+          flags[k] = fl;
+          force[k] = f;
+          counts.live += fl != 0;
+          if (fl != 0) {
+            mark(L.i[c]);
+            mark(L.j[c]);
+          }
+        });
     pair_out_.store(b, counts, Wet);
   });
 }
@@ -137,7 +139,8 @@ void Simulation::gather(bool kick) {
   // unpredictable and every force is read. The two give the same bits: a skipped force
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
-  const bool counted = pair_out_.current && pair_out_.live.size() == block_count(nb_.pairs.size(), pair_block);
+  const bool counted =
+      pair_out_.current && pair_out_.live.size() == block_count(nb_.pairs.size(), pair_block);
   // The pair pass marks the particles with a live pair; but for the reference mode the
   // gather skips the others' pair loops (all their terms are +0), and the sparse form
   // needs the marks.
@@ -148,17 +151,11 @@ void Simulation::gather(bool kick) {
                  (gather_mode_ == GatherMode::automatic && counted &&
                   4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size())));
   last_gather_sparse_ = sparse;
-  auto run = [&]<bool Sparse>() {
-    if (gas_) {
-      if (walls) gather_impl<true, true, Sparse>(kick, marked);
-      else gather_impl<false, true, Sparse>(kick, marked);
-    } else {
-      if (walls) gather_impl<true, false, Sparse>(kick, marked);
-      else gather_impl<false, false, Sparse>(kick, marked);
-    }
-  };
-  if (sparse) run.template operator()<true>();
-  else run.template operator()<false>();
+  dispatch(
+      [&]<bool WallBridges, bool WithGas, bool Sparse>() {
+        gather_impl<WallBridges, WithGas, Sparse>(kick, marked);
+      },
+      walls, gas_ != nullptr, sparse);
 }
 
 namespace {
@@ -166,9 +163,9 @@ namespace {
 // The contact law of a touching pair (i, j) of table slot s at overlap delta (the scalar
 // reference of engine/dem/contact_lanes.hpp): the normal and tangential force, the spring
 // advanced by spring_dt. Whether the normal force was clamped at 0.
-bool touching_pair(const ParticleStore& p, PairTable& table, std::int32_t s, std::int32_t i,
-                   std::int32_t j, const ContactConstants& c, double delta, const Vec3& n,
-                   double v_rn, const Vec3& v_rt, double spring_dt, double& f_n, Vec3& f_t) {
+bool touching_pair(const ParticleStore& p, PairTable& table, std::int32_t s, std::int32_t i, std::int32_t j,
+                   const ContactConstants& c, double delta, const Vec3& n, double v_rn, const Vec3& v_rt,
+                   double spring_dt, double& f_n, Vec3& f_t) {
   const double sqrt_m = std::sqrt(kernels::effective_mass(p.mass[i], p.mass[j]));
   bool clamped = false;
   f_n = kernels::normal_contact_force(c.k_n, c.eta_n_per_sqrt_m * sqrt_m, delta, v_rn, clamped);
@@ -177,8 +174,8 @@ bool touching_pair(const ParticleStore& p, PairTable& table, std::int32_t s, std
   const double side = p.id[i] < p.id[j] ? 1.0 : -1.0;
   Vec3 spring = side * Vec3(table.spring_x[s], table.spring_y[s], table.spring_z[s]);
   bool sliding = false;
-  f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t, c.eta_t_per_sqrt_m * sqrt_m,
-                                          c.mu, f_n, spring_dt, sliding);
+  f_t = kernels::tangential_contact_force(spring, n, v_rt, c.k_t, c.eta_t_per_sqrt_m * sqrt_m, c.mu, f_n,
+                                          spring_dt, sliding);
   table.spring_x[s] = side * spring.x();
   table.spring_y[s] = side * spring.y();
   table.spring_z[s] = side * spring.z();
@@ -208,8 +205,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
     table.flags[s] = 0;
     table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
   };
-  for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end,
-                                                std::size_t b) {
+  for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     PairBlockTally counts;
     FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
@@ -231,17 +227,16 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double gap = l - r_sum;
       bool bridged = false;
       double volume = 0.0;
-      if constexpr (Wet) bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, counts.bridges, volume);
+      if constexpr (Wet)
+        bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, counts.bridges, volume);
       if (gap >= 0.0 && !bridged) {
         pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
         release(s);
         continue;
       }
       const Vec3 n = d / l;
-      const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) +
-                         r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
-      const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
-                       w_sum.cross(n);
+      const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) + r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
+      const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) + w_sum.cross(n);
       const double v_rn = v_r.dot(n);
       const Vec3 v_rt = v_r - v_rn * n;
       double f_n = 0.0;
@@ -249,7 +244,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
       std::uint8_t flags = 0;
       if (gap < 0.0) {
         const double r_small = std::min(r_i, r_j);
-        if (-gap > counts.worst.fraction * r_small) counts.worst = {-gap / r_small, static_cast<std::int64_t>(k)};
+        if (-gap > counts.worst.fraction * r_small)
+          counts.worst = {-gap / r_small, static_cast<std::int64_t>(k)};
         counts.clamps += touching_pair(p, table, s, i, j, c, -gap, n, v_rn, v_rt, spring_dt, f_n, f_t);
         flags = pair_flag::contact;
       } else {
@@ -314,8 +310,7 @@ struct ChunkStart {
 // reach of a wall of axis a (written so that a NaN counts as near: the walls then see it
 // as before).
 template <bool WithGas>
-void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w,
-                 std::int64_t* near) {
+void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w, std::int64_t* near) {
   const std::size_t s = c.begin;
   const double* const mass = p.mass.data() + s;
   const double* const radius = p.radius.data() + s;
@@ -455,15 +450,15 @@ struct PairSums {
 
 // The gather's last part for one chunk, with the kick's cases chosen.
 struct ChunkKick {
-  double h;                  // half the step
+  double h;  // half the step
   bool kick, rotation, uniform;
   double inverse_mass_u, inverse_inertia_u;  // equal spheres' 1/m and 1/I
   void operator()(ParticleStore& p, const GatherChunk& c) const {
-    if (!kick) store_chunk<false, false, false>(p, c, h, 0.0, 0.0);
-    else if (uniform && rotation) store_chunk<true, true, true>(p, c, h, inverse_mass_u, inverse_inertia_u);
-    else if (uniform) store_chunk<true, false, true>(p, c, h, inverse_mass_u, 0.0);
-    else if (rotation) store_chunk<true, true, false>(p, c, h, 0.0, 0.0);
-    else store_chunk<true, false, false>(p, c, h, 0.0, 0.0);
+    dispatch(
+        [&]<bool Kick, bool Rotation, bool Uniform>() {
+          store_chunk<Kick, Rotation, Uniform>(p, c, h, inverse_mass_u, inverse_inertia_u);
+        },
+        kick, kick && rotation, kick && uniform);
   }
 };
 
@@ -514,8 +509,8 @@ Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
   // per particle.
   const bool uniform = equal_.both();
   return GatherSetup{
-      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z,
-               floor_vz, zero_band_xy, zero_band_z},
+      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z, floor_vz,
+               zero_band_xy, zero_band_z},
       ChunkStart{scene_.gravity + Vec3::Zero(),  // a -0 component made +0 (see gather())
                  scene_.box, floor_z, reach_xy, reach_z},
       ChunkKick{0.5 * scene_.dt, kick, scene_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,
@@ -527,8 +522,7 @@ void Simulation::gather_impl(bool kick, bool marked) {
   const GatherSetup setup = gather_setup(kick, WallBridges);
   const std::uint8_t* const live_particle = pair_out_.live_particle.data();
   ParticleStore& p = p_;
-  owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end,
-                                                   std::size_t b) {
+  owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     WallTally tally;
     // Chunks of C particles in three parts: the start (gravity, gas, the wall test) and the
     // end (the stores and the kick) as vector code, the pair sums and the near particles'
