@@ -13,9 +13,9 @@ hits both. Each round also gives a ratio of its own pair; the table shows their 
 and range. Claim a ratio only when every round agrees on its direction and the range
 clears 1, or with enough rounds that the medians are apart by more than the rounds'
 spread. A null run, the base against itself (--new build/ab/<commit>-build/bench), shows
-the noise floor of the moment: on 2026-12-16 a null run of 4 rounds in the older
-form (every benchmark of one side, then every one of the other) read packed 2T 1.20,
-with every round agreeing.
+the noise floor of the moment: in the older form (every benchmark of one side, then every
+one of the other) a null run of 4 rounds once read packed 2T 1.20 with every round
+agreeing, which is why the two sides now alternate benchmark by benchmark.
 
 The base commit is checked out as a git worktree in build/ab/<commit> and built there with
 the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
