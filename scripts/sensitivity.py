@@ -70,21 +70,24 @@ class Run:
             self.box = case["box"]["size"]
             t0, t1 = window or case.get("analysis", {}).get("average", [5.0, 15.0])
             ts = f["timeseries"]
+            # A run still going may hold one more value in a column than in its time
+            # index (the time grows last): every column is cut to the index.
             t = ts["time"][:]
+            n = len(t)
             self.end = float(t[-1])
             t1 = min(t1, self.end)
             self.window = (t0, t1)
             dt = t[1] - t[0]
             sel = (t >= t0 - 0.5 * dt) & (t <= t1 + 0.5 * dt)
-            dp = ts["pressure_drop"][:][sel]
+            dp = ts["pressure_drop"][:n][sel]
             self.frames = int(sel.sum())
             self.dp_std = halves(dp, lambda v: float(np.std(v, ddof=1)))
             self.dp_mean = float(np.mean(dp))
             f_whole, bin_width = welch_dominant(dp, dt, 2.0)
             _, f_err = halves(dp, lambda v: welch_dominant(v, dt, 2.0)[0])
             self.f_dom = (f_whole, max(f_err, 0.5 * bin_width))
-            self.h_bed = halves(1e3 * ts["bed_height"][:][sel], lambda v: float(np.mean(v)))
-            m = ts["mixing_index"][:]
+            self.h_bed = halves(1e3 * ts["bed_height"][:n][sel], lambda v: float(np.mean(v)))
+            m = ts["mixing_index"][:n]
             plateau = float(np.mean(m[sel]))
             reached = np.nonzero(m >= 0.95 * plateau)[0]
             self.mix_final = plateau
