@@ -47,6 +47,83 @@ Material read_material(Reader& r, const std::string& table, const Material* fall
   return m;
 }
 
+// packing.method = "file": a snapshot of an earlier run, checked against the particles.
+void read_packing_file(Reader& r, Scene& s, bool geometry_ok, const std::string& source) {
+  // The other packing keys may stay in the file (switching method by --set); unused.
+  for (const char* k : {"packing.region_min", "packing.region_max", "packing.seed", "packing.initial_speed",
+                        "packing.lattice_spacing"})
+    r.has(k);
+  // A snapshot of an earlier run; a relative path is relative to the case file, and the
+  // resolved case holds the absolute path so that it runs from anywhere.
+  auto file = r.raw("packing.file");
+  const auto* text = file ? file->as_string() : nullptr;
+  if (!text) {
+    r.fail("packing.file", "is required with packing.method = \"file\" (a run's .h5 file)");
+    return;
+  }
+  std::filesystem::path path(text->get());
+  if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+  s.packing.file = std::filesystem::absolute(path).lexically_normal().string();
+  r.assign("packing.file", s.packing.file);
+  if (auto v = r.integer("packing.snapshot", -1)) s.packing.snapshot = *v;
+  if (!geometry_ok) return;
+  try {
+    const SnapshotShape shape = snapshot_shape(s.packing.file);
+    if (shape.particles != s.particle_count)
+      r.fail("particles.count", fmt::format("is {}, but packing.file {} holds {} particles", s.particle_count,
+                                            s.packing.file, shape.particles));
+    const std::int64_t k = s.packing.snapshot;
+    if (k >= shape.frames || k < -shape.frames)
+      r.fail("packing.snapshot", fmt::format("{} holds snapshots 0..{} (or -1..-{}); got {}", s.packing.file,
+                                             shape.frames - 1, shape.frames, k));
+  } catch (const std::exception& e) {
+    r.fail("packing.file", e.what());
+  }
+}
+
+// The region against the box, and whether the particles fit it.
+void check_packing_region(Reader& r, const Scene& s) {
+  const double radius = 0.5 * s.diameter;
+  const Vec3& lo = s.packing.region_min;
+  const Vec3& hi = s.packing.region_max;
+  const bool lattice = s.packing.method == PackingMethod::Lattice;
+  for (int a = 0; a < 3; ++a) {
+    const char axis = "xyz"[a];
+    const double tol = radius * 1e-9;
+    if (lo[a] < radius - tol || hi[a] > s.box[a] - radius + tol) {
+      r.fail(lo[a] < radius - tol ? "packing.region_min" : "packing.region_max",
+             fmt::format("particle centres must stay one radius ({} m) inside the box along {} "
+                         "(box 0..{} m)",
+                         format_number(radius), axis, format_number(s.box[a])));
+      return;
+    }
+    if (hi[a] < lo[a]) {
+      r.fail("packing.region_max", fmt::format("lies below packing.region_min along {}", axis));
+      return;
+    }
+  }
+  if (lattice) {
+    const std::size_t sites = lattice_site_count(s);
+    if (sites < static_cast<std::size_t>(s.particle_count))
+      r.fail("particles.count",
+             fmt::format("{} particles do not fit the {} sites of the lattice "
+                         "in packing.region (spacing {} m)",
+                         s.particle_count, sites, format_number(s.packing.lattice_spacing)));
+  } else {
+    // Centres within the region: the particles themselves occupy it grown by a radius.
+    const Vec3 extent = (s.packing.region_max - s.packing.region_min).array() + s.diameter;
+    const double region_volume = extent.prod();
+    const double solid = s.particle_count * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
+    if (solid > max_random_insertion_fraction * region_volume)
+      r.fail("particles.count",
+             fmt::format("{} particles of {} m would fill {:.0f} % of packing.region; random "
+                         "insertion places at most {:.0f} % (enlarge the region, or use "
+                         "packing.method = \"lattice\")",
+                         s.particle_count, format_number(s.diameter), 100.0 * solid / region_volume,
+                         100.0 * max_random_insertion_fraction));
+  }
+}
+
 void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& source) {
   const double radius = 0.5 * s.diameter;
   if (auto v = r.choice("packing.tags", std::string("median_height"), {"median_height", "none"}))
@@ -57,36 +134,7 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
                      : *method == "file"    ? PackingMethod::File
                                             : PackingMethod::Random;
   if (s.packing.method == PackingMethod::File) {
-    // The other packing keys may stay in the file (switching method by --set); unused.
-    for (const char* k : {"packing.region_min", "packing.region_max", "packing.seed", "packing.initial_speed",
-                          "packing.lattice_spacing"})
-      r.has(k);
-    // A snapshot of an earlier run; a relative path is relative to the case file, and the
-    // resolved case holds the absolute path so that it runs from anywhere.
-    auto file = r.raw("packing.file");
-    const auto* text = file ? file->as_string() : nullptr;
-    if (!text) {
-      r.fail("packing.file", "is required with packing.method = \"file\" (a run's .h5 file)");
-      return;
-    }
-    std::filesystem::path path(text->get());
-    if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
-    s.packing.file = std::filesystem::absolute(path).lexically_normal().string();
-    r.assign("packing.file", s.packing.file);
-    if (auto v = r.integer("packing.snapshot", -1)) s.packing.snapshot = *v;
-    if (!geometry_ok) return;
-    try {
-      const SnapshotShape shape = snapshot_shape(s.packing.file);
-      if (shape.particles != s.particle_count)
-        r.fail("particles.count", fmt::format("is {}, but packing.file {} holds {} particles",
-                                              s.particle_count, s.packing.file, shape.particles));
-      const std::int64_t k = s.packing.snapshot;
-      if (k >= shape.frames || k < -shape.frames)
-        r.fail("packing.snapshot", fmt::format("{} holds snapshots 0..{} (or -1..-{}); got {}",
-                                               s.packing.file, shape.frames - 1, shape.frames, k));
-    } catch (const std::exception& e) {
-      r.fail("packing.file", e.what());
-    }
+    read_packing_file(r, s, geometry_ok, source);
     return;
   }
   if (r.has("packing.file")) r.fail("packing.file", "is used only with packing.method = \"file\"");
@@ -117,41 +165,7 @@ void read_packing(Reader& r, Scene& s, bool geometry_ok, const std::string& sour
   if (!lo || !hi || !geometry_ok || !r.ok()) return;
   s.packing.region_min = *lo;
   s.packing.region_max = *hi;
-  for (int a = 0; a < 3; ++a) {
-    const char axis = "xyz"[a];
-    const double tol = radius * 1e-9;
-    if ((*lo)[a] < radius - tol || (*hi)[a] > s.box[a] - radius + tol) {
-      r.fail((*lo)[a] < radius - tol ? "packing.region_min" : "packing.region_max",
-             fmt::format("particle centres must stay one radius ({} m) inside the box along {} "
-                         "(box 0..{} m)",
-                         format_number(radius), axis, format_number(s.box[a])));
-      return;
-    }
-    if ((*hi)[a] < (*lo)[a]) {
-      r.fail("packing.region_max", fmt::format("lies below packing.region_min along {}", axis));
-      return;
-    }
-  }
-  if (lattice) {
-    const std::size_t sites = lattice_site_count(s);
-    if (sites < static_cast<std::size_t>(s.particle_count))
-      r.fail("particles.count",
-             fmt::format("{} particles do not fit the {} sites of the lattice "
-                         "in packing.region (spacing {} m)",
-                         s.particle_count, sites, format_number(s.packing.lattice_spacing)));
-  } else {
-    // Centres within the region: the particles themselves occupy it grown by a radius.
-    const Vec3 extent = (s.packing.region_max - s.packing.region_min).array() + s.diameter;
-    const double region_volume = extent.prod();
-    const double solid = s.particle_count * std::numbers::pi / 6.0 * std::pow(s.diameter, 3);
-    if (solid > max_random_insertion_fraction * region_volume)
-      r.fail("particles.count",
-             fmt::format("{} particles of {} m would fill {:.0f} % of packing.region; random "
-                         "insertion places at most {:.0f} % (enlarge the region, or use "
-                         "packing.method = \"lattice\")",
-                         s.particle_count, format_number(s.diameter), 100.0 * solid / region_volume,
-                         100.0 * max_random_insertion_fraction));
-  }
+  check_packing_region(r, s);
 }
 
 void read_liquid(Reader& r, Scene& s) {
