@@ -262,6 +262,41 @@ void check_bridges(Reader& r, const Scene& s, ResolvedCase& out) {
                     format_number(h_wall), format_number(q.h_min)));
 }
 
+// gas.superficial_velocity (constant U) or gas.inflow (a schedule of [t, U] points).
+void read_inflow(Reader& r, Gas& g) {
+  const bool constant = r.has("gas.superficial_velocity");
+  toml::node* schedule = r.raw("gas.inflow");
+  if (constant && schedule) {
+    r.fail("gas.inflow",
+           "give either gas.superficial_velocity (constant U) or gas.inflow "
+           "(a schedule), not both");
+  } else if (schedule) {
+    const toml::array* a = schedule->as_array();
+    g.inflow.clear();
+    bool good = a && !a->empty();
+    double last_t = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; good && k < a->size(); ++k) {
+      const toml::array* pt = (*a)[k].as_array();
+      std::optional<double> t, u;
+      if (pt && pt->size() == 2) {
+        t = (*pt)[0].value<double>();
+        u = (*pt)[1].value<double>();
+      }
+      if (!t || !u || !std::isfinite(*t) || !std::isfinite(*u) || *t <= last_t) good = false;
+      else {
+        g.inflow.emplace_back(*t, *u);
+        last_t = *t;
+      }
+    }
+    if (!good)
+      r.fail("gas.inflow",
+             "must be a list of [time s, U m/s] points with increasing times, "
+             "e.g. [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]");
+  } else if (auto v = r.real("gas.superficial_velocity", 0.0, "m/s")) {
+    g.inflow = {{0.0, *v}};
+  }
+}
+
 void read_gas(Reader& r, Scene& s, bool geometry_ok) {
   Gas& g = s.gas;
   toml::node* table = r.raw("gas");
@@ -300,37 +335,7 @@ void read_gas(Reader& r, Scene& s, bool geometry_ok) {
     if (!(*v >= 0.0))
       r.fail("gas.max_cfl", "must be >= 0 (the largest CFL number of a gas solve; 0 = no limit)");
   }
-  const bool constant = r.has("gas.superficial_velocity");
-  toml::node* schedule = r.raw("gas.inflow");
-  if (constant && schedule) {
-    r.fail("gas.inflow",
-           "give either gas.superficial_velocity (constant U) or gas.inflow "
-           "(a schedule), not both");
-  } else if (schedule) {
-    const toml::array* a = schedule->as_array();
-    g.inflow.clear();
-    bool good = a && !a->empty();
-    double last_t = -std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; good && k < a->size(); ++k) {
-      const toml::array* pt = (*a)[k].as_array();
-      std::optional<double> t, u;
-      if (pt && pt->size() == 2) {
-        t = (*pt)[0].value<double>();
-        u = (*pt)[1].value<double>();
-      }
-      if (!t || !u || !std::isfinite(*t) || !std::isfinite(*u) || *t <= last_t) good = false;
-      else {
-        g.inflow.emplace_back(*t, *u);
-        last_t = *t;
-      }
-    }
-    if (!good)
-      r.fail("gas.inflow",
-             "must be a list of [time s, U m/s] points with increasing times, "
-             "e.g. [[0.0, 0.9], [15.0, 0.9], [25.0, 0.0]]");
-  } else if (auto v = r.real("gas.superficial_velocity", 0.0, "m/s")) {
-    g.inflow = {{0.0, *v}};
-  }
+  read_inflow(r, g);
   if (auto v = r.choice("gas.y_walls", std::string("no-slip"), {"no-slip", "free-slip"}))
     g.free_slip_y = *v == "free-slip";
   if (auto v = r.choice("gas.drag", std::string("paper"), {"paper", "blend"}))
