@@ -99,14 +99,29 @@ void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
 }
 
 void GasCoupling::step(ParticleStore& p, double t, double dt) {
-  const Gas& gas = scene_.gas;
-  const double u_in = gas.superficial_velocity(t);
+  const double u_in = scene_.gas.superficial_velocity(t);
   solver_.eps_old = solver_.eps;
   deposit_void_fraction(p);
   if (!started_) {
     solver_.start(u_in);  // eps_old = eps: the particles were not moving before t = 0
     started_ = true;
   }
+  drag_coefficients(p);
+  assemble_drag(p);
+  // 4. The gas step.
+  const FaceFields* u_felt = nullptr;
+  const FaceFields* gp_felt = nullptr;
+  solve(t, dt, u_felt, gp_felt);
+  report_.time = t;
+  report_.superficial_velocity = u_in;
+  report_.pressure_drop = solver_.pressure_drop();
+  report_.face_pressure_drop = solver_.face_pressure_drop();
+  ++report_.steps;
+  particle_forces(p, *u_felt, *gp_felt);
+}
+
+void GasCoupling::drag_coefficients(const ParticleStore& p) {
+  const Gas& gas = scene_.gas;
   const std::size_t n = p.size();
   // 2. eps, slip and drag coefficient of each particle with the current gas field.
   const auto& uf = solver_.u;
@@ -129,6 +144,10 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
       c_p_[i] = sphere_volume(p.radius[i]) * beta / (1.0 - e);
     }
   });
+}
+
+void GasCoupling::assemble_drag(const ParticleStore& p) {
+  const std::size_t n = p.size();
   // 3. The drag as A u - B on the faces (serial: a fixed summation order).
   for (int a = 0; a < 3; ++a) {
     std::fill(solver_.drag_a[a].begin(), solver_.drag_a[a].end(), 0.0);
@@ -158,18 +177,11 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
       db[static_cast<std::size_t>(f)] *= inv_v;
     });
   }
-  // 4. The gas step.
-  const FaceFields* u_felt = nullptr;
-  const FaceFields* gp_felt = nullptr;
-  solve(t, dt, u_felt, gp_felt);
-  report_.time = t;
-  report_.superficial_velocity = u_in;
-  report_.pressure_drop = solver_.pressure_drop();
-  report_.face_pressure_drop = solver_.face_pressure_drop();
-  ++report_.steps;
+}
+
+void GasCoupling::particle_forces(ParticleStore& p, const FaceFields& ufelt, const FaceFields& gp) {
+  const std::size_t n = p.size();
   // 5. The gas force on each particle, fixed until the next gas step.
-  const FaceFields& ufelt = *u_felt;
-  const FaceFields& gp = *gp_felt;
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     Vec3 drag_sum = Vec3::Zero();
     for (std::size_t i = begin; i < end; ++i) {

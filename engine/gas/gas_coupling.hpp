@@ -84,6 +84,13 @@ class GasCoupling {
   // Step 4: the gas solve(s) of a step; returns the fields the particles feel.
   using FaceFields = std::array<std::vector<double>, 3>;
   void solve(double t, double dt, const FaceFields*& u, const FaceFields*& grad_p);
+  // The steps of step() around the solve: 2. each particle's void fraction and drag
+  // coefficient c_i in the current gas; 3. the drag as A u - B on the faces (serial: a
+  // fixed summation order); 5. the gas force on each particle, fixed until the next
+  // gas step, and the drag sums of both phases.
+  void drag_coefficients(const ParticleStore& p);
+  void assemble_drag(const ParticleStore& p);
+  void particle_forces(ParticleStore& p, const FaceFields& u_felt, const FaceFields& grad_p);
 
   Scene scene_;
   GasGrid grid_;
