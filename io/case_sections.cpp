@@ -395,10 +395,9 @@ std::optional<std::vector<double>> read_reals(Reader& r, const std::string& key,
   return out;
 }
 
-// [analysis] (MODEL.md 7): on by default for scenes with gas.
-void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
+// analysis.average: the window of the time averages; a shortened run's second half.
+void read_analysis_window(Reader& r, Scene& s, ResolvedCase& out) {
   Analysis& an = s.analysis;
-  if (auto v = r.boolean("analysis.enabled", s.gas.enabled)) an.enabled = *v;
   auto window = read_reals(r, "analysis.average", {5.0, 15.0}, "[start, end] in s");
   if (window && window->size() != 2) {
     r.fail("analysis.average", "must be [start, end] in s");
@@ -424,6 +423,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
       an.average_end = t1;
     }
   }
+}
+
+// The v_z and granular-temperature profiles: heights, slab, bins.
+void read_analysis_profiles(Reader& r, Scene& s, bool physics_ok) {
+  Analysis& an = s.analysis;
   // Default: the paper's heights that lie inside the box (a small box keeps fewer).
   std::vector<double> heights_default;
   for (const double z : {0.010, 0.020, 0.030})
@@ -445,6 +449,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
     an.bin = *v;
     if (!(*v > 0.0)) r.fail("analysis.bin", "must be > 0 m (the width of a profile and map bin)");
   }
+}
+
+// The Lacey mixing index: sample cells, their fill, the plateau.
+void read_analysis_mixing(Reader& r, Scene& s, bool physics_ok) {
+  Analysis& an = s.analysis;
   // Sample cells of the mixing index: the gas grid (the paper's choice), else cells of
   // about the paper's 3.67 x 3.33 x 5 mm, three diameters.
   std::vector<double> cells_default(3, 1.0);
@@ -474,6 +483,11 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
     an.mixing_plateau = *v;
     if (!(*v > 0.0 && *v <= 1.0)) r.fail("analysis.mixing_plateau", "must lie in (0, 1]");
   }
+}
+
+// The pressure-drop spectra's Welch segments.
+void read_analysis_spectrum(Reader& r, Scene& s) {
+  Analysis& an = s.analysis;
   if (auto v = r.real("analysis.spectrum_segment", 2.0, "s")) {
     an.spectrum_segment = *v;
     if (!(*v > 0.0)) r.fail("analysis.spectrum_segment", "must be > 0 s (the Welch segment length)");
@@ -483,6 +497,15 @@ void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
     if (!(*v > 0.0))
       r.fail("analysis.spectrum_segment_long", "must be > 0 s (the fine spectrum's Welch segment length)");
   }
+}
+
+// [analysis] (MODEL.md 7): on by default for scenes with gas.
+void read_analysis(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
+  if (auto v = r.boolean("analysis.enabled", s.gas.enabled)) s.analysis.enabled = *v;
+  read_analysis_window(r, s, out);
+  read_analysis_profiles(r, s, physics_ok);
+  read_analysis_mixing(r, s, physics_ok);
+  read_analysis_spectrum(r, s);
 }
 
 // box, physics and particles.

@@ -158,6 +158,30 @@ struct RunOutput::Series {
   h5::RowSeries frame_time, frame_step, position, velocity, angular_velocity, bridge_count;
 };
 
+// A series of a new run, or a resumed run's cut back to the checkpoint's rows (what the
+// interrupted run wrote after its checkpoint is dropped).
+struct RunOutput::SeriesOpener {
+  explicit SeriesOpener(const Checkpoint* resume_from)
+      : resume(resume_from),
+        records(resume ? static_cast<hsize_t>(resume->records) : 0),
+        snapshots(resume ? static_cast<hsize_t>(resume->snapshots) : 0) {}
+
+  h5::RowSeries operator()(hid_t parent, const char* name, hid_t type, std::vector<hsize_t> row,
+                           hsize_t chunk, hsize_t keep) const {
+    if (!resume) return h5::RowSeries(parent, name, type, std::move(row), chunk);
+    // A scalar column newer than the resumed run's file: NaN for the records before.
+    if (H5Lexists(parent, name, H5P_DEFAULT) <= 0 && row.empty() && H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
+      h5::RowSeries s(parent, name, type, std::move(row), chunk);
+      for (hsize_t k = 0; k < keep; ++k) s.append_value(std::numeric_limits<double>::quiet_NaN());
+      return s;
+    }
+    return h5::RowSeries::open(parent, name, type, keep);
+  }
+
+  const Checkpoint* resume;
+  hsize_t records, snapshots;  // rows kept on resume
+};
+
 RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const Simulation& sim,
                      const std::string& command_line, const Checkpoint* resume)
     : particles_(sim.particles().size()),
@@ -174,115 +198,125 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
   gas_xdmf_path_ = (dir / (rc.name + ".gas.xdmf")).string();
   write_text_file((dir / (rc.name + ".resolved.toml")).string(), rc.resolved_toml);
 
-  // A resumed run reopens its file, cuts every series back to the checkpoint's rows and
-  // drops what the interrupted run wrote at its end; a new run writes the static data.
-  const hsize_t keep_records = resume ? static_cast<hsize_t>(resume->records) : 0;
-  const hsize_t keep_snapshots = resume ? static_cast<hsize_t>(resume->snapshots) : 0;
-  auto series = [&](hid_t parent, const char* name, hid_t type, std::vector<hsize_t> row, hsize_t chunk,
-                    hsize_t keep) {
-    if (!resume) return h5::RowSeries(parent, name, type, std::move(row), chunk);
-    // A scalar column newer than the resumed run's file: NaN for the records before.
-    if (H5Lexists(parent, name, H5P_DEFAULT) <= 0 && row.empty() && H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
-      h5::RowSeries s(parent, name, type, std::move(row), chunk);
-      for (hsize_t k = 0; k < keep; ++k) s.append_value(std::numeric_limits<double>::quiet_NaN());
-      return s;
-    }
-    return h5::RowSeries::open(parent, name, type, keep);
-  };
+  // A resumed run reopens its file; a new run writes the static data.
   if (resume) {
     copy_for_resume(h5_path_);
     file_ = h5::File::open_rw(h5_path_);
   } else {
     file_ = h5::File::create(h5_path_);
-    const hid_t root = file_.group("/");
-    h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
-    h5::write_attribute(root, "wetbed_build", engine_identity());
-    h5::write_attribute(root, "command_line", command_line);
-    const hid_t c = file_.group("/case");
-    h5::write_attribute(c, "toml", rc.resolved_toml);
-    h5::write_attribute(c, "source", rc.source);
-    h5::write_attribute(c, "dt", sim.scene().dt);
-    std::string notes;
-    for (const auto& n : rc.notes) notes += n + "\n";
-    h5::write_attribute(c, "notes", notes);
-
-    // Static particle data, in id order (as every snapshot array is).
-    const ParticleStore& p = sim.particles();
-    const hid_t parts = file_.group("/particles");
-    std::vector<std::int32_t> ids(particles_), tags(particles_);
-    std::vector<double> radius(particles_);
-    for (std::size_t k = 0; k < particles_; ++k) {
-      const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
-      ids[k] = p.id[i];
-      tags[k] = p.tag[i];
-      radius[k] = p.radius[i];
-    }
-    h5::write_array(parts, "id", ids, {particles_});
-    h5::write_array(parts, "tag", tags, {particles_});
-    h5::write_array(parts, "radius", radius, {particles_});
+    write_static(rc, sim, command_line);
   }
-
-  const hid_t ts = file_.group("/timeseries");
-  const hsize_t kr = keep_records;
-  for (const RealColumn& col : real_columns)
-    series_->reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
-  for (const CountColumn& col : count_columns)
-    series_->counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
-  if (wet_) {
-    for (const RealColumn& col : wet_real_columns)
-      series_->wet_reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
-    for (const CountColumn& col : wet_count_columns)
-      series_->wet_counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
-    for (const CountColumn& col : wet_event_columns)
-      series_->wet_events.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
-    series_->last_events.assign(std::size(wet_event_columns), 0);
-  }
-  if (analysis_) {
-    series_->mixing_index = series(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024, kr);
-    series_->mixing_index_paper = series(ts, "mixing_index_paper", H5T_NATIVE_DOUBLE, {}, 1024, kr);
-  }
-  if (gas_) {
-    for (const RealColumn& col : gas_real_columns)
-      series_->gas_reals.push_back(series(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
-    for (const CountColumn& col : gas_count_columns)
-      series_->gas_counts.push_back(series(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
-    const GasGrid& grid = sim.gas()->grid();
-    grid_ = grid;
-    const hid_t gg = file_.group("/gas");
-    if (!resume) {
-      h5::write_array(gg, "cells", std::vector<std::int64_t>{grid.n[0], grid.n[1], grid.n[2]}, {3});
-      h5::write_array(gg, "spacing", std::vector<double>{grid.h[0], grid.h[1], grid.h[2]}, {3});
-      h5::write_attribute(gg, "layout", std::string("cell-centred arrays indexed [frame][z][y][x]"));
-    }
-    file_.group("/snapshots");
-    const hid_t sg = file_.group("/snapshots/gas");
-    const std::vector<hsize_t> cells{static_cast<hsize_t>(grid.n[2]), static_cast<hsize_t>(grid.n[1]),
-                                     static_cast<hsize_t>(grid.n[0])};
-    std::vector<hsize_t> cells3 = cells;
-    cells3.push_back(3);
-    series_->gas_eps = series(sg, "void_fraction", H5T_NATIVE_DOUBLE, cells, 1, keep_snapshots);
-    series_->gas_pressure = series(sg, "pressure", H5T_NATIVE_DOUBLE, cells, 1, keep_snapshots);
-    series_->gas_velocity = series(sg, "velocity", H5T_NATIVE_DOUBLE, cells3, 1, keep_snapshots);
-  }
-  const hid_t snap = file_.group("/snapshots");
-  const hsize_t ks = keep_snapshots;
-  series_->frame_time = series(snap, "time", H5T_NATIVE_DOUBLE, {}, 64, ks);
-  series_->frame_step = series(snap, "step", H5T_NATIVE_INT64, {}, 64, ks);
-  const std::vector<hsize_t> vec_row{particles_, 3};
-  series_->position = series(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
-  series_->velocity = series(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
-  series_->angular_velocity = series(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
-  if (wet_)
-    series_->bridge_count =
-        series(snap, "bridge_count", H5T_NATIVE_INT32, std::vector<hsize_t>{particles_}, 1, ks);
+  const SeriesOpener open(resume);
+  open_timeseries(open);
+  if (gas_) open_gas_fields(sim, open, resume == nullptr);
+  open_particle_snapshots(open);
   if (resume) {
     resume->state.get_reals("output.frame_times", frame_times_);
     if (wet_) resume->state.get_ints("output.last_events", series_->last_events);
-    if (frame_times_.size() != keep_snapshots)
+    if (frame_times_.size() != open.snapshots)
       throw h5::Error(h5_path_ + ": the checkpoint's snapshot times do not match its snapshot count");
   }
-  // Units as attributes on each dataset, created before SWMR starts (on resume, for the
-  // columns newer than the run file).
+  write_units();
+  file_.start_swmr();
+  file_.flush();
+}
+
+void RunOutput::write_static(const ResolvedCase& rc, const Simulation& sim, const std::string& command_line) {
+  const hid_t root = file_.group("/");
+  h5::write_attribute(root, "wetbed_version", std::string(WETBED_VERSION));
+  h5::write_attribute(root, "wetbed_build", engine_identity());
+  h5::write_attribute(root, "command_line", command_line);
+  const hid_t c = file_.group("/case");
+  h5::write_attribute(c, "toml", rc.resolved_toml);
+  h5::write_attribute(c, "source", rc.source);
+  h5::write_attribute(c, "dt", sim.scene().dt);
+  std::string notes;
+  for (const auto& n : rc.notes) notes += n + "\n";
+  h5::write_attribute(c, "notes", notes);
+
+  // Static particle data, in id order (as every snapshot array is).
+  const ParticleStore& p = sim.particles();
+  const hid_t parts = file_.group("/particles");
+  std::vector<std::int32_t> ids(particles_), tags(particles_);
+  std::vector<double> radius(particles_);
+  for (std::size_t k = 0; k < particles_; ++k) {
+    const auto i = static_cast<std::size_t>(p.index_of(static_cast<std::int32_t>(k)));
+    ids[k] = p.id[i];
+    tags[k] = p.tag[i];
+    radius[k] = p.radius[i];
+  }
+  h5::write_array(parts, "id", ids, {particles_});
+  h5::write_array(parts, "tag", tags, {particles_});
+  h5::write_array(parts, "radius", radius, {particles_});
+}
+
+void RunOutput::open_timeseries(const SeriesOpener& open) {
+  const hid_t ts = file_.group("/timeseries");
+  const hsize_t kr = open.records;
+  for (const RealColumn& col : real_columns)
+    series_->reals.push_back(open(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
+  for (const CountColumn& col : count_columns)
+    series_->counts.push_back(open(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
+  if (wet_) {
+    for (const RealColumn& col : wet_real_columns)
+      series_->wet_reals.push_back(open(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
+    for (const CountColumn& col : wet_count_columns)
+      series_->wet_counts.push_back(open(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
+    for (const CountColumn& col : wet_event_columns)
+      series_->wet_events.push_back(open(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
+    series_->last_events.assign(std::size(wet_event_columns), 0);
+  }
+  if (analysis_) {
+    series_->mixing_index = open(ts, "mixing_index", H5T_NATIVE_DOUBLE, {}, 1024, kr);
+    series_->mixing_index_paper = open(ts, "mixing_index_paper", H5T_NATIVE_DOUBLE, {}, 1024, kr);
+  }
+  if (gas_) {
+    for (const RealColumn& col : gas_real_columns)
+      series_->gas_reals.push_back(open(ts, col.name, H5T_NATIVE_DOUBLE, {}, 1024, kr));
+    for (const CountColumn& col : gas_count_columns)
+      series_->gas_counts.push_back(open(ts, col.name, H5T_NATIVE_INT64, {}, 1024, kr));
+  }
+}
+
+void RunOutput::open_gas_fields(const Simulation& sim, const SeriesOpener& open, bool new_run) {
+  const GasGrid& grid = sim.gas()->grid();
+  grid_ = grid;
+  const hid_t gg = file_.group("/gas");
+  if (new_run) {
+    h5::write_array(gg, "cells", std::vector<std::int64_t>{grid.n[0], grid.n[1], grid.n[2]}, {3});
+    h5::write_array(gg, "spacing", std::vector<double>{grid.h[0], grid.h[1], grid.h[2]}, {3});
+    h5::write_attribute(gg, "layout", std::string("cell-centred arrays indexed [frame][z][y][x]"));
+  }
+  file_.group("/snapshots");
+  const hid_t sg = file_.group("/snapshots/gas");
+  const std::vector<hsize_t> cells{static_cast<hsize_t>(grid.n[2]), static_cast<hsize_t>(grid.n[1]),
+                                   static_cast<hsize_t>(grid.n[0])};
+  std::vector<hsize_t> cells3 = cells;
+  cells3.push_back(3);
+  const hsize_t ks = open.snapshots;
+  series_->gas_eps = open(sg, "void_fraction", H5T_NATIVE_DOUBLE, cells, 1, ks);
+  series_->gas_pressure = open(sg, "pressure", H5T_NATIVE_DOUBLE, cells, 1, ks);
+  series_->gas_velocity = open(sg, "velocity", H5T_NATIVE_DOUBLE, cells3, 1, ks);
+}
+
+void RunOutput::open_particle_snapshots(const SeriesOpener& open) {
+  const hid_t snap = file_.group("/snapshots");
+  const hsize_t ks = open.snapshots;
+  series_->frame_time = open(snap, "time", H5T_NATIVE_DOUBLE, {}, 64, ks);
+  series_->frame_step = open(snap, "step", H5T_NATIVE_INT64, {}, 64, ks);
+  const std::vector<hsize_t> vec_row{particles_, 3};
+  series_->position = open(snap, "position", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
+  series_->velocity = open(snap, "velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
+  series_->angular_velocity = open(snap, "angular_velocity", H5T_NATIVE_DOUBLE, vec_row, 1, ks);
+  if (wet_)
+    series_->bridge_count =
+        open(snap, "bridge_count", H5T_NATIVE_INT32, std::vector<hsize_t>{particles_}, 1, ks);
+}
+
+// Units as attributes on each dataset, created before SWMR starts (on resume, for the
+// columns newer than the run file).
+void RunOutput::write_units() {
+  const hid_t ts = file_.group("/timeseries");
   auto unit = [&](const RealColumn& col) {
     h5::Handle ds(H5Dopen2(ts, col.name, H5P_DEFAULT), H5Dclose, "opening a series");
     if (H5Aexists(ds.get(), "unit") <= 0) h5::write_attribute(ds.get(), "unit", std::string(col.unit));
@@ -292,8 +326,6 @@ RunOutput::RunOutput(const std::string& directory, const ResolvedCase& rc, const
     for (const RealColumn& col : wet_real_columns) unit(col);
   if (gas_)
     for (const RealColumn& col : gas_real_columns) unit(col);
-  file_.start_swmr();
-  file_.flush();
 }
 
 void RunOutput::save_state(Checkpoint& c) const {

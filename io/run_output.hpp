@@ -62,6 +62,12 @@ class RunOutput {
 
  private:
   struct Series;
+  struct SeriesOpener;
+  void write_static(const ResolvedCase& rc, const Simulation& sim, const std::string& command_line);
+  void open_timeseries(const SeriesOpener& open);
+  void open_gas_fields(const Simulation& sim, const SeriesOpener& open, bool new_run);
+  void open_particle_snapshots(const SeriesOpener& open);
+  void write_units();
   std::string h5_path_, xdmf_path_, json_path_, h5_name_, gas_xdmf_path_;
   std::size_t particles_ = 0;
   bool wet_ = false;

@@ -64,6 +64,98 @@ struct MpiSession {
   bool funneled = true;
 };
 
+// The threads of each rank's runs: --threads, or the node's cores shared by its ranks.
+int threads_per_rank(const SweepOptions& options, int rank) {
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node);
+  int node_ranks = 1;
+  MPI_Comm_size(node, &node_ranks);
+  MPI_Comm_free(&node);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return options.threads > 0 ? options.threads : std::max(1, cores / node_ranks);
+}
+
+// A rank other than 0: asks for a run, runs it, reports it with the next request.
+int work_for_rank_0(SweepPlan& plan, int threads, const SweepOptions& quiet) {
+  Result r;  // the first message only asks for work
+  for (;;) {
+    MPI_Send(r.v.data(), 6, MPI_DOUBLE, 0, tag_result, MPI_COMM_WORLD);
+    long long next = -1;
+    MPI_Recv(&next, 1, MPI_LONG_LONG, 0, tag_assign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (next < 0) break;
+    Entry& e = plan.entries[static_cast<std::size_t>(next)];
+    const int code = run_entry(e, threads, quiet, {});
+    r.v = {static_cast<double>(next),          static_cast<double>(code), e.wall, e.rate, e.resumed_from,
+           interrupt_signal() == 0 ? 1.0 : 0.0};
+  }
+  return interrupt_signal() ? 128 + interrupt_signal() : exit_ok;
+}
+
+// Rank 0: the queue, a local worker, and the messages of the others.
+class Coordinator {
+ public:
+  Coordinator(SweepPlan& plan, const SweepOptions& options) : plan_(plan), options_(options) {}
+
+  void run(bool funneled, int threads, const SweepOptions& quiet, int ranks) {
+    std::thread local([&] {
+      for (long long k = funneled ? take() : -1; k >= 0; k = take()) {
+        Entry& e = plan_.entries[static_cast<std::size_t>(k)];
+        run_entry(e, threads, quiet, {});
+        e.rank = 0;
+        report(e, 0);
+      }
+    });
+    serve(ranks - 1);
+    local.join();
+  }
+
+ private:
+  long long take() {
+    std::lock_guard lock(queue_);
+    if (interrupt_signal() != 0 || next_ >= plan_.todo.size()) return -1;
+    return static_cast<long long>(plan_.todo[next_++]);
+  }
+
+  void report(const Entry& e, int by) {
+    if (options_.quiet) return;
+    std::lock_guard lock(queue_);
+    fmt::print("[sweep] {} {} on rank {} ({:.1f} s wall){}\n", e.name, e.status, by, e.wall,
+               e.resumed_from >= 0 ? fmt::format(", resumed at {:.4g} s", e.resumed_from) : std::string());
+    std::fflush(stdout);
+  }
+
+  // Answers the other ranks until each has been told there is no more.
+  void serve(int remote) {
+    while (remote > 0) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, tag_result, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      Result r;
+      MPI_Recv(r.v.data(), 6, MPI_DOUBLE, st.MPI_SOURCE, tag_result, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (r.v[0] >= 0) {
+        Entry& e = plan_.entries[static_cast<std::size_t>(r.v[0])];
+        {
+          std::lock_guard lock(queue_);
+          apply(e, r, st.MPI_SOURCE);
+        }
+        report(e, st.MPI_SOURCE);
+      }
+      const long long assign = r.v[5] > 0 ? take() : -1;
+      MPI_Send(&assign, 1, MPI_LONG_LONG, st.MPI_SOURCE, tag_assign, MPI_COMM_WORLD);
+      if (assign < 0) --remote;
+    }
+  }
+
+  SweepPlan& plan_;
+  const SweepOptions& options_;
+  std::mutex queue_;
+  std::size_t next_ = 0;
+};
+
 }  // namespace
 
 int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
@@ -71,13 +163,7 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  MPI_Comm node;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node);
-  int node_ranks = 1;
-  MPI_Comm_size(node, &node_ranks);
-  MPI_Comm_free(&node);
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = options.threads > 0 ? options.threads : std::max(1, cores / node_ranks);
+  const int threads = threads_per_rank(options, rank);
   SweepOptions quiet = options;
   quiet.quiet = true;
 
@@ -101,69 +187,8 @@ int run_sweep_mpi(const std::string& path, const SweepOptions& options) {
         threads > 1 ? "s" : "", plan.out_dir);
     std::fflush(stdout);
   }
-
-  if (rank != 0) {
-    Result r;  // the first message only asks for work
-    for (;;) {
-      MPI_Send(r.v.data(), 6, MPI_DOUBLE, 0, tag_result, MPI_COMM_WORLD);
-      long long next = -1;
-      MPI_Recv(&next, 1, MPI_LONG_LONG, 0, tag_assign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (next < 0) break;
-      Entry& e = plan.entries[static_cast<std::size_t>(next)];
-      const int code = run_entry(e, threads, quiet, {});
-      r.v = {static_cast<double>(next),          static_cast<double>(code), e.wall, e.rate, e.resumed_from,
-             interrupt_signal() == 0 ? 1.0 : 0.0};
-    }
-    return interrupt_signal() ? 128 + interrupt_signal() : exit_ok;
-  }
-
-  // Rank 0: the queue, a local worker, and the messages of the others.
-  std::mutex queue;
-  std::size_t next = 0;
-  auto take = [&]() -> long long {
-    std::lock_guard lock(queue);
-    if (interrupt_signal() != 0 || next >= plan.todo.size()) return -1;
-    return static_cast<long long>(plan.todo[next++]);
-  };
-  auto report = [&](const Entry& e, int by) {
-    if (options.quiet) return;
-    std::lock_guard lock(queue);
-    fmt::print("[sweep] {} {} on rank {} ({:.1f} s wall){}\n", e.name, e.status, by, e.wall,
-               e.resumed_from >= 0 ? fmt::format(", resumed at {:.4g} s", e.resumed_from) : std::string());
-    std::fflush(stdout);
-  };
-  std::thread local([&] {
-    for (long long k = mpi.funneled ? take() : -1; k >= 0; k = take()) {
-      Entry& e = plan.entries[static_cast<std::size_t>(k)];
-      run_entry(e, threads, quiet, {});
-      e.rank = 0;
-      report(e, 0);
-    }
-  });
-  int remote = size - 1;  // workers still asking
-  while (remote > 0) {
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, tag_result, MPI_COMM_WORLD, &flag, &st);
-    if (!flag) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      continue;
-    }
-    Result r;
-    MPI_Recv(r.v.data(), 6, MPI_DOUBLE, st.MPI_SOURCE, tag_result, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (r.v[0] >= 0) {
-      Entry& e = plan.entries[static_cast<std::size_t>(r.v[0])];
-      {
-        std::lock_guard lock(queue);
-        apply(e, r, st.MPI_SOURCE);
-      }
-      report(e, st.MPI_SOURCE);
-    }
-    const long long assign = r.v[5] > 0 ? take() : -1;
-    MPI_Send(&assign, 1, MPI_LONG_LONG, st.MPI_SOURCE, tag_assign, MPI_COMM_WORLD);
-    if (assign < 0) --remote;
-  }
-  local.join();
+  if (rank != 0) return work_for_rank_0(plan, threads, quiet);
+  Coordinator(plan, options).run(mpi.funneled, threads, quiet, size);
   return finish_sweep(plan, options);
 }
 
