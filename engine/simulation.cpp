@@ -38,22 +38,26 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
 
 void Simulation::initialise() {
   if (scene_.packing.tag_by_median_height) tag_by_median_height(p_.z, p_.tag);
-  implicit_lubrication_ = scene_.liquid.wet() && scene_.liquid.implicit_lubrication;
   laws_.pp = ContactConstants::from(scene_.particle_material);
   laws_.pw = ContactConstants::from(scene_.wall_material);
-  wet_ = scene_.liquid.wet();
   double r_max = 0.0;
   for (const double r : p_.radius) r_max = std::max(r_max, r);
   equal_ = EqualSpheres::of(p_);
   laws_.bridge = BridgeConstants::from(scene_.liquid, equal_.radius);
+  const bool wet = scene_.liquid.wet();
+  features_ = Features{.wet = wet,
+                       .wall_bridges = wet && laws_.bridge.wall_bridges,
+                       .gas = scene_.gas.enabled,
+                       .rotation = scene_.rotation,
+                       .implicit_lubrication = wet && scene_.liquid.implicit_lubrication};
 
   // The pair list reaches past contact by the largest rupture distance, so that no
   // bridge is missed, plus the skin that lets particles move between rebuilds.
-  laws_.h_cr_max = wet_ ? laws_.bridge.pair_reach(r_max) : 0.0;
+  laws_.h_cr_max = features_.wet ? laws_.bridge.pair_reach(r_max) : 0.0;
   laws_.reach = laws_.h_cr_max + scene_.skin;
   nb_.grid.configure(scene_.box, 2.0 * r_max + laws_.reach);
   const std::size_t nb = block_count(p_.size(), particle_block);
-  if (wet_ && laws_.bridge.wall_bridges) {
+  if (features_.wall_bridges) {
     p_.wall_bridge.assign(p_.size(), 0);
     walls_.tally.assign(nb, BridgeTally{});
   } else {
@@ -66,7 +70,7 @@ void Simulation::initialise() {
   walls_.force.assign(nb, Vec3::Zero());
   walls_.contacts.assign(nb, 0);
   walls_.overlap.assign(nb, WorstOverlap{});
-  if (scene_.gas.enabled) {
+  if (features_.gas) {
     for (auto* a : {&p_.gas_fx, &p_.gas_fy, &p_.gas_fz}) a->assign(p_.size(), 0.0);
     gas_ = std::make_unique<GasCoupling>(scene_, p_.size());
     next_gas_step_ = step_;
@@ -131,7 +135,7 @@ void Simulation::advance(std::int64_t steps) {
         next_gas_step_ += scene_.gas.substeps;
         lap(ph.gas);
       }
-      if (implicit_lubrication_) {
+      if (features_.implicit_lubrication) {
         kick_drift_impl(true, false);
         lap(ph.kick_drift);
         relax_lubrication(0.5 * scene_.dt);
@@ -147,7 +151,7 @@ void Simulation::advance(std::int64_t steps) {
       lap(ph.pair_pass);
       gather(true);
       lap(ph.gather);
-      if (implicit_lubrication_) {
+      if (features_.implicit_lubrication) {
         relax_lubrication(0.5 * scene_.dt);
         lap(ph.lubrication);
       }
@@ -257,11 +261,11 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
       }
     });
   };
-  if (kick || drift) dispatch(run, kick, drift, kick && scene_.rotation);  // no kick: no spin to update
+  if (kick || drift) dispatch(run, kick, drift, kick && features_.rotation);  // no kick: no spin to update
 }
 
 void Simulation::relax_lubrication(double h) {
-  lubrication_.relax(h, p_, nb_.pairs, laws_.bridge, scene_.box, scene_.rotation);
+  lubrication_.relax(h, p_, nb_.pairs, laws_.bridge, scene_.box, features_.rotation);
 }
 
 void Simulation::check_box_and_rebuild_rule() {
@@ -339,7 +343,7 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   pair_out_.clamps.assign(block_count(nb_.pairs.size(), pair_block), 0);
   pair_out_.live.assign(block_count(nb_.pairs.size(), pair_block), 0);
   pair_out_.overlap.assign(block_count(nb_.pairs.size(), pair_block), WorstOverlap{});
-  if (wet_) {
+  if (features_.wet) {
     for (const BridgeTally& t : pair_out_.tally) pair_out_.tally_total += t;
     pair_out_.tally_total.alive = 0;  // a count at one instant, not a total
     pair_out_.tally.assign(block_count(nb_.pairs.size(), pair_block), BridgeTally{});
@@ -396,8 +400,8 @@ Diagnostics Simulation::diagnostics() {
   d.normal_force_clamps =
       pair_out_.clamps_total + sum_in_order(pair_out_.clamps) + sum_in_order(walls_.clamps);
   d.history_lost = nb_.history_lost;
-  d.wet = wet_;
-  if (wet_) {
+  d.wet = features_.wet;
+  if (features_.wet) {
     BridgeTally pairs = pair_out_.tally_total, walls;
     for (const BridgeTally& t : pair_out_.tally) pairs += t;
     for (const BridgeTally& t : walls_.tally) walls += t;
@@ -436,7 +440,7 @@ Diagnostics Simulation::diagnostics() {
 
 std::vector<std::int32_t> Simulation::bridge_counts() const {
   std::vector<std::int32_t> count(p_.size(), 0);
-  if (!wet_) return count;
+  if (!features_.wet) return count;
   nb_.pairs.for_each([&](std::size_t k, std::int32_t i, std::int32_t j) {
     if (nb_.table.flags[k] & pair_flag::bridge) {
       ++count[i];

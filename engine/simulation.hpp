@@ -138,7 +138,8 @@ class Simulation {
   static constexpr std::size_t fetch_ahead_min_particles = 50000;
   void gather(bool kick);
 
-  bool wet() const { return wet_; }
+  bool wet() const { return features_.wet; }
+  const Features& features() const { return features_; }
   // The gas phase, or nullptr for a scene without gas.
   const GasCoupling* gas() const { return gas_.get(); }
   // One gas step with the particles as they are (advance() calls it every
@@ -193,10 +194,9 @@ class Simulation {
   };
   std::unique_ptr<Owned> owned_ = std::make_unique<Owned>();
   ParticleStore p_;
+  Features features_;
   Laws laws_;
-  bool wet_ = false;
-  bool implicit_lubrication_ = false;  // the viscous bridge forces by ImplicitLubrication
-  EqualSpheres equal_;                 // of the particles at the last rebuild
+  EqualSpheres equal_;  // of the particles at the last rebuild
   // How the passes run (the same bits in every setting).
   bool vector_pair_pass_ = true;
   GatherMode gather_mode_ = GatherMode::automatic;

@@ -36,7 +36,7 @@ void Simulation::pair_pass(double spring_dt) {
         if constexpr (Vector) vector_pair_pass<Wet>(spring_dt);
         else pair_pass_impl<Wet>(spring_dt);
       },
-      vector_pair_pass_, wet_);
+      vector_pair_pass_, features_.wet);
   pair_out_.current = true;
 }
 
@@ -65,7 +65,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
       Wet ? laws_.h_cr_max : 0.0, equal_.radius, equal_.mass, fetch_ahead_active()};
   // clang-format on
   const BridgeConstants bc = laws_.bridge;
-  const bool implicit = Wet && implicit_lubrication_;
+  const bool implicit = Wet && features_.implicit_lubrication;
   if (implicit) {
     lubrication_.clear(nb_.pairs.size());
   }
@@ -133,7 +133,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
 }
 
 void Simulation::gather(bool kick) {
-  const bool walls = wet_ && laws_.bridge.wall_bridges;
+  const bool walls = features_.wall_bridges;
   // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
   // each pair's flags and skips the zero forces; in a dense bed that branch would be
   // unpredictable and every force is read. The two give the same bits: a skipped force
@@ -155,7 +155,7 @@ void Simulation::gather(bool kick) {
       [&]<bool WallBridges, bool WithGas, bool Sparse>() {
         gather_impl<WallBridges, WithGas, Sparse>(kick, marked);
       },
-      walls, gas_ != nullptr, sparse);
+      walls, features_.gas, sparse);
 }
 
 namespace {
@@ -192,7 +192,7 @@ void Simulation::pair_pass_impl(double spring_dt) {
   const ContactConstants c = laws_.pp;
   const BridgeConstants bc = laws_.bridge;
   const double h_cr_max = laws_.h_cr_max;
-  const bool implicit = Wet && implicit_lubrication_;
+  const bool implicit = Wet && features_.implicit_lubrication;
   const auto mark = start_marking_live_particles();
   if (implicit) {
     lubrication_.clear(nb_.pairs.size());
@@ -509,11 +509,11 @@ Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
   // per particle.
   const bool uniform = equal_.both();
   return GatherSetup{
-      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, implicit_lubrication_, floor_z, floor_vz,
-               zero_band_xy, zero_band_z},
+      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, features_.implicit_lubrication, floor_z,
+               floor_vz, zero_band_xy, zero_band_z},
       ChunkStart{scene_.gravity + Vec3::Zero(),  // a -0 component made +0 (see gather())
                  scene_.box, floor_z, reach_xy, reach_z},
-      ChunkKick{0.5 * scene_.dt, kick, scene_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,
+      ChunkKick{0.5 * scene_.dt, kick, features_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,
                 uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0}};
 }
 

@@ -116,7 +116,7 @@ void Simulation::save_state(StateArchive& a) const {
   a.put_int("sim.next_gas_step", next_gas_step_);
   a.put_real("sim.implicit_viscous_work", lubrication_.work());
   a.put_int("sim.particles", static_cast<std::int64_t>(p_.size()));
-  a.put_int("sim.wet", wet_);
+  a.put_int("sim.wet", features_.wet);
 
   ParticleStore& p = const_cast<ParticleStore&>(p_);  // for_each_named_array is not const
   p.for_each_named_array([&](const char* name, const auto& array) {
@@ -170,7 +170,7 @@ void Simulation::restore_from(const StateArchive& a) {
                           : "the checkpoint has gas state but the case has none");
   if (p_.wall_bridge.empty() == a.has("particle.wall_bridge"))
     throw StateError("the checkpoint and the case differ in their wall bridges");
-  if (a.integer("sim.wet") != static_cast<std::int64_t>(wet_))
+  if (a.integer("sim.wet") != static_cast<std::int64_t>(features_.wet))
     throw StateError("the checkpoint and the case differ in their liquid (wet or dry)");
   p_ = particles_from(a);
   p_.rebuild_id_index();
@@ -273,12 +273,13 @@ void Simulation::restore_partials(const StateArchive& a) {
   const std::size_t particle_blocks = block_count(p_.size(), particle_block);
   const bool blocks_ok =
       pair_out_.clamps.size() == pair_blocks && pair_out_.overlap.size() == pair_blocks &&
-      (!wet_ || pair_out_.tally.size() == pair_blocks) && drift_.max_disp2.size() == particle_blocks &&
-      drift_.outside.size() == particle_blocks && walls_.clamps.size() == particle_blocks &&
-      walls_.floor_force.size() == particle_blocks && walls_.force.size() == particle_blocks &&
-      walls_.contacts.size() == particle_blocks && walls_.overlap.size() == particle_blocks &&
+      (!features_.wet || pair_out_.tally.size() == pair_blocks) &&
+      drift_.max_disp2.size() == particle_blocks && drift_.outside.size() == particle_blocks &&
+      walls_.clamps.size() == particle_blocks && walls_.floor_force.size() == particle_blocks &&
+      walls_.force.size() == particle_blocks && walls_.contacts.size() == particle_blocks &&
+      walls_.overlap.size() == particle_blocks &&
       (p_.wall_bridge.empty() || walls_.tally.size() == particle_blocks) &&
-      (implicit_lubrication_
+      (features_.implicit_lubrication
            ? lubrication_.normal().size() == nb_.pairs.size()
            : lubrication_.normal().empty() || lubrication_.normal().size() == nb_.pairs.size()) &&
       (lubrication_.tangential().empty() || lubrication_.tangential().size() == nb_.pairs.size()) &&

@@ -17,6 +17,17 @@
 namespace wetbed {
 
 // The force laws of a scene, and how far past contact they reach.
+// What the scene asks of the step, chosen once at set-up: the passes are compiled for
+// these (engine/dispatch.hpp). Equal spheres are not here: the radii and masses may change
+// between rebuilds, so EqualSpheres is found again at each.
+struct Features {
+  bool wet = false;                   // liquid bridges (V* > 0)
+  bool wall_bridges = false;          // particle-wall bridges too
+  bool gas = false;                   // the coupled gas solver
+  bool rotation = true;               // angular velocities integrated
+  bool implicit_lubrication = false;  // viscous bridge forces by ImplicitLubrication
+};
+
 struct Laws {
   ContactConstants pp, pw;  // particle-particle, particle-wall contact
   BridgeConstants bridge;   // wet scenes
