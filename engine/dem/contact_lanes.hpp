@@ -85,10 +85,11 @@ struct ContactLanes {
 
 namespace detail {
 
-// The contact law over all C lanes of L (ContactLanes's fields): what
-// kernels::normal_contact_force and kernels::tangential_contact_force give, lane by lane.
+// The contact law over all C lanes of L (ContactLanes's fields) up to Coulomb's limit:
+// the normal force, the spring and the trial tangential force, lane by lane, without a
+// branch; the lanes that slide are marked for coulomb_lanes.
 template <bool Bridges, bool Uniform>
-inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
+inline __attribute__((always_inline)) void trial_lanes(const ContactLaneArgs& a, ContactLanes& L) {
   constexpr std::size_t C = ContactLanes::C;
   const double k_n = a.k_n, k_t = a.k_t, mu = a.mu, reach_extra = a.reach_extra;
   const double eta_n1 = a.eta_n_per_sqrt_m, eta_t1 = a.eta_t_per_sqrt_m, dt = a.spring_dt;
@@ -170,6 +171,12 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
     L.ty[c] = touch ? nz * ft_x - nx * ft_z : 0.0;
     L.tz[c] = touch ? nx * ft_y - ny * ft_x : 0.0;
   }
+}
+
+// Coulomb's limit on the lanes trial_lanes marked as sliding.
+inline __attribute__((always_inline)) void coulomb_lanes(const ContactLaneArgs& a, ContactLanes& L) {
+  constexpr std::size_t C = ContactLanes::C;
+  const double k_t = a.k_t, mu = a.mu;
   // The touching lanes that slide, listed without a branch, then corrected one by one:
   // slide opposite to the slip velocity (or along the trial force where there is none),
   // the spring reset to match, and the outputs recomputed from the limited force. These
@@ -213,6 +220,59 @@ inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
   }
 }
 
+// The contact law over all C lanes of L: what kernels::normal_contact_force and
+// kernels::tangential_contact_force give, lane by lane.
+template <bool Bridges, bool Uniform>
+inline void law_lanes(const ContactLaneArgs& a, ContactLanes& L) {
+  trial_lanes<Bridges, Uniform>(a, L);
+  coulomb_lanes(a, L);
+}
+
+// The members' motion and the spring (from the table's sx, sy, sz: the caller's, which
+// it writes back) of the n lanes the screen filled (pairs within reach), and harmless
+// values in the lanes of a short chunk past n (results unused).
+inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, const double* sx,
+                                                      const double* sy, const double* sz, std::size_t n,
+                                                      ContactLanes& L) {
+  constexpr std::size_t C = ContactLanes::C;
+  const double* __restrict vx = a.vx;
+  const double* __restrict vy = a.vy;
+  const double* __restrict vz = a.vz;
+  const double* __restrict wx = a.wx;
+  const double* __restrict wy = a.wy;
+  const double* __restrict wz = a.wz;
+  const double* __restrict mass = a.mass;
+  const std::int32_t* __restrict id = a.id;
+  const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
+  const double m_u = a.uniform_mass;
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::int32_t i = L.i[c], j = L.j[c];
+    const double ri = L.r_i[c], rj = L.r_j[c];
+    // R_i w_i + R_j w_j and v_i - v_j, for the relative velocity of i's contact point.
+    L.sw_x[c] = ri * wx[i] + rj * wx[j];
+    L.sw_y[c] = ri * wy[i] + rj * wy[j];
+    L.sw_z[c] = ri * wz[i] + rj * wz[j];
+    L.dvx[c] = vx[i] - vx[j];
+    L.dvy[c] = vy[i] - vy[j];
+    L.dvz[c] = vz[i] - vz[j];
+    L.m_i[c] = uniform ? m_u : mass[i];
+    L.m_j[c] = uniform ? m_u : mass[j];
+    const double sd = id[i] < id[j] ? 1.0 : -1.0;
+    const std::size_t kc = L.k[c];
+    L.side[c] = sd;
+    L.s_x[c] = sd * sx[kc];
+    L.s_y[c] = sd * sy[kc];
+    L.s_z[c] = sd * sz[kc];
+  }
+  for (std::size_t c = n; c < C; ++c) {
+    L.dx[c] = 1.0;
+    L.dy[c] = L.dz[c] = L.r_i[c] = L.r_j[c] = L.sw_x[c] = L.sw_y[c] = L.sw_z[c] = 0.0;
+    L.dvx[c] = L.dvy[c] = L.dvz[c] = 0.0;
+    L.m_i[c] = L.m_j[c] = L.side[c] = 1.0;
+    L.s_x[c] = L.s_y[c] = L.s_z[c] = 0.0;
+  }
+}
+
 }  // namespace detail
 
 // Runs the contact law over pairs [begin, end), their first members from `first` (made
@@ -244,7 +304,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   double* __restrict sz = a.spring_z;
   const double reach_extra = a.reach_extra;
   const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
-  const double r_u = a.uniform_radius, m_u = a.uniform_mass;
+  const double r_u = a.uniform_radius;
   const bool fetch_ahead = a.fetch_ahead;
 
   std::size_t k = begin;
@@ -286,33 +346,7 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       m += !within;
     }
     for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
-    for (std::size_t c = 0; c < n; ++c) {
-      const std::int32_t i = L.i[c], j = L.j[c];
-      const double ri = L.r_i[c], rj = L.r_j[c];
-      // R_i w_i + R_j w_j and v_i - v_j, for the relative velocity of i's contact point.
-      L.sw_x[c] = ri * wx[i] + rj * wx[j];
-      L.sw_y[c] = ri * wy[i] + rj * wy[j];
-      L.sw_z[c] = ri * wz[i] + rj * wz[j];
-      L.dvx[c] = vx[i] - vx[j];
-      L.dvy[c] = vy[i] - vy[j];
-      L.dvz[c] = vz[i] - vz[j];
-      L.m_i[c] = uniform ? m_u : mass[i];
-      L.m_j[c] = uniform ? m_u : mass[j];
-      const double sd = id[i] < id[j] ? 1.0 : -1.0;
-      const std::size_t kc = L.k[c];
-      L.side[c] = sd;
-      L.s_x[c] = sd * sx[kc];
-      L.s_y[c] = sd * sy[kc];
-      L.s_z[c] = sd * sz[kc];
-    }
-    // The lanes of a short chunk past its end: harmless values, results unused.
-    for (std::size_t c = n; c < C; ++c) {
-      L.dx[c] = 1.0;
-      L.dy[c] = L.dz[c] = L.r_i[c] = L.r_j[c] = L.sw_x[c] = L.sw_y[c] = L.sw_z[c] = 0.0;
-      L.dvx[c] = L.dvy[c] = L.dvz[c] = 0.0;
-      L.m_i[c] = L.m_j[c] = L.side[c] = 1.0;
-      L.s_x[c] = L.s_y[c] = L.s_z[c] = 0.0;
-    }
+    detail::load_lanes(a, sx, sy, sz, n, L);
     if (uniform) detail::law_lanes<Bridges, true>(a, L);
     else detail::law_lanes<Bridges, false>(a, L);
     for (std::size_t c = 0; c < n; ++c) {
