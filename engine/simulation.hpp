@@ -139,7 +139,6 @@ class Simulation {
   void gather(bool kick);
 
   bool wet() const { return features_.wet; }
-  const Features& features() const { return features_; }
   // The gas phase, or nullptr for a scene without gas.
   const GasCoupling* gas() const { return gas_.get(); }
   // One gas step with the particles as they are (advance() calls it every
