@@ -15,11 +15,15 @@ option(WETBED_MPI "MPI sweeps (mpirun -np P wetbed sweep) when an MPI is found" 
 # Every target of the project gets the same strict flags. -ffp-contract=off keeps
 # results identical whether or not the compiler may fuse multiply-adds (-march=native).
 # -fno-math-errno lets sqrt inline and loop-invariant cos/sin hoist; IEEE results are
-# unchanged (only errno is no longer set).
+# unchanged (only errno is no longer set). -fno-trapping-math lets the compiler execute
+# both arms of a select (the branch-free lane loops of engine/dem/contact_lanes.hpp): with
+# GCC's default it may not speculate a floating-point operation, and those loops stay
+# scalar; results are unchanged (only the floating-point exception flags may differ,
+# which nothing reads).
 add_library(wetbed_flags INTERFACE)
 target_compile_options(wetbed_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
-  -ffp-contract=off -fno-math-errno)
+  -ffp-contract=off -fno-math-errno -fno-trapping-math)
 if(WETBED_NATIVE)
   target_compile_options(wetbed_flags INTERFACE -march=native)
 endif()

@@ -11,7 +11,8 @@
 // kernels::tangential_contact_force in their order (Eigen's 3-vector sums run left to
 // right), so the results are the scalar law's bits (tests
 // Determinism.VectorPairPassGivesTheScalarLawsBits and its wet twin). The compiler turns
-// the lane loop into SIMD code for whatever the target has, SSE2 to AVX-512.
+// the lane loop into SIMD code for whatever the target has, SSE2 to AVX-512, given
+// -fno-trapping-math (CMakeLists.txt: without it GCC keeps the selects' arms as branches).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
