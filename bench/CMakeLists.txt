@@ -4,7 +4,7 @@ add_executable(wetbed_bench dem_bench.cpp settled_bed.cpp)
 target_compile_definitions(wetbed_bench PRIVATE WETBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(wetbed_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetbed_bench PRIVATE wetbed_io benchmark::benchmark)
-add_executable(wetbed_gas_bench gas_bench.cpp settled_bed.cpp)
+add_executable(wetbed_gas_bench gas_bench.cpp settled_bed.cpp fluidised_bed.cpp)
 target_compile_definitions(wetbed_gas_bench PRIVATE WETBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(wetbed_gas_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetbed_gas_bench PRIVATE wetbed_io benchmark::benchmark)
@@ -16,7 +16,7 @@ target_link_libraries(wetbed_protocol_bench PRIVATE wetbed_io benchmark::benchma
 # a bed settled for 5 ms only, so that the benchmarks keep compiling and running. Not a
 # speed measurement. The sanitizer preset skips it.
 add_test(NAME bench_smoke COMMAND ${CMAKE_COMMAND} -E env WETBED_BENCH_SETTLE_TIME=0.005
-         WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}
+         WETBED_BENCH_FLUID_TIME=0.002 WETBED_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}
          sh -c "$<TARGET_FILE:wetbed_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_gas_bench> --benchmark_min_time=0.01 && $<TARGET_FILE:wetbed_protocol_bench>")
 set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 600)
 # The sweep-throughput measurement (bench/sweep_throughput.py) on its small bed, a few ms.

@@ -1,14 +1,21 @@
 // The gas phase (issue 4) on the settled Müller bed: one gas solve on the paper's grid
 // (12 x 3 x 24) and on grids 2x and 4x finer per axis, one whole coupling step
 // (deposition, drag, solve, particle forces), and the coupled step as advance() runs it
-// (one gas step + its 27 particle steps), dry and wet.
+// (one gas step + its 27 particle steps), dry and wet; and the bed as a study runs it
+// (BM_Fluidised: bubbling for fluidised_time(), bench/fluidised_bed.hpp), the figure that
+// predicts a study's cost (bench/study_estimate.py).
 //
 //   build/release/bench/wetbed_gas_bench --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "engine/gas/gas_coupling.hpp"
+#include "fluidised_bed.hpp"
 #include "settled_bed.hpp"
+#include "state_cache.hpp"
 
 namespace wetbed::bench {
 namespace {
@@ -74,6 +81,51 @@ BENCHMARK(BM_CoupledStep)
     ->Iterations(16)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// 0.05 s of the bubbling bed (13500 particle steps, 500 gas steps), or one gas step for the
+// smoke test; {threads}. Counters: particle steps and bed seconds per wall second, the time
+// of a step by part (us_*), the contacts and bridges at the end.
+void BM_Fluidised(benchmark::State& state, FluidBed bed) {
+  const int threads = static_cast<int>(state.range(0));
+  auto sim = fluidised_muller(bed, threads);
+  const int sub = sim->scene().gas.substeps;
+  const bool smoke = std::getenv("WETBED_BENCH_SETTLE_TIME") != nullptr;
+  const std::int64_t gas_steps = smoke ? 1 : static_cast<std::int64_t>(0.05 / sim->scene().gas.dt + 0.5);
+  const std::int64_t steps = gas_steps * sub;
+  PhaseSeconds phases;
+  Diagnostics d;
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim = fluidised_muller(bed, threads);
+    state.ResumeTiming();
+    sim->advance(steps);
+    state.PauseTiming();
+    phases = sim->phase_seconds();
+    d = sim->diagnostics();
+    state.ResumeTiming();
+  }
+  part_counters(state, phases.parts(), steps);
+  const double n = static_cast<double>(sim->particles().size());
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(n * static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bed_s_per_s"] = benchmark::Counter(static_cast<double>(steps) * sim->scene().dt,
+                                                     benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["threads"] = threads;
+  state.counters["contacts"] = static_cast<double>(d.pair_contacts + d.wall_contacts);
+  state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
+}
+#define WETBED_FLUIDISED(name, bed)          \
+  BENCHMARK_CAPTURE(BM_Fluidised, name, bed) \
+      ->Arg(1)                               \
+      ->Arg(2)                               \
+      ->ArgName("threads")                   \
+      ->Iterations(1)                        \
+      ->UseRealTime()                        \
+      ->Unit(benchmark::kSecond)
+WETBED_FLUIDISED(dry, FluidBed::Dry);
+WETBED_FLUIDISED(wet_1e5, FluidBed::Wet1e5);
+WETBED_FLUIDISED(wet_1e4, FluidBed::Wet1e4);
+WETBED_FLUIDISED(wet_1e3, FluidBed::Wet1e3);
 
 }  // namespace
 }  // namespace wetbed::bench

@@ -35,7 +35,7 @@
 #include "bench_options.hpp"
 #include "engine/random.hpp"
 #include "engine/simulation.hpp"
-#include "io/checkpoint.hpp"
+#include "state_cache.hpp"
 
 namespace wetbed::bench {
 namespace {
@@ -96,29 +96,14 @@ const StateArchive& settled() {
   if (state) return *state;
   const std::string key =
       "wetbed reference protocol 1: lattice 35x8x33, " + std::to_string(settle_steps()) + " steps of 5e-6 s";
-  const std::string path = cache_file();
-  if (std::filesystem::exists(path)) {
-    try {
-      io::Checkpoint c = io::read_checkpoint(path);
-      if (c.case_toml == key) state = std::make_unique<StateArchive>(std::move(c.state));
-    } catch (const std::exception&) {
-    }
-  }
-  if (!state) {
-    std::fprintf(stderr, "settling the protocol bed, %lld steps (once; cached in %s)...\n",
-                 static_cast<long long>(settle_steps()), path.c_str());
+  const std::string what = "settling the protocol bed, " + std::to_string(settle_steps()) + " steps";
+  state = std::make_unique<StateArchive>(cached_state(cache_file(), key, what.c_str(), [] {
     Scene scene = protocol_scene(Packed);
     scene.skin = default_skin;  // the cached state is the same for every skin measured
-    Simulation sim(scene, 0);
-    sim.advance(settle_steps());
-    io::Checkpoint c;
-    c.case_toml = key;
-    c.step = sim.step();
-    c.time = sim.time();
-    sim.save_state(c.state);
-    io::write_checkpoint(path, c);
-    state = std::make_unique<StateArchive>(std::move(c.state));
-  }
+    auto sim = std::make_unique<Simulation>(scene, 0);
+    sim->advance(settle_steps());
+    return sim;
+  }));
   return *state;
 }
 
@@ -158,13 +143,6 @@ std::unique_ptr<Simulation> prepared(Segment seg, int threads) {
   if (seg == Vib) sim->advance(segment_steps());  // warm-up: the bed takes up the motion
   sim->reset_phase_seconds();
   return sim;
-}
-
-// Counters us_<part>: microseconds a step in each part of the step.
-void part_counters(benchmark::State& state, const std::vector<std::pair<const char*, double>>& parts,
-                   std::int64_t steps) {
-  for (const auto& [name, seconds] : parts)
-    if (seconds > 0.0) state.counters[std::string("us_") + name] = 1e6 * seconds / static_cast<double>(steps);
 }
 
 void BM_Protocol(benchmark::State& state, Segment seg) {
