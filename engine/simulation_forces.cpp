@@ -14,7 +14,6 @@
 #include "engine/dem/contact_lanes.hpp"
 #include "engine/dem/wall_contact.hpp"
 #include "engine/dispatch.hpp"
-#include "engine/liquid/bridge_lanes.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/bridge.hpp"
@@ -70,8 +69,6 @@ void Simulation::vector_pair_pass(double spring_dt) {
   if (implicit) {
     lubrication_.clear(nb_.pairs.size());
   }
-  // Equal spheres: their bridges below H_min go through bridge_lanes_at_h_min.
-  const bool equal_bridges = Wet && bc.uniform_radius > 0.0;
   std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_out_.force.data();
   const bool forces_current = pair_out_.current;
@@ -92,17 +89,9 @@ void Simulation::vector_pair_pass(double spring_dt) {
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
     FirstMembers first(nb_.pairs, begin);
-    BridgeLanes bridge_lanes;
-    const auto chunk = [&](const ContactLanes& L, std::size_t) __attribute__((always_inline)) {
-      if constexpr (Wet) {
-        if (!equal_bridges) return;
-        if (implicit) bridge_lanes_at_h_min<false>(bc.pair_at_h_min, spring_dt, L, bridge_lanes);
-        else bridge_lanes_at_h_min<true>(bc.pair_at_h_min, spring_dt, L, bridge_lanes);
-      }
-    };
     contact_lanes<Wet>(
-        args, begin, end, first, lanes, apart,
-        chunk, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
+        args, begin, end, first, lanes,
+        apart, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
           counts.clamps += L.clamped[c] != 0.0;
           const bool touch = L.touch[c] != 0.0;
           if (touch) {
@@ -118,27 +107,17 @@ void Simulation::vector_pair_pass(double spring_dt) {
             double volume = 0.0;
             if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
                                    counts.bridges, volume)) {
+              const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
+              const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
+              const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
+                                                       L.v_rn[c], v_rt, spring_dt, counts.bridges);
+              if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
+              const double f_n = L.f_n[c] + bf.f_n;
+              const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
               fl |= pair_flag::bridge;
-              if (equal_bridges && L.gap[c] <= bc.h_min && L.r_i[c] == bc.uniform_radius &&
-                  L.r_j[c] == bc.uniform_radius) {
-                // The laws at H_min, evaluated for the chunk by bridge_lanes_at_h_min.
-                counts.bridges.add_work(bridge_lanes.capillary_work[c], bridge_lanes.viscous_work[c],
-                                        L.gap[c], bc.h_min);
-                if (implicit) lubrication_.set(k, bc.pair_at_h_min.c_n, bc.pair_at_h_min.c_t);
-                f = PairForce{bridge_lanes.fx[c], bridge_lanes.fy[c], bridge_lanes.fz[c],
-                              bridge_lanes.tx[c], bridge_lanes.ty[c], bridge_lanes.tz[c]};
-              } else {
-                const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
-                const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
-                const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
-                                                         L.v_rn[c], v_rt, spring_dt, counts.bridges);
-                if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
-                const double f_n = L.f_n[c] + bf.f_n;
-                const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
-                const Vec3 fv = -f_n * n + f_t;
-                const Vec3 t = n.cross(f_t);
-                f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
-              }
+              const Vec3 fv = -f_n * n + f_t;
+              const Vec3 t = n.cross(f_t);
+              f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
             }
           }
           flags[k] = fl;

@@ -282,12 +282,10 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
 // one within it, lane c, after its new spring is stored; each in increasing k. A chunk's
 // apart() calls come after its screen (or in batches of ContactLanes::A during it) and
 // before its epilogues; apart(k) may touch only pair k's own state (not what the screen
-// reads: positions, radii, the list). chunk(lanes, n) comes once a chunk, after its law and
-// before its epilogues (the wet pass evaluates its bridges there as vector code). Without
-// Bridges v_rn is not stored.
-template <bool Bridges, class Apart, class Chunk, class Epilogue>
+// reads: positions, radii, the list). Without Bridges v_rn is not stored.
+template <bool Bridges, class Apart, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                   ContactLanes& L, Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
+                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -357,17 +355,8 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       sy[L.k[c]] = L.s_y[c];
       sz[L.k[c]] = L.s_z[c];
     }
-    chunk(static_cast<const ContactLanes&>(L), n);
     for (std::size_t c = 0; c < n; ++c) epilogue(L.k[c], static_cast<const ContactLanes&>(L), c);
   }
-}
-
-// The same without a chunk step.
-template <bool Bridges, class Apart, class Epilogue>
-void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
-  contact_lanes<Bridges>(
-      a, begin, end, first, L, apart, [](const ContactLanes&, std::size_t) {}, epilogue);
 }
 
 }  // namespace wetbed

@@ -25,12 +25,8 @@ struct BridgeTally {
   }
   // One bridge force at gap h acting for dt.
   void add(const BridgeForce& bf, double dt, double h, double h_min) {
-    add_work(dt * bf.capillary_power, dt * bf.viscous_power, h, h_min);
-  }
-  // The same from the work terms dt * power (engine/liquid/bridge_lanes.hpp).
-  void add_work(double capillary, double viscous, double h, double h_min) {
-    capillary_work += capillary;
-    viscous_work += viscous;
+    capillary_work += dt * bf.capillary_power;
+    viscous_work += dt * bf.viscous_power;
     ++evaluations;
     h_min_clamps += h < h_min;
   }
