@@ -43,18 +43,18 @@ void Simulation::initialise() {
   double r_max = 0.0;
   for (const double r : p_.radius) r_max = std::max(r_max, r);
   equal_ = EqualSpheres::of(p_);
-  laws_.bridge = BridgeConstants::from(scene_.liquid, equal_.radius);
+  laws_.bridge = LiquidBridges::of(scene_.liquid, equal_.radius, r_max);
   const bool wet = scene_.liquid.wet();
   features_ = Features{.wet = wet,
-                       .wall_bridges = wet && laws_.bridge.wall_bridges,
+                       .wall_bridges = wet && laws_.bridge.c.wall_bridges,
                        .gas = scene_.gas.enabled,
                        .rotation = scene_.rotation,
                        .implicit_lubrication = wet && scene_.liquid.implicit_lubrication};
 
-  // The pair list reaches past contact by the largest rupture distance, so that no
-  // bridge is missed, plus the skin that lets particles move between rebuilds.
-  laws_.h_cr_max = features_.wet ? laws_.bridge.pair_reach(r_max) : 0.0;
-  laws_.reach = laws_.h_cr_max + scene_.skin;
+  // The pair list reaches past contact as far as the bridge law does (the largest rupture
+  // distance, so that no bridge is missed), plus the skin that lets particles move between
+  // rebuilds.
+  with_bridge_law([&](const auto& law) { laws_.reach = law.reach() + scene_.skin; });
   nb_.grid.configure(scene_.box, 2.0 * r_max + laws_.reach);
   const std::size_t nb = block_count(p_.size(), particle_block);
   if (features_.wall_bridges) {
@@ -265,7 +265,7 @@ void Simulation::kick_drift_impl(bool kick, bool drift) {
 }
 
 void Simulation::relax_lubrication(double h) {
-  lubrication_.relax(h, p_, nb_.pairs, laws_.bridge, scene_.box, features_.rotation);
+  lubrication_.relax(h, p_, nb_.pairs, laws_.bridge.c, scene_.box, features_.rotation);
 }
 
 void Simulation::check_box_and_rebuild_rule() {

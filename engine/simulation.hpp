@@ -26,8 +26,7 @@
 #include "engine/dem/wall_contact.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/gas/gas_coupling.hpp"
-#include "engine/liquid/bridge_model.hpp"
-#include "engine/liquid/bridge_tally.hpp"
+#include "engine/liquid/bridge_law.hpp"
 #include "engine/liquid/implicit_lubrication.hpp"
 #include "engine/parallel.hpp"
 #include "engine/scene.hpp"
@@ -160,10 +159,17 @@ class Simulation {
   void initialise();
   void rebuild_impl(std::span<const std::int32_t> order);
   void kick_drift_impl(bool kick, bool drift);
-  template <bool Wet>
-  void pair_pass_impl(double spring_dt);
-  template <bool Wet>
-  void vector_pair_pass(double spring_dt);
+  // The scene's bridge law (engine/liquid/bridge_law.hpp), passed to f: f(laws_.bridge) in
+  // a wet scene, f(NoBridge{}) in a dry one.
+  template <class F>
+  void with_bridge_law(F&& f) const {
+    if (features_.wet) f(laws_.bridge);
+    else f(NoBridge{});
+  }
+  template <class Bridge>
+  void pair_pass_impl(double spring_dt, const Bridge& bridge);
+  template <class Bridge>
+  void vector_pair_pass(double spring_dt, const Bridge& bridge);
   template <bool WallBridges, bool WithGas, bool Sparse>
   void gather_impl(bool kick, bool marked);
   struct GatherSetup;

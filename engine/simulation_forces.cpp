@@ -31,12 +31,10 @@ auto Simulation::start_marking_live_particles() -> MarkLive {
 }
 
 void Simulation::pair_pass(double spring_dt) {
-  dispatch(
-      [&]<bool Vector, bool Wet>() {
-        if constexpr (Vector) vector_pair_pass<Wet>(spring_dt);
-        else pair_pass_impl<Wet>(spring_dt);
-      },
-      vector_pair_pass_, features_.wet);
+  with_bridge_law([&](const auto& bridge) {
+    if (vector_pair_pass_) vector_pair_pass(spring_dt, bridge);
+    else pair_pass_impl(spring_dt, bridge);
+  });
   pair_out_.current = true;
 }
 
@@ -50,9 +48,11 @@ bool Simulation::fetch_ahead_active() const {
 }
 
 // The contact law as vector code (engine/dem/contact_lanes.hpp); the per-pair epilogue stores
-// it, and wet adds the liquid bridge in the scalar pass's order of operations.
-template <bool Wet>
-void Simulation::vector_pair_pass(double spring_dt) {
+// it, and a wet scene's bridge law adds the liquid bridge in the scalar pass's order of
+// operations.
+template <class Bridge>
+void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
+  constexpr bool Wet = Bridge::wet;
   const ParticleStore& p = p_;
   PairTable& table = nb_.table;
   // The arguments in ContactLaneArgs' groups:
@@ -62,13 +62,9 @@ void Simulation::vector_pair_pass(double spring_dt) {
       p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(), p.id.data(),
       nb_.pairs.second.data(), table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
       laws_.pp.k_n, laws_.pp.k_t, laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
-      Wet ? laws_.h_cr_max : 0.0, equal_.radius, equal_.mass, fetch_ahead_active()};
+      bridge.reach(), equal_.radius, equal_.mass, fetch_ahead_active()};
   // clang-format on
-  const BridgeConstants bc = laws_.bridge;
-  const bool implicit = Wet && features_.implicit_lubrication;
-  if (implicit) {
-    lubrication_.clear(nb_.pairs.size());
-  }
+  if constexpr (Wet) bridge.start(lubrication_, nb_.pairs.size());
   std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_out_.force.data();
   const bool forces_current = pair_out_.current;
@@ -84,7 +80,7 @@ void Simulation::vector_pair_pass(double spring_dt) {
         return;
       }
       force[k] = PairForce{0, 0, 0, 0, 0, 0};
-      if constexpr (Wet) counts.bridges.count((flags[k] & pair_flag::bridge) != 0, false);
+      if constexpr (Wet) bridge.out_of_reach((flags[k] & pair_flag::bridge) != 0, counts.bridges);
       flags[k] = 0;
       table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
     };
@@ -105,13 +101,12 @@ void Simulation::vector_pair_pass(double spring_dt) {
           if constexpr (Wet) {
             // Within reach (contact_lanes' apart() takes the others).
             double volume = 0.0;
-            if (pair_bridge_exists(bc, L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge,
-                                   counts.bridges, volume)) {
+            if (bridge.pair_exists(L.r_i[c], L.r_j[c], L.gap[c], flags[k] & pair_flag::bridge, counts.bridges,
+                                   volume)) {
               const Vec3 n(L.nx[c], L.ny[c], L.nz[c]);
               const Vec3 v_rt(L.vt_x[c], L.vt_y[c], L.vt_z[c]);
-              const BridgeForce bf = pair_bridge_force(bc, implicit, L.r_i[c], L.r_j[c], L.gap[c], volume,
-                                                       L.v_rn[c], v_rt, spring_dt, counts.bridges);
-              if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
+              const BridgeForce bf = bridge.pair_force(k, L.r_i[c], L.r_j[c], L.gap[c], volume, L.v_rn[c],
+                                                       v_rt, spring_dt, counts.bridges, lubrication_);
               const double f_n = L.f_n[c] + bf.f_n;
               const Vec3 f_t = Vec3(L.ft_x[c], L.ft_y[c], L.ft_z[c]) + bf.f_t;
               fl |= pair_flag::bridge;
@@ -182,28 +177,36 @@ bool touching_pair(const ParticleStore& p, PairTable& table, std::int32_t s, std
   return clamped;
 }
 
+// The relative velocity of pair (i, j)'s contact point, normal n: along n (v_rn) and in the
+// tangent plane (v_rt).
+void relative_motion(const ParticleStore& p, std::int32_t i, std::int32_t j, const Vec3& n, double& v_rn,
+                     Vec3& v_rt) {
+  const Vec3 w_sum =
+      p.radius[i] * Vec3(p.wx[i], p.wy[i], p.wz[i]) + p.radius[j] * Vec3(p.wx[j], p.wy[j], p.wz[j]);
+  const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) + w_sum.cross(n);
+  v_rn = v_r.dot(n);
+  v_rt = v_r - v_rn * n;
+}
+
 }  // namespace
 
-// Wet = false compiles the dry pass: no bridge test, no bridge state, no bridge tally.
-template <bool Wet>
-void Simulation::pair_pass_impl(double spring_dt) {
+// NoBridge compiles the dry pass: no bridge test, no bridge state, no bridge tally.
+template <class Bridge>
+void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
+  constexpr bool Wet = Bridge::wet;
   const ParticleStore& p = p_;
   PairTable& table = nb_.table;
   const ContactConstants c = laws_.pp;
-  const BridgeConstants bc = laws_.bridge;
-  const double h_cr_max = laws_.h_cr_max;
-  const bool implicit = Wet && features_.implicit_lubrication;
   const auto mark = start_marking_live_particles();
-  if (implicit) {
-    lubrication_.clear(nb_.pairs.size());
-  }
-  // A pair that neither touches nor is bridged has zero state: its flags are zero exactly
-  // when its spring is (set together below, zero in a new slot), so only a pair that was
-  // live is written when it lets go. Most pairs of a fluidised bed are neither.
-  auto release = [&table](std::int32_t s) {
-    if (table.flags[s] == 0) return;
-    table.flags[s] = 0;
-    table.spring_x[s] = table.spring_y[s] = table.spring_z[s] = 0.0;
+  if constexpr (Wet) bridge.start(lubrication_, nb_.pairs.size());
+  // A pair that neither touches nor is bridged: a zero force and zero state. Its flags are
+  // zero exactly when its spring is (set together below, zero in a new slot), so only a
+  // pair that was live is written when it lets go. Most pairs of a fluidised bed are neither.
+  auto apart = [&](std::size_t k) {
+    pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
+    if (table.flags[k] == 0) return;
+    table.flags[k] = 0;
+    table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
   };
   for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     PairBlockTally counts;
@@ -215,30 +218,26 @@ void Simulation::pair_pass_impl(double spring_dt) {
       const double r_i = p.radius[i], r_j = p.radius[j];
       const double l2 = d.squaredNorm();
       const double r_sum = r_i + r_j;
-      const double reach = Wet ? r_sum + h_cr_max : r_sum;
+      const double reach = Wet ? r_sum + bridge.reach() : r_sum;
       const bool bridged_before = Wet && (table.flags[s] & pair_flag::bridge);
       if (l2 >= reach * reach) {
-        if constexpr (Wet) counts.bridges.count(bridged_before, false);
-        pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
-        release(s);
+        if constexpr (Wet) bridge.out_of_reach(bridged_before, counts.bridges);
+        apart(k);
         continue;
       }
       const double l = std::sqrt(l2);
       const double gap = l - r_sum;
       bool bridged = false;
       double volume = 0.0;
-      if constexpr (Wet)
-        bridged = pair_bridge_exists(bc, r_i, r_j, gap, bridged_before, counts.bridges, volume);
+      if constexpr (Wet) bridged = bridge.pair_exists(r_i, r_j, gap, bridged_before, counts.bridges, volume);
       if (gap >= 0.0 && !bridged) {
-        pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
-        release(s);
+        apart(k);
         continue;
       }
       const Vec3 n = d / l;
-      const Vec3 w_sum = r_i * Vec3(p.wx[i], p.wy[i], p.wz[i]) + r_j * Vec3(p.wx[j], p.wy[j], p.wz[j]);
-      const Vec3 v_r = Vec3(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) + w_sum.cross(n);
-      const double v_rn = v_r.dot(n);
-      const Vec3 v_rt = v_r - v_rn * n;
+      double v_rn = 0.0;
+      Vec3 v_rt;
+      relative_motion(p, i, j, n, v_rn, v_rt);
       double f_n = 0.0;
       Vec3 f_t = Vec3::Zero();
       std::uint8_t flags = 0;
@@ -253,9 +252,8 @@ void Simulation::pair_pass_impl(double spring_dt) {
       }
       if constexpr (Wet) {
         if (bridged) {
-          const BridgeForce bf =
-              pair_bridge_force(bc, implicit, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt, counts.bridges);
-          if (implicit) lubrication_.set(k, bf.c_n, bf.c_t);
+          const BridgeForce bf = bridge.pair_force(k, r_i, r_j, gap, volume, v_rn, v_rt, spring_dt,
+                                                   counts.bridges, lubrication_);
           f_n += bf.f_n;
           f_t += bf.f_t;
           flags |= pair_flag::bridge;
@@ -498,8 +496,8 @@ Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
   double reach_xy = std::max(zero_band_xy, 0.0), reach_z = std::max(zero_band_z, 0.0);
   if (wall_bridges) {
     auto bridged_reach = [&](double band_reach) {
-      return equal_.radius > 0.0 && equal_.radius == laws_.bridge.uniform_radius
-                 ? std::max(band_reach, laws_.bridge.uniform_wall_h_cr)
+      return equal_.radius > 0.0 && equal_.radius == laws_.bridge.c.uniform_radius
+                 ? std::max(band_reach, laws_.bridge.c.uniform_wall_h_cr)
                  : everywhere;
     };
     reach_xy = bridged_reach(reach_xy);
@@ -509,8 +507,7 @@ Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
   // per particle.
   const bool uniform = equal_.both();
   return GatherSetup{
-      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, features_.implicit_lubrication, floor_z,
-               floor_vz, zero_band_xy, zero_band_z},
+      WallPass{scene_.box, laws_.pw, laws_.bridge, spring_dt, floor_z, floor_vz, zero_band_xy, zero_band_z},
       ChunkStart{scene_.gravity + Vec3::Zero(),  // a -0 component made +0 (see gather())
                  scene_.box, floor_z, reach_xy, reach_z},
       ChunkKick{0.5 * scene_.dt, kick, features_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,

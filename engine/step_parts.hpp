@@ -11,12 +11,11 @@
 #include "engine/dem/pair_list.hpp"
 #include "engine/dem/pair_table.hpp"
 #include "engine/dem/wall_contact.hpp"
-#include "engine/liquid/bridge_model.hpp"
+#include "engine/liquid/bridge_law.hpp"
 #include "engine/liquid/bridge_tally.hpp"
 
 namespace wetbed {
 
-// The force laws of a scene, and how far past contact they reach.
 // What the scene asks of the step, chosen once at set-up: the passes are compiled for
 // these (engine/dispatch.hpp). Equal spheres are not here: the radii and masses may change
 // between rebuilds, so EqualSpheres is found again at each.
@@ -28,11 +27,11 @@ struct Features {
   bool implicit_lubrication = false;  // viscous bridge forces by ImplicitLubrication
 };
 
+// The force laws of a scene, and how far past contact they reach.
 struct Laws {
   ContactConstants pp, pw;  // particle-particle, particle-wall contact
-  BridgeConstants bridge;   // wet scenes
-  double h_cr_max = 0.0;    // largest particle-particle rupture distance, m
-  double reach = 0.0;       // pair-list cut-off beyond contact: h_cr_max + skin, m
+  LiquidBridges bridge;     // wet scenes (a dry one's passes use NoBridge)
+  double reach = 0.0;       // pair-list cut-off beyond contact: the bridge law's reach + skin, m
 };
 
 // The rebuild's: cell grid, pair list and the pair table that carries each listed pair's

@@ -23,7 +23,8 @@ ParticleStepBounds particle_step_bounds(const Scene& s) {
   if (!(q.wet() && q.viscosity > 0.0 && q.h_min > 0.0)) return b;
   StepBound& v = b.explicit_lubrication;
   const double radius = 0.5 * s.diameter;
-  const double r_lub = q.lubrication_radius == LubricationRadius::Reduced ? 0.5 * radius : radius;
+  const double r_lub =
+      kernels::lubrication_radius(radius, radius, q.lubrication_radius == LubricationRadius::Reduced);
   const double c_pp = kernels::viscous_normal_coefficient(q.h_min, r_lub, q.viscosity);
   const double t_v = 10.0 * kernels::effective_mass(m, m) / c_pp;
   if (t_v < v.t_c) v = {t_v, "particle-particle lubrication, 10 m_eff/c_n at H_min", true};

@@ -86,6 +86,22 @@ struct ContactLanes {
 
 namespace detail {
 
+// A lane's spring rotated into the tangent plane of n, its length kept (zero if it lay
+// along n), as kernels::tangential_contact_force does: written without a branch, for
+// trial_lanes' loop.
+inline __attribute__((always_inline)) void rotate_spring(double& s_x, double& s_y, double& s_z, double nx,
+                                                         double ny, double nz) {
+  const double len2 = s_x * s_x + s_y * s_y + s_z * s_z;
+  const double s_n = s_x * nx + s_y * ny + s_z * nz;
+  const double p_x = s_x - s_n * nx, p_y = s_y - s_n * ny, p_z = s_z - s_n * nz;
+  const double p2 = p_x * p_x + p_y * p_y + p_z * p_z;
+  const double scale = std::sqrt(len2 / p2);
+  const bool rotate = len2 > 0.0, keep = p2 > 0.0;
+  s_x = rotate ? (keep ? p_x * scale : 0.0) : s_x;
+  s_y = rotate ? (keep ? p_y * scale : 0.0) : s_y;
+  s_z = rotate ? (keep ? p_z * scale : 0.0) : s_z;
+}
+
 // The contact law over all C lanes of L (ContactLanes's fields) up to Coulomb's limit:
 // the normal force, the spring and the trial tangential force, lane by lane, without a
 // branch; the lanes that slide are marked for coulomb_lanes.
@@ -120,15 +136,7 @@ inline __attribute__((always_inline)) void trial_lanes(const ContactLaneArgs& a,
 
     // The spring rotated into the tangent plane (length kept), then advanced.
     double s_x = L.s_x[c], s_y = L.s_y[c], s_z = L.s_z[c];
-    const double len2 = s_x * s_x + s_y * s_y + s_z * s_z;
-    const double s_n = s_x * nx + s_y * ny + s_z * nz;
-    const double p_x = s_x - s_n * nx, p_y = s_y - s_n * ny, p_z = s_z - s_n * nz;
-    const double p2 = p_x * p_x + p_y * p_y + p_z * p_z;
-    const double scale = std::sqrt(len2 / p2);
-    const bool rotate = len2 > 0.0, keep = p2 > 0.0;
-    s_x = rotate ? (keep ? p_x * scale : 0.0) : s_x;
-    s_y = rotate ? (keep ? p_y * scale : 0.0) : s_y;
-    s_z = rotate ? (keep ? p_z * scale : 0.0) : s_z;
+    rotate_spring(s_x, s_y, s_z, nx, ny, nz);
     s_x += vt_x * dt;
     s_y += vt_y * dt;
     s_z += vt_z * dt;

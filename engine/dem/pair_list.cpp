@@ -17,6 +17,26 @@ bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double r
   const double cut = p.radius[i] + p.radius[j] + reach;
   return dx * dx + dy * dy + dz * dz < cut * cut;
 }
+
+// The cells a particle in cell c searches, in order: its own, then the neighbour cells of
+// higher Morton rank (each pair of neighbouring cells is visited from one side only). Their
+// count, and in `candidates` how many particles they hold.
+int search_cells(const CellGrid& grid, const std::array<int, 3>& c, std::int32_t (&cells)[27],
+                 std::size_t& candidates) {
+  int cell_n = 0;
+  const std::int32_t own = grid.rank(c[0], c[1], c[2]);
+  cells[cell_n++] = own;
+  candidates = static_cast<std::size_t>(grid.cell_start(own + 1) - grid.cell_start(own));
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
+        if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
+        cells[cell_n++] = cell;
+        candidates += static_cast<std::size_t>(grid.cell_start(cell + 1) - grid.cell_start(cell));
+      }
+  return cell_n;
+}
 }  // namespace
 
 std::int32_t PairList::first_of(std::size_t k) const {
@@ -61,20 +81,9 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
     for (std::size_t i = begin; i < end; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
       const std::array<int, 3> c = grid.coords_of_point(xi, yi, zi);
-      // The cells to search, in order (own first), and room for every candidate in them.
       std::int32_t cells[27];
-      int cell_n = 0;
-      const std::int32_t own = grid.rank(c[0], c[1], c[2]);
-      cells[cell_n++] = own;
-      std::size_t candidates = static_cast<std::size_t>(grid.cell_start(own + 1) - grid.cell_start(own));
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
-            if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
-            cells[cell_n++] = cell;
-            candidates += static_cast<std::size_t>(grid.cell_start(cell + 1) - grid.cell_start(cell));
-          }
+      std::size_t candidates = 0;
+      const int cell_n = search_cells(grid, c, cells, candidates);
       // The partners are found into a buffer with room for every candidate: on the stack
       // (the usual case; then appended, so that `out` grows by what is found, as the
       // memory budget counts it) or, for a crowd of small spheres, at the end of `out`.
@@ -98,7 +107,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
           found += keep;
         }
       };
-      scan(own, true);
+      scan(cells[0], true);
       for (int q = 1; q < cell_n; ++q) scan(cells[q], false);
       if (crowded) out.resize(base + static_cast<std::size_t>(found));
       else out.insert(out.end(), on_stack, on_stack + found);

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "engine/dem/contact_model.hpp"
-#include "engine/liquid/bridge_tally.hpp"
+#include "engine/liquid/bridge_law.hpp"
 #include "engine/state/particle_store.hpp"
 #include "kernels/contact.hpp"
 
@@ -25,9 +25,8 @@ struct WorstOverlap {
 struct WallPass {
   Vec3 box;
   ContactConstants c;
-  BridgeConstants bc;
-  double spring_dt;  // 0: forces only, the springs stay
-  bool implicit;     // implicit lubrication: wall bridges give their capillary force only
+  LiquidBridges bridge;  // a wet scene's, for the wall bridges
+  double spring_dt;      // 0: forces only, the springs stay
   double floor_z, floor_vz;
   // A particle off a wall has its spring zeroed within this band of it (x, y and z axes).
   double zero_band_xy, zero_band_z;
@@ -60,8 +59,7 @@ inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size
   if constexpr (WallBridges) {
     const std::int32_t bit = 1 << A;
     const bool before = p.wall_bridge[i] & bit;
-    bridged = w.bc.exists(gap, wall_h_cr, before);
-    tally.bridges.count(before, bridged);
+    bridged = w.bridge.wall_exists(gap, wall_h_cr, before, tally.bridges);
     p.wall_bridge[i] = bridged ? (p.wall_bridge[i] | bit) : (p.wall_bridge[i] & ~bit);
   }
   if (gap >= 0.0) {
@@ -95,8 +93,7 @@ inline __attribute__((always_inline)) void wall_axis(ParticleStore& p, std::size
   }
   if constexpr (WallBridges) {
     if (bridged) {
-      const BridgeForce bf =
-          wall_bridge_force(w.bc, w.implicit, r, gap, wall_volume, v_rn, v_rt, w.spring_dt, tally.bridges);
+      const BridgeForce bf = w.bridge.wall_force(r, gap, wall_volume, v_rn, v_rt, w.spring_dt, tally.bridges);
       f_n += bf.f_n;
       f_t += bf.f_t;
     }
@@ -119,7 +116,7 @@ inline __attribute__((always_inline)) void wall_contacts(ParticleStore& p, std::
   const Vec3 v = p.velocity(i);
   const Vec3 omega = p.angular_velocity(i);
   double wall_volume = 0.0, wall_h_cr = 0.0;
-  if constexpr (WallBridges) w.bc.wall_geometry(r, wall_volume, wall_h_cr);
+  if constexpr (WallBridges) w.bridge.c.wall_geometry(r, wall_volume, wall_h_cr);
   if (axes & 1) wall_axis<0, WallBridges>(p, i, w, r, pos, v, omega, wall_volume, wall_h_cr, tally, f, t);
   if (axes & 2) wall_axis<1, WallBridges>(p, i, w, r, pos, v, omega, wall_volume, wall_h_cr, tally, f, t);
   if (axes & 4) wall_axis<2, WallBridges>(p, i, w, r, pos, v, omega, wall_volume, wall_h_cr, tally, f, t);

@@ -49,40 +49,4 @@ struct BridgeTally {
   }
 };
 
-// The bridge of one pair within reach (gap h between spheres r_i, r_j): whether it exists
-// after this step, counted in the tally; `volume` is set for its force.
-inline bool pair_bridge_exists(const BridgeConstants& bc, double r_i, double r_j, double h, bool before,
-                               BridgeTally& tally, double& volume) {
-  double h_cr = 0.0;
-  bc.pair_geometry(r_i, r_j, volume, h_cr);
-  const bool now = bc.exists(h, h_cr, before);
-  tally.count(before, now);
-  return now;
-}
-
-// The force of an existing pair bridge, tallied for a step of dt. Implicit lubrication
-// (Simulation::relax_lubrication) takes the viscous part: the force is then capillary only
-// and c_n, c_t carry the coefficients.
-inline BridgeForce pair_bridge_force(const BridgeConstants& bc, bool implicit, double r_i, double r_j,
-                                     double h, double volume, double v_rn, const Vec3& v_rt, double dt,
-                                     BridgeTally& tally) {
-  const double r_b = kernels::bridge_radius(r_i, r_j);
-  const double r_lub = kernels::lubrication_radius(r_i, r_j, bc.reduced_lubrication);
-  const BridgeForce bf = implicit ? bridge_force<false, false>(bc, h, r_b, r_lub, volume, v_rn, v_rt)
-                                  : bridge_force<false>(bc, h, r_b, r_lub, volume, v_rn, v_rt);
-  tally.add(bf, dt, h, bc.h_min);
-  return bf;
-}
-
-// The same for a particle-wall bridge of a particle of radius r (the bridge and lubrication
-// radii are both r).
-inline BridgeForce wall_bridge_force(const BridgeConstants& bc, bool implicit, double r, double h,
-                                     double volume, double v_rn, const Vec3& v_rt, double dt,
-                                     BridgeTally& tally) {
-  const BridgeForce bf = implicit ? bridge_force<true, false>(bc, h, r, r, volume, v_rn, v_rt)
-                                  : bridge_force<true>(bc, h, r, r, volume, v_rn, v_rt);
-  tally.add(bf, dt, h, bc.h_min);
-  return bf;
-}
-
 }  // namespace wetbed
