@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Run the benchmark suite and compare it with the committed baseline (issue 7).
+"""Run the benchmark suite and compare it with the committed baseline.
 
     bench/compare.py                      run every suite, compare with bench/baseline/
     bench/compare.py --suite protocol     one suite (dem, gas, protocol)

@@ -1,5 +1,5 @@
-// The DEM passes on the settled 9240-particle Müller bed, dry (issue 2) and wet with
-// V* = 1e-4 (issue 3), in one binary so that the ratios come from one run. Every
+// The DEM passes on the settled 9240-particle Müller bed, dry and wet with
+// V* = 1e-4, in one binary so that the ratios come from one run. Every
 // benchmark reports particle_steps_per_s: particles advanced (or passed over) per second
 // of wall time. The first argument is the thread count (0 = every core TBB offers); the
 // second, where present, is the bed (0 dry, 1 wet).

@@ -1,4 +1,4 @@
-// The gas phase (issue 4) on the settled Müller bed: one gas solve on the paper's grid
+// The gas phase on the settled Müller bed: one gas solve on the paper's grid
 // (12 x 3 x 24) and on grids 2x and 4x finer per axis, one whole coupling step
 // (deposition, drag, solve, particle forces), and the coupled step as advance() runs it
 // (one gas step + its 27 particle steps), dry and wet; and the bed as a study runs it

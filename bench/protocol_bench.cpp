@@ -1,4 +1,4 @@
-// The reference protocol of issue 7, so that peers (LIGGGHTS, MFiX-DEM) can run the same
+// The reference protocol, so that peers (LIGGGHTS, MFiX-DEM) can run the same
 // work: the Müller box (44 x 10 x 120 mm), 9240 spheres of 1.2 mm, 1000 kg/m^3,
 // k_n = 800, k_t = 229 N/m, e = 0.97, mu_s = 0.1, dt = 5e-6 s, no gas. Settled from a
 // simple cubic lattice of spacing 1.25 mm (35 x 8 x 33 sites) with velocities uniform in
@@ -215,7 +215,7 @@ BENCHMARK_CAPTURE(BM_ProtocolTwin, packed_wet, PackedWet)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 
-// Size (issue 7): the cost per particle-step from 1e4 to 1e6 particles, on beds of the
+// Size: the cost per particle-step from 1e4 to 1e6 particles, on beds of the
 // protocol's particles made wider and deeper (30 layers of a touching simple cubic
 // lattice, nx : ny = 4 : 1, the floor under gravity, velocities +-0.05 m/s), timed over
 // 200 steps after 100 (on 1e6 / n beds in turn); the bytes per particle the particle

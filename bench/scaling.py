@@ -4,7 +4,7 @@
     bench/scaling.py                                  # packed, kick, vib, packed_wet; 3 rounds
     bench/scaling.py --segments packed kick --rounds 5 --json build/scaling.json
 
-Issue 7 asks for 2 threads >= 1.8 x one thread. On this machine the same binary runs up to
+The target is 2 threads >= 1.8 x one thread. On this machine the same binary runs up to
 1.35 x slower for minutes at a time, so 1-thread and 2-thread figures from runs minutes
 apart say little about scaling. Here each segment runs on 1 and on 2 threads back to back
 (one process each, the order swapping every round, as bench/ab.py does), and the table

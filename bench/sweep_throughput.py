@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Sweep throughput (issue 7): the four-case liquid-content sweep of the Müller bed run two
+"""Sweep throughput: the four-case liquid-content sweep of the Müller bed run two
 cases at a time on one thread each, against one case at a time on two threads. Each
 configuration runs the whole sweep from scratch (a fresh output directory, so nothing is
 reused) `--reps` times; the figure is the sweep's particle-steps (the sum over its runs of

@@ -146,7 +146,7 @@ struct Scene {
   Material wall_material;
   // The floor (z = 0 wall) oscillating vertically: z_f(t) = A (1 - cos(2 pi (t - t0) / T))
   // from t0 on, at rest before (a smooth start; the floor never goes below z = 0). Dry
-  // scenes without gas only (the benchmark protocol "vib", issue 7).
+  // scenes without gas only (the benchmark protocol "vib").
   struct FloorVibration {
     double amplitude = 0.0, period = 0.0, start = 0.0;  // m, s, s
     bool enabled() const { return amplitude > 0.0 && period > 0.0; }

@@ -1,4 +1,4 @@
-// Checkpoint state of a simulation (issue 8): what save_state writes and restore_state
+// Checkpoint state of a simulation: what save_state writes and restore_state
 // reads back. The list is every member that outlives a step; the scratch of a step (pair
 // forces, neighbour workspace, the cell grid binned anew at each rebuild) is left out.
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints (issue 8): <run>.checkpoint.h5 beside the run's outputs, written at
+// Checkpoints: <run>.checkpoint.h5 beside the run's outputs, written at
 // output.checkpoint_interval of simulated time (at a time-series record) and when a run
 // is interrupted (SIGINT, SIGTERM; at the step it stopped). `wetbed run --resume FILE` continues from one
 // and gives the same bytes (particles, gas, time series, snapshots, analyses) as the run

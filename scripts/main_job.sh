@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's main job (He et al.; issue 5): the wet Müller bed, V* = 1e-4, U = 0.9 m/s,
+# The paper's main job (He et al.): the wet Müller bed, V* = 1e-4, U = 0.9 m/s,
 # from the shared settled bed; then its report and the paper's figures.
 #
 #   scripts/main_job.sh                 0.5 s of bed time (~3 min on 2 cores after the

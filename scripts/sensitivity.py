@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The sensitivity table of the wet Müller bed (issue 28; docs/results.md): what each
+"""The sensitivity table of the wet Müller bed (docs/results.md): what each
 choice of the unstated liquid parameters moves, against the sampling noise.
 
     /usr/bin/python3 scripts/sensitivity.py LABEL=RUN.h5 [LABEL=RUN.h5 ...] [--json OUT]

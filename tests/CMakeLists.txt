@@ -36,28 +36,28 @@ endif()
 add_test(NAME cli COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(cli PROPERTIES TIMEOUT 600)
-# The stiff-and-extreme suite (cases/extreme/, issue 6): stable or refused with a reason.
+# The stiff-and-extreme suite (cases/extreme/): stable or refused with a reason.
 add_test(NAME extreme COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/extreme_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(extreme PROPERTIES TIMEOUT 900)
 
-# Interrupted runs resumed from their checkpoints give the same bytes (issue 8).
+# Interrupted runs resumed from their checkpoints give the same bytes.
 add_test(NAME restart COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(restart PROPERTIES TIMEOUT 600)
 
-# Hostile input and faults (issue 31): refusals, prompt signals, damaged checkpoints,
+# Hostile input and faults: refusals, prompt signals, damaged checkpoints,
 # one writer per folder, a full disk, a fuzz of the shipped cases.
 add_test(NAME faults COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(faults PROPERTIES TIMEOUT 600)
 
-# ParaView's own XDMF reader opens every output (issue 32); skipped without pvpython.
+# ParaView's own XDMF reader opens every output; skipped without pvpython.
 add_test(NAME paraview COMMAND ${WETBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/paraview_test.py
          --wetbed $<TARGET_FILE:wetbed>)
 set_tests_properties(paraview PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-# MPI sweeps (issue 8), when the build has them: 2 ranks, the plain sweep's bytes. Not in
+# MPI sweeps, when the build has them: 2 ranks, the plain sweep's bytes. Not in
 # the sanitizer build: OpenMPI patches the allocator (its memory hooks) under ASan's
 # interceptors; the MPI path is the plain sweep's code plus messages, tested here in
 # Release.

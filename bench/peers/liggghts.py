@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""The reference protocol of issue 7 in LIGGGHTS 3.8, beside wetbed's, on this machine.
+"""The reference protocol in LIGGGHTS 3.8, beside wetbed's, on this machine.
 
     bench/peers/liggghts.py                                  # LIGGGHTS alone, 3 rounds
     bench/peers/liggghts.py --wetbed build/release/bench/wetbed_protocol_bench --rounds 5
 
-Issue 7's targets are "about 1.4 x LIGGGHTS on the same machine", and the issue's LIGGGHTS
-figures were taken on the machine of its day. This script runs the same protocol in
+The targets are ratios to LIGGGHTS on the same machine, and figures taken on another
+machine or day say little about them. This script runs the same protocol in
 LIGGGHTS (Debian's package: apt-get install --no-install-recommends liggghts) with the
 input files beside it (bench/peers/liggghts/*.in), so that the ratio is measured here and
 now. With --wetbed, every round runs each segment in both engines back to back (the order

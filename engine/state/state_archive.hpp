@@ -1,5 +1,5 @@
 #pragma once
-// The state of a running simulation as named flat arrays, for checkpoints (issue 8). The
+// The state of a running simulation as named flat arrays, for checkpoints. The
 // engine fills it (save_state) and reads it back (restore_state); io/checkpoint writes it
 // to HDF5. Every value is kept bit for bit (doubles as doubles, every integer type as
 // int64), so a restored run continues with the same bytes as one never stopped.

@@ -1,6 +1,6 @@
 #pragma once
 // `wetbed convergence CASE.toml --vary KEY=V1,V2,...`: one case over a list of numerical
-// settings (issue 6). The finest setting is the reference; for each other setting the
+// settings. The finest setting is the reference; for each other setting the
 // error of the observables that matter against it, beside the wall time it cost (a
 // work-precision table), printed and written as out/convergence.{json,csv}, and drawn as
 // out/convergence.png by scripts/plot_convergence.py.

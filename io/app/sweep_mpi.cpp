@@ -1,4 +1,4 @@
-// `mpirun -np P wetbed sweep SWEEP.toml` (issue 8): the runs of a sweep spread over MPI
+// `mpirun -np P wetbed sweep SWEEP.toml`: the runs of a sweep spread over MPI
 // ranks. Every rank reads and checks the sweep (the same plan, from the same files); rank 0
 // hands out runs one at a time, first come first served, and runs cases itself on a worker
 // thread meanwhile (only its main thread calls MPI: MPI_THREAD_FUNNELED). A rank that

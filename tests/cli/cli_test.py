@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""End-to-end tests of the `wetbed` command line and its output files (issue 2).
+"""End-to-end tests of the `wetbed` command line and its output files.
 
 Run by ctest as:  python3 tests/cli/cli_test.py --wetbed build/<preset>/wetbed
 Needs h5py and numpy (scripts/deps.sh installs Debian's python3-h5py).
@@ -180,7 +180,7 @@ class StartFromSnapshot(unittest.TestCase):
 
 
 class WetRun(unittest.TestCase):
-    """A wet run writes the bridge columns and per-particle bridge counts (issue 3)."""
+    """A wet run writes the bridge columns and per-particle bridge counts."""
 
     @classmethod
     def setUpClass(cls):
@@ -229,7 +229,7 @@ class WetRun(unittest.TestCase):
 
 
 class GasRun(unittest.TestCase):
-    """A run with gas writes the gas series, the gas fields and their XDMF (issue 4)."""
+    """A run with gas writes the gas series, the gas fields and their XDMF."""
 
     FLUID = os.path.join(ROOT, "cases", "muller", "fluidise_dry.toml")
 
@@ -384,7 +384,7 @@ SMALL_WET_BED = open(os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml"))
 
 class ReportJson(unittest.TestCase):
     """`wetbed report --json` through nlohmann::json gives the keys and values the hand-written
-    writer gave (issue 32): tests/cli/fixtures/report_small_wet_bed.json is that writer's
+    writer gave: tests/cli/fixtures/report_small_wet_bed.json is that writer's
     output (9 significant digits) for the smoke case over 20 ms, a deterministic run. Every
     key of it is still there with its value (run-only keys aside); new keys may be added.
     Should the engine's bits change, regenerate the fixture from the same command with the
@@ -413,7 +413,7 @@ class ReportJson(unittest.TestCase):
 
 
 class Film(unittest.TestCase):
-    """scripts/animate.py renders a run's snapshots as a film (issue 32): three frames of a
+    """scripts/animate.py renders a run's snapshots as a film: three frames of a
     small wet gas run, as MP4 where ffmpeg is installed and as GIF always."""
 
     def test_three_frames(self):
@@ -440,7 +440,7 @@ class Film(unittest.TestCase):
 
 class SensitivityTable(unittest.TestCase):
     """scripts/sensitivity.py on a small run: the table row and the JSON record, each figure
-    with the spread of the window's halves (issue 28)."""
+    with the spread of the window's halves."""
 
     def test_table_and_json(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -492,7 +492,7 @@ class GasCflLimit(unittest.TestCase):
 class Sweep(unittest.TestCase):
     """`wetbed sweep` over two liquid contents (a 500-particle bed, 0.1 s, so that the
     sanitizer build runs it too), every analysis in each run file, resumed
-    without rerunning, and `wetbed report` over the results (issue 5)."""
+    without rerunning, and `wetbed report` over the results."""
 
     @classmethod
     def setUpClass(cls):
@@ -670,7 +670,7 @@ class Sweep(unittest.TestCase):
 
 
 class Convergence(unittest.TestCase):
-    """`wetbed convergence` over the time step of the wet sphere-wall impact (issue 6)."""
+    """`wetbed convergence` over the time step of the wet sphere-wall impact."""
 
     CASE = os.path.join(ROOT, "cases", "convergence", "wet_drop.toml")
 

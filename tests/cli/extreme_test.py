@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The stiff-and-extreme suite (issue 6, item 4): every case of cases/extreme/ either runs
+"""The stiff-and-extreme suite: every case of cases/extreme/ either runs
 stable (no NaN, energy bounded, no particle lost) or is refused up front with a message
 that says why. Short runs: the cases are small columns of 300 particles.
 

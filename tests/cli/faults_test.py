@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Hostile input and faults (issue 31): impossible cases refused before any work, a prompt
+"""Hostile input and faults: impossible cases refused before any work, a prompt
 stop on a signal with the same bytes after resume, damaged checkpoints refused, one writer
 per output folder, a full disk, and a fuzz of the shipped cases.
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""`mpirun -np 2 wetbed sweep` (issue 8): a four-run sweep spread over two MPI ranks runs
+"""`mpirun -np 2 wetbed sweep`: a four-run sweep spread over two MPI ranks runs
 every case once and gives the same bytes, run by run, as the plain threaded sweep.
 
 Run by ctest as:  python3 tests/cli/mpi_test.py --wetbed build/<preset>/wetbed --mpirun mpirun

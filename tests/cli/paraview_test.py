@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""ParaView opens every output (issue 32): ParaView's own XDMF reader (pvpython, Debian's
+"""ParaView opens every output: ParaView's own XDMF reader (pvpython, Debian's
 python3-paraview) reads a short wet gas run's .xdmf and .gas.xdmf at every time, and what
 it sees (counts, bounds, arrays and their ranges) is what the .h5 holds.
 

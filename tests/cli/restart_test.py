@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Interrupted runs and their resumption (issue 8).
+"""Interrupted runs and their resumption.
 
 A small wet bed with gas and analyses (500 particles, 0.1 s) is run three ways: straight
 through; stopped by SIGTERM at a random record and resumed with `wetbed run --resume`; and

@@ -1,4 +1,4 @@
-// "Leave out what a scene does not need" (issue 3): a dry scene holds no bridge state and
+// "Leave out what a scene does not need": a dry scene holds no bridge state and
 // evaluates no bridge force; a wet one does both, and its bridge counts are consistent.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Checkpoint state (issue 8): a run saved at step k and restored into a new Simulation
+// Checkpoint state: a run saved at step k and restored into a new Simulation
 // (another thread count, too) continues with the same bytes as the run never stopped, for
 // a dry scene, a wet one with implicit lubrication and a wet one with gas. The stop steps
 // are not multiples of anything the engine schedules (rebuilds, gas steps, reorders), so a

@@ -172,7 +172,7 @@ TEST(CaseFile, MissingFileIsNamed) {
 namespace wetbed::io {
 namespace {
 
-// [liquid] (issue 3): bad values refused with file, key and reason.
+// [liquid]: bad values refused with file, key and reason.
 TEST(CaseFile, OverlapGuardDefaultsToFivePercent) {
   EXPECT_DOUBLE_EQ(load_case_text(valid_case, "a.toml").scene.max_overlap, 0.05);
   EXPECT_DOUBLE_EQ(load_case_text(valid_case, "a.toml", {"guards.max_overlap=0"}).scene.max_overlap, 0.0);
@@ -393,7 +393,7 @@ TEST(CaseFile, RefusesBadGasInput) {
 namespace wetbed::io {
 namespace {
 
-// The vibrating floor (issue 7's vib protocol): resolved into the scene; refused where the
+// The vibrating floor (the protocol's vib segment): resolved into the scene; refused where the
 // engine cannot honour it, naming the key.
 TEST(CaseFile, FloorVibrationResolvesAndIsRefusedWhereItCannotWork) {
   const ResolvedCase rc = load_case_text(

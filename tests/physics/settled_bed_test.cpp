@@ -73,7 +73,7 @@ TEST(SettledMullerBed, FloorCarriesTheWeightWithFrictionlessWalls) {
               s.floor_mean / s.weight, s.d.floor_force / s.weight, s.d.kinetic_energy);
 }
 
-// The wet Müller bed (V* = 1e-4, no gas; issue 3) settles stably: the kinetic energy
+// The wet Müller bed (V* = 1e-4, no gas) settles stably: the kinetic energy
 // decays, overlaps stay small, and the bridges reach a steady count (measured: about 6
 // per particle, 28 200 in all, at this liquid content; the bed settles to 30.4 mm, looser
 // than the dry 29.9 mm). At rest the walls carry the weight here too: the

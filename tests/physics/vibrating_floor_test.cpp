@@ -1,4 +1,4 @@
-// The vibrating floor (walls.vibration_*, the "vib" benchmark protocol of issue 7):
+// The vibrating floor (walls.vibration_*, the "vib" benchmark protocol):
 // z_f(t) = A (1 - cos(2 pi t / T)). A sphere resting on it follows it while the floor's
 // largest acceleration A w^2 stays below g (it rides the floor, pressed by m (g + z_f'')),
 // and is thrown off when A w^2 > g, as a ball on a shaker is (the classic bouncing-ball

@@ -1,4 +1,4 @@
-// A wet particle resting against the ceiling (issue 3): it stays when the particle-wall
+// A wet particle resting against the ceiling: it stays when the particle-wall
 // capillary force (eq. 16, at H_min since it touches) exceeds its weight and falls when
 // it does not.
 #include <gtest/gtest.h>
