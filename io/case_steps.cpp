@@ -109,7 +109,7 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
                       "viscous force would need dt < {} s ({}); the step follows "
                       "the contact instead",
                       lubrication, format_number(t_c / 5.0), which));
-    else out.notes.push_back("lubrication implicit (liquid.lubrication = \"implicit\")");
+    else out.notes.emplace_back("lubrication implicit (liquid.lubrication = \"implicit\")");
     t_c = bounds.contact.t_c;
     which = bounds.contact.which;
     viscous_bound = false;

@@ -12,7 +12,7 @@ namespace {
 
 std::string compute() {
   std::ifstream in("/proc/self/exe", std::ios::binary);
-  const std::string unknown = std::string(WETBED_VERSION) + " exe:unknown";
+  std::string unknown = std::string(WETBED_VERSION) + " exe:unknown";
   if (!in) return unknown;
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
   std::vector<char> buffer(1 << 16);

@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libtbb-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   hdf5-tools python3 python3-numpy python3-h5py python3-matplotlib
-  libopenmpi-dev openmpi-bin libbenchmark-tools python3-scipy clang-format
+  libopenmpi-dev openmpi-bin libbenchmark-tools python3-scipy clang-format clang-tidy
 )
 for option in "$@"; do
   case "$option" in

@@ -306,7 +306,7 @@ double GasSolver::pressure_drop() const {
 }
 
 double GasSolver::face_pressure_drop() const {
-  const std::size_t layer = static_cast<std::size_t>(grid_.n[0] * grid_.n[1]);
+  const std::size_t layer = static_cast<std::size_t>(grid_.n[0]) * static_cast<std::size_t>(grid_.n[1]);
   if (grid_.n[2] < 2 || p.size() < 2 * layer) return 0.0;
   double face = 0.0;
   for (std::size_t c = 0; c < layer; ++c) face += 1.5 * p[c] - 0.5 * p[layer + c];

@@ -223,7 +223,7 @@ struct Errors {
     const Setting& ref = settings.front();
     for (const auto& [n, v] : ref.observables) names.push_back(n);
     const bool profile = !ref.profile.empty();
-    if (profile) names.push_back("profile_vz_20mm_rel_l2");
+    if (profile) names.emplace_back("profile_vz_20mm_rel_l2");
     err.assign(settings.size(), std::vector<double>(names.size(), std::nan("")));
     for (std::size_t k = 1; k < settings.size(); ++k) {
       const Setting& s = settings[k];
@@ -338,7 +338,7 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
     json["fitted_order"][e.names[q]] = json_number(p);
   }
   fmt::print("\n");
-  const std::string json_path = (fs::path(out) / "convergence.json").string();
+  std::string json_path = (fs::path(out) / "convergence.json").string();
   write_text_file((fs::path(out) / "convergence.csv").string(), csv);
   write_text_file(json_path, json_text(json));
   fmt::print(

@@ -395,12 +395,12 @@ int run_case(const ResolvedCase& rc, const RunOptions& options) {
   install_interrupt_handlers();
   h5::silence_errors();  // in this thread too (a sweep's runs have threads of their own)
   FolderLock lock;       // before anything in the folder is touched
-  if (std::string why; !lock.acquire(out_dir, why)) {
+  std::string why;
+  if (!lock.acquire(out_dir, why)) {
     fmt::print(stderr, "wetbed: run {} refused: {}\n", rc.name, why);
     return exit_bad_input;
-  } else if (lock.unguarded()) {
-    spdlog::warn("{}", why);
   }
+  if (lock.unguarded()) spdlog::warn("{}", why);
   std::unique_ptr<Simulation> sim = make_simulation(rc, options);
   if (!sim) return exit_bad_input;
   std::unique_ptr<BedAnalysis> analysis;

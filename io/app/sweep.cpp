@@ -41,7 +41,7 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-std::string safe_word(std::string s) {
+std::string safe_word(const std::string& s) {
   std::string out;
   for (const char c : s)
     out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_')
@@ -238,6 +238,7 @@ std::vector<Entry> read_sweep(const std::string& path, const SweepOptions& optio
   else if (s->contains("runs")) reader.named_runs(entries);
   else reader.values(entries);
   std::vector<std::string> names;
+  names.reserve(entries.size());
   for (const Entry& e : entries) names.push_back(e.name);
   std::sort(names.begin(), names.end());
   if (std::adjacent_find(names.begin(), names.end()) != names.end())
@@ -380,12 +381,12 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   SweepPlan plan;
   if (!plan_sweep(path, options, plan, true)) return exit_bad_input;
   FolderLock lock;  // one sweep at a time into its folder (each run also locks its own)
-  if (std::string why; !lock.acquire(plan.out_dir, why)) {
+  std::string why;
+  if (!lock.acquire(plan.out_dir, why)) {
     fmt::print(stderr, "wetbed sweep {}: refused: {}\n", path, why);
     return exit_bad_input;
-  } else if (lock.unguarded()) {
-    fmt::print(stderr, "wetbed sweep {}: warning: {}\n", path, why);
   }
+  if (lock.unguarded()) fmt::print(stderr, "wetbed sweep {}: warning: {}\n", path, why);
   std::vector<Entry>& entries = plan.entries;
   const std::vector<std::size_t>& todo = plan.todo;
   const int cores = options.threads > 0 ? options.threads
