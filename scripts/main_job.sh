@@ -2,8 +2,9 @@
 # The paper's main job (He et al.): the wet Müller bed, V* = 1e-4, U = 0.9 m/s,
 # from the shared settled bed; then its report and the paper's figures.
 #
-#   scripts/main_job.sh                 0.5 s of bed time (~3 min on 2 cores after the
-#                                       ~3 min settling, which runs once)
+#   scripts/main_job.sh                 1 s of bed time, the inflow opening to 0.9 m/s over
+#                                       it: the bed lifts and its first bubble rises (~7 min
+#                                       on 2 cores after the ~3 min settling, which runs once)
 #   scripts/main_job.sh --duration 3    any length, s
 #   scripts/main_job.sh --full          the case as written: 15 s at 0.9 m/s, then U falls
 #                                       to 0 over 10 s (hours on 2 cores)
@@ -15,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 wetbed=build/release/wetbed
-duration=0.5
+duration=1.0
 args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
