@@ -49,7 +49,7 @@ void Simulation::initialise() {
                        .wall_bridges = wet && laws_.bridge.c.wall_bridges,
                        .gas = scene_.gas.enabled,
                        .rotation = scene_.rotation,
-                       .implicit_lubrication = wet && scene_.liquid.implicit_lubrication};
+                       .implicit_lubrication = wet && laws_.bridge.implicit};
 
   // The pair list reaches past contact as far as the bridge law does (the largest rupture
   // distance, so that no bridge is missed), plus the skin that lets particles move between
