@@ -13,6 +13,9 @@ class Progress {
   Progress(std::string label, double end_time, std::size_t particles, bool quiet, double start_time = 0.0);
   // Call often; prints at most once a second (terminal) or every 10 s (log).
   void update(double time, std::int64_t steps_done, const std::string& extra);
+  // Where this process's share of the time began, when it is known only later (a sweep
+  // learns each resumed run's start as it starts it): the ETA counts from there.
+  void set_start_time(double start_time) { start_time_ = start_time; }
   void finish();
   double elapsed() const;
 

@@ -403,9 +403,13 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   // Simulated time and particle-steps of each run so far, for the one progress line.
   std::vector<std::atomic<double>> done_time(entries.size());
   std::vector<std::atomic<std::int64_t>> done_steps(entries.size());
+  // Where each run began in this process (a resumed one at its checkpoint's time), so that
+  // the ETA comes from the time simulated here, not from what earlier processes did.
+  std::vector<std::atomic<double>> start_time(entries.size());
   double total_time = 0.0;
   for (std::size_t k : todo) {
     done_time[k] = 0.0;
+    start_time[k] = 0.0;
     done_steps[k] = 0;
     total_time += entries[k].rc.scene.duration;
   }
@@ -415,6 +419,7 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
     for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
       const std::size_t slot = todo[q];
       const int code = run_entry(entries[slot], per_run, options, [&, slot](double t, std::int64_t steps) {
+        start_time[slot] = std::max(0.0, entries[slot].resumed_from);  // set before the run starts
         done_time[slot] = t;
         done_steps[slot] = steps;
       });
@@ -432,12 +437,14 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   }
   while (running.load() > 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    double t = 0.0;
+    double t = 0.0, t_start = 0.0;
     std::int64_t steps = 0;
     for (std::size_t k : todo) {
       t += done_time[k];
+      t_start += start_time[k];
       steps += done_steps[k];
     }
+    progress.set_start_time(t_start);
     progress.update(t, steps,
                     fmt::format("runs {}/{} finished{}", finished.load(), todo.size(),
                                 failed.load() ? fmt::format(", {} failed", failed.load()) : ""));
