@@ -159,7 +159,7 @@ RunReport read_run_report(const std::string& path) {
                   path + ": not an HDF5 file");
   if (H5Lexists(file.get(), "/case", H5P_DEFAULT) <= 0)
     throw h5::Error(path + ": not a wetbed run file (no /case group)");
-  double area = 0.0;
+  double area = 0.0, box_width = 0.0;
   double t0 = 5.0, t1 = 15.0, segment = 2.0, long_segment = 5.0, plateau = 0.95;
   {
     h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
@@ -172,7 +172,8 @@ RunReport read_run_report(const std::string& path) {
         if (const toml::array* first = in->get(0)->as_array(); first && first->size() == 2)
           r.superficial_velocity = first->get(1)->value_or(0.0);
       if (auto u = t["gas"]["superficial_velocity"].value<double>()) r.superficial_velocity = *u;
-      area = t["box"]["size"][0].value_or(0.0) * t["box"]["size"][1].value_or(0.0);
+      box_width = t["box"]["size"][0].value_or(0.0);
+      area = box_width * t["box"]["size"][1].value_or(0.0);
       t0 = t["analysis"]["average"][0].value_or(t0);
       t1 = t["analysis"]["average"][1].value_or(t1);
       segment = t["analysis"]["spectrum_segment"].value_or(segment);
@@ -201,6 +202,15 @@ RunReport read_run_report(const std::string& path) {
     hsize_t idx = 0;
     H5Aiterate2(a.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute, &r.figures);
     r.has_analysis = true;
+  }
+  if (r.has_analysis) {
+    const Array x = read_array(path, "/analysis/profiles/x");
+    const Array vz = read_array(path, "/analysis/profiles/vz");
+    const Array theta_zz = read_array(path, "/analysis/profiles/theta_zz");
+    const ProfileFigures p = profile_figures(x.data, vz.data, theta_zz.data, box_width);
+    r.figures["profile_symmetry"] = p.symmetry;
+    r.figures["vz_centre_minus_wall"] = p.centre_minus_wall;
+    r.figures["theta_zz_mean"] = p.theta_zz_mean;
   } else {
     figures_from_series(file.get(), t0, t1, segment, long_segment, plateau, r.figures);
     r.from_series = !r.figures.empty();

@@ -395,6 +395,62 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
   return f;
 }
 
+ProfileFigures profile_figures(std::span<const double> x, std::span<const double> vz,
+                               std::span<const double> theta_zz, double width) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ProfileFigures p{nan, nan, nan};
+  const std::size_t nx = x.size();
+  if (nx == 0 || vz.size() % nx != 0 || !(width > 0.0)) return p;
+  const std::size_t nh = vz.size() / nx;
+  // Each bin's mirror: the bin whose centre is nearest W - x, if within half a bin.
+  const double half_bin = nx > 1 ? 0.5 * (x[nx - 1] - x[0]) / static_cast<double>(nx - 1) : 0.5 * width;
+  std::vector<std::ptrdiff_t> mirror(nx, -1);
+  for (std::size_t i = 0; i < nx; ++i) {
+    std::size_t best = 0;
+    for (std::size_t j = 1; j < nx; ++j)
+      if (std::abs(x[j] - (width - x[i])) < std::abs(x[best] - (width - x[i]))) best = j;
+    if (std::abs(x[best] - (width - x[i])) <= half_bin * (1.0 + 1e-9))
+      mirror[i] = static_cast<std::ptrdiff_t>(best);
+  }
+  double cross = 0.0, square = 0.0, difference = 0.0;
+  std::size_t heights = 0;
+  for (std::size_t h = 0; h < nh; ++h) {
+    const double* v = vz.data() + h * nx;
+    double centre = 0.0, wall = 0.0;
+    std::size_t n_centre = 0, n_wall = 0;
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (!std::isfinite(v[i])) continue;
+      if (mirror[i] >= 0 && std::isfinite(v[mirror[i]])) {
+        cross += v[i] * v[mirror[i]];
+        square += v[i] * v[i];
+      }
+      const double from_wall = std::min(x[i], width - x[i]);
+      if (std::abs(x[i] - 0.5 * width) < 3.0 * width / 22.0) {
+        centre += v[i];
+        ++n_centre;
+      } else if (from_wall < width / 11.0) {
+        wall += v[i];
+        ++n_wall;
+      }
+    }
+    if (n_centre > 0 && n_wall > 0) {
+      difference += centre / static_cast<double>(n_centre) - wall / static_cast<double>(n_wall);
+      ++heights;
+    }
+  }
+  if (square > 0.0) p.symmetry = cross / square;
+  if (heights > 0) p.centre_minus_wall = difference / static_cast<double>(heights);
+  double theta = 0.0;
+  std::size_t bins = 0;
+  for (const double t : theta_zz)
+    if (std::isfinite(t)) {
+      theta += t;
+      ++bins;
+    }
+  if (bins > 0) p.theta_zz_mean = theta / static_cast<double>(bins);
+  return p;
+}
+
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag) {
   if (z.empty()) return;
   std::vector<double> sorted(z.begin(), z.end());

@@ -142,6 +142,22 @@ struct WindowFigures {
 };
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w);
 
+// What the time-averaged profiles across x (MODEL.md 7.5, 7.6: [height][x] bins of a box
+// of width W, centres `x`) say in three numbers, for the paper's statements about them
+// (Fig. 8, 17, 18): the mirror correlation of v_z, sum v(x) v(W - x) / sum v^2 pooled over
+// the heights (+1 symmetric about the centre, -1 antisymmetric, 0 neither); v_z within
+// 3W/22 of the centre minus v_z within W/11 of either wall (6 and 4 mm in the 44 mm bed,
+// as scripts/sensitivity.py), averaged over the heights (> 0: a central up-core); and the
+// mean theta_zz over the bins. Bins without frames (NaN) are left out, with their mirror
+// bins. NaN where nothing is left.
+struct ProfileFigures {
+  double symmetry = 0.0;           // -1 .. 1
+  double centre_minus_wall = 0.0;  // m/s
+  double theta_zz_mean = 0.0;      // m^2/s^2
+};
+ProfileFigures profile_figures(std::span<const double> x, std::span<const double> vz,
+                               std::span<const double> theta_zz, double width);
+
 // Median-height tags (MODEL.md 5): 1 above the median of z, 0 at or below.
 void tag_by_median_height(std::span<const double> z, std::span<std::int32_t> tag);
 

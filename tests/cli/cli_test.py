@@ -412,6 +412,52 @@ class ReportJson(unittest.TestCase):
         self.assertIn("pressure_drop_std_err", after)  # and the new figures beside them
 
 
+class PaperTable(unittest.TestCase):
+    """scripts/paper_table.py sets report figures beside the paper's: on a made-up report
+    whose numbers are chosen against the paper's, each verdict is the one the rule gives
+    (within two errors agrees; the seed spread stands in for a missing error)."""
+
+    def test_verdicts_of_a_made_up_study(self):
+        nan = float("nan")
+        wet = {"wet_1e-5": (31.0, 1.0, 0.64, 0.91, -0.2), "wet_1e-4": (45.0, 1.0, 0.66, 0.93, 0.02),
+               "wet_1e-3": (50.0, 2.0, 0.50, -0.8, 0.0)}
+        runs = [{"name": c, "pressure_drop_std": s, "pressure_drop_std_err": e, "u_mf": u, "u_mf_err": nan,
+                 "profile_symmetry": sym, "vz_centre_minus_wall": core, "mixing_time": 3.0}
+                for c, (s, e, u, sym, core) in wet.items()]
+        runs += [{"name": "dry_u0.9", "theta_zz_mean": 0.04, "mixing_time": 2.4, "dominant_frequency_long": 3.3,
+                  "dominant_frequency_long_err": 0.5},
+                 {"name": "dry_u0.6", "theta_zz_mean": 0.01}]
+        seeds = [{"name": "wet_1e-4", "mixing_time": 3.2}]
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, body in (("paper.json", runs), ("seeds.json", seeds)):
+                paths.append(os.path.join(tmp, name))
+                with open(paths[-1], "w") as f:
+                    json.dump(body, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), paths[0],
+                                   "--seeds", paths[1]], capture_output=True, text=True, timeout=60)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        std = "pressure-drop std (Pa)"
+        self.assertIn("agrees (-0.1, 0.1 errors)", rows[(std, "wet_1e-5")])
+        self.assertIn("differs by +6.6 (+17 %, 6.6 errors)", rows[(std, "wet_1e-4")])
+        self.assertIn("differs by +5.7", rows[(std, "wet_1e-3")])  # 2.9 errors
+        self.assertIn("no error to judge it by", rows[("U_mf (m/s)", "wet_1e-5")])
+        # The seed spread |3.0 - 3.2| / sqrt 2 = 0.14 s: 3.0 is 2.1 of it from 3.3.
+        self.assertIn("3.00 +- 0.14 (seed spread)", rows[("mixing time (s)", "wet_1e-4")])
+        self.assertIn("differs by -0.30", rows[("mixing time (s)", "wet_1e-4")])
+        self.assertIn("agrees (+0.06", rows[("dominant frequency, 5 s segments (Hz)", "dry_u0.9")])
+        self.assertIn("| none |", rows[("dominant frequency, 5 s segments (Hz)", "wet_1e-4")])
+        self.assertIn("4.00", rows[("theta_zz, 0.9 over 0.6 m/s", "dry")])
+        self.assertIn("differs", rows[("theta_zz, 0.9 over 0.6 m/s", "dry")])
+        shape = "v_z profile shape"
+        self.assertIn("centre down, walls up (-200 mm/s) | differs", rows[(shape, "wet_1e-5")])
+        self.assertIn("a central up-core (+20 mm/s) | agrees", rows[(shape, "wet_1e-4")])
+        self.assertIn("antisymmetric (mirror correlation -0.80)", rows[(shape, "wet_1e-3")])
+        self.assertIn("| agrees |", rows[("pressure-drop std rises with V*", "wet")])
+        self.assertIn("| differs |", rows[("U_mf falls with V*", "wet")])  # 0.64, 0.66, 0.50
+
+
 class Film(unittest.TestCase):
     """scripts/animate.py renders a run's snapshots as a film: three frames of a
     small wet gas run, as MP4 where ffmpeg is installed and as GIF always."""

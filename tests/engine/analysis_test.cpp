@@ -328,6 +328,55 @@ TEST(MeanError, MatchesTheSpreadOfCorrelatedMeans) {
   EXPECT_TRUE(std::isnan(mean_standard_error(std::vector<double>{1.0, 2.0}).standard_error));
 }
 
+// Profiles across the 44 mm box in 2 mm bins at three heights: a central up-core (a cosine,
+// symmetric), a wall-to-wall tilt (a sine, antisymmetric) and their sum, where the mirror
+// correlation is (S - A) / (S + A) for the two parts' squared norms S and A.
+TEST(ProfileFigures, SymmetryAndCoreOfPrescribedProfiles) {
+  const double w = 0.044;
+  std::vector<double> x;
+  for (int i = 0; i < 22; ++i) x.push_back(0.001 + 0.002 * i);
+  const auto profiles = [&](double a_sym, double a_anti) {
+    std::vector<double> v;
+    for (int h = 0; h < 3; ++h)
+      for (const double xi : x)
+        v.push_back(a_sym * std::cos(2.0 * std::numbers::pi * (xi - 0.5 * w) / w) +
+                    a_anti * std::sin(std::numbers::pi * (xi - 0.5 * w) / w));
+    return v;
+  };
+  const std::vector<double> theta(66, 0.02);
+  const ProfileFigures core = profile_figures(x, profiles(0.05, 0.0), theta, w);
+  EXPECT_NEAR(core.symmetry, 1.0, 1e-12);
+  // Centre: the 6 bins at 17..27 mm; walls: the 2 bins at 1, 3 and at 41, 43 mm.
+  double centre = 0.0, wall = 0.0;
+  for (const double xi : x) {
+    const double c = 0.05 * std::cos(2.0 * std::numbers::pi * (xi - 0.5 * w) / w);
+    if (std::abs(xi - 0.5 * w) < 0.006) centre += c / 6.0;
+    else if (std::min(xi, w - xi) < 0.004) wall += c / 4.0;
+  }
+  EXPECT_NEAR(core.centre_minus_wall, centre - wall, 1e-15);
+  EXPECT_GT(core.centre_minus_wall, 0.08);  // an up-core of 0.05 m/s over walls going down
+  EXPECT_NEAR(core.theta_zz_mean, 0.02, 1e-15);
+
+  const ProfileFigures tilt = profile_figures(x, profiles(0.0, 0.03), theta, w);
+  EXPECT_NEAR(tilt.symmetry, -1.0, 1e-12);
+  EXPECT_NEAR(tilt.centre_minus_wall, 0.0, 1e-15);  // up one wall, down the other
+
+  const std::vector<double> sum = profiles(0.05, 0.03);
+  const std::vector<double> s = profiles(0.05, 0.0), a = profiles(0.0, 0.03);
+  double ss = 0.0, aa = 0.0;
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    ss += s[i] * s[i];
+    aa += a[i] * a[i];
+  }
+  EXPECT_NEAR(profile_figures(x, sum, theta, w).symmetry, (ss - aa) / (ss + aa), 1e-12);
+
+  // An empty bin is left out with its mirror; nothing left gives NaN.
+  std::vector<double> holed = profiles(0.05, 0.0);
+  holed[3] = std::nan("");
+  EXPECT_NEAR(profile_figures(x, holed, theta, w).symmetry, 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(profile_figures(x, std::vector<double>(66, std::nan("")), theta, w).symmetry));
+}
+
 TEST(Tags, MedianHeightSplitsTheBedInHalves) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 0.03);

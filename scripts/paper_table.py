@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""Every figure the paper prints for its five cases (He et al., sections 3.1-3.3) beside
+wetbed's, with its uncertainty and a verdict, as a Markdown table for docs/results.md:
+
+    build/release/wetbed report --json runs/paper/*/*.h5 > docs/results/paper.json
+    build/release/wetbed report --json runs/seeds/*/*.h5 > docs/results/seeds.json
+    python3 scripts/paper_table.py docs/results/paper.json [--seeds docs/results/seeds.json]
+
+A figure with an error (`<key>_err` in the report: a mean's autocorrelation-corrected
+standard error, a std's or frequency's from the window halves) agrees when it lies within
+two errors of the paper's; otherwise the row says by how much it differs and in how many
+errors. A figure the report gives without an error (the mixing time, the profile figures)
+takes the seed spread where --seeds has the same case (|a - b| / sqrt 2, the spread of one
+run), and else is compared by its difference alone. The paper's numbers carry no error of
+their own. A case missing from the report leaves its rows as "not run".
+"""
+import argparse
+import json
+import math
+import sys
+
+# (figure, case, report key, the paper's value, where the paper says it, digits)
+NUMBERS = [
+    ("pressure-drop std (Pa)", "wet_1e-5", "pressure_drop_std", 31.1, "3.3, Fig. 14", 1),
+    ("pressure-drop std (Pa)", "wet_1e-4", "pressure_drop_std", 38.4, "3.3, Fig. 14", 1),
+    ("pressure-drop std (Pa)", "wet_1e-3", "pressure_drop_std", 44.3, "3.3, Fig. 14", 1),
+    ("U_mf (m/s)", "wet_1e-5", "u_mf", 0.63, "3.3, Fig. 14", 3),
+    ("U_mf (m/s)", "wet_1e-4", "u_mf", 0.585, "3.3, Fig. 14", 3),
+    ("U_mf (m/s)", "wet_1e-3", "u_mf", 0.513, "3.3, Fig. 14", 3),
+    ("defluidised at (s)", "wet_1e-5", "defluidisation_time", 18.0, "3.3, Fig. 14", 2),
+    ("defluidised at (s)", "wet_1e-4", "defluidisation_time", 18.5, "3.3, Fig. 14", 2),
+    ("defluidised at (s)", "wet_1e-3", "defluidisation_time", 19.3, "3.3, Fig. 14", 2),
+    ("mixing time (s)", "dry_u0.9", "mixing_time", 2.5, "3.2, Fig. 13", 2),
+    ("mixing time (s)", "wet_1e-4", "mixing_time", 3.3, "3.2, Fig. 13", 2),
+    ("final M, the paper's sigma_r", "dry_u0.9", "mixing_final_paper", 0.91, "3.2, Fig. 13", 3),
+    ("final M, the paper's sigma_r", "wet_1e-4", "mixing_final_paper", 0.91, "3.2, Fig. 13", 3),
+    ("dominant frequency, 5 s segments (Hz)", "dry_u0.9", "dominant_frequency_long", 3.24, "3.2, Fig. 11", 2),
+    ("dominant frequency, 5 s segments (Hz)", "wet_1e-4", "dominant_frequency_long", 4.80, "3.2, Fig. 11", 2),
+]
+
+# The profile shapes the paper describes (Fig. 7, 16, 17): symmetric with a central
+# up-core for the dry bed and the two lower liquid contents, antisymmetric at 0.1 %.
+SHAPES = [("dry_u0.9", "symmetric"), ("dry_u0.6", "symmetric"), ("wet_1e-5", "symmetric"),
+          ("wet_1e-4", "symmetric"), ("wet_1e-3", "antisymmetric")]
+
+
+def load(path):
+    with open(path) as f:
+        return {r["name"]: r for r in json.load(f)}
+
+
+def number(r, key):
+    v = r.get(key) if r else None
+    return v if isinstance(v, (int, float)) and math.isfinite(v) else None
+
+
+def error_of(case, key, runs, seeds):
+    e = number(runs.get(case), key + "_err")
+    if e is not None:
+        return e, ""
+    a, b = number(runs.get(case), key), number(seeds.get(case), key)
+    if a is not None and b is not None:
+        return abs(a - b) / math.sqrt(2.0), "seed spread"
+    return None, ""
+
+
+def verdict(ours, err, paper, digits):
+    d = ours - paper
+    rel = f"{100 * d / paper:+.0f} %" if paper else ""
+    if err is None or err == 0:
+        return f"differs by {d:+.{digits}f} ({rel}); no error to judge it by"
+    k = abs(d) / err
+    if k <= 2.0:
+        return f"agrees ({d:+.{digits}f}, {k:.1f} errors)"
+    return f"differs by {d:+.{digits}f} ({rel}, {k:.1f} errors)"
+
+
+def table(runs, seeds):
+    out = ["| figure | case | paper (section) | wetbed | verdict |", "|---|---|---|---|---|"]
+    for label, case, key, paper, where, digits in NUMBERS:
+        r = runs.get(case)
+        if r is None:
+            out.append(f"| {label} | {case} | {paper} ({where}) | not run | - |")
+            continue
+        v = number(r, key)
+        if v is None:
+            out.append(f"| {label} | {case} | {paper} ({where}) | none | the run gives none |")
+            continue
+        e, kind = error_of(case, key, runs, seeds)
+        shown = f"{v:.{digits}f}" + (f" +- {e:.{digits}f}" if e is not None else "") + (f" ({kind})" if kind else "")
+        out.append(f"| {label} | {case} | {paper} ({where}) | {shown} | {verdict(v, e, paper, digits)} |")
+    # theta_zz at 0.9 m/s against 0.6 m/s: "nearly doubles" (3.1, Fig. 8).
+    hi, lo = number(runs.get("dry_u0.9"), "theta_zz_mean"), number(runs.get("dry_u0.6"), "theta_zz_mean")
+    if hi is not None and lo is not None and lo > 0:
+        out.append(f"| theta_zz, 0.9 over 0.6 m/s | dry | about 2 (3.1, Fig. 8) | {hi / lo:.2f} "
+                   f"({hi:.3g} / {lo:.3g} m2/s2) | {'agrees' if 1.5 <= hi / lo <= 2.5 else 'differs'}"
+                   " (within 1.5-2.5, the paper's 'nearly doubles') |")
+    else:
+        out.append("| theta_zz, 0.9 over 0.6 m/s | dry | about 2 (3.1, Fig. 8) | not run | - |")
+    for case, shape in SHAPES:
+        r = runs.get(case)
+        s, core = number(r, "profile_symmetry"), number(r, "vz_centre_minus_wall")
+        if s is None or core is None:
+            out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | not run | - |")
+            continue
+        ours = "symmetric" if s > 0.5 else "antisymmetric" if s < -0.5 else "neither"
+        up = "a central up-core" if core > 0 else "centre down, walls up"
+        agree = ours == shape and (shape != "symmetric" or core > 0)
+        out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | {ours} (mirror correlation "
+                   f"{s:+.2f}), {up} ({1e3 * core:+.0f} mm/s) | {'agrees' if agree else 'differs'} |")
+    # Orderings the paper states: the pressure std rises and U_mf falls with the liquid.
+    for label, key, rising in (("pressure-drop std rises with V*", "pressure_drop_std", True),
+                               ("U_mf falls with V*", "u_mf", False)):
+        vals = [number(runs.get(c), key) for c in ("wet_1e-5", "wet_1e-4", "wet_1e-3")]
+        if None in vals:
+            out.append(f"| {label} | wet | yes (3.3) | not all run | - |")
+            continue
+        ok = all((b > a) == rising for a, b in zip(vals, vals[1:]))
+        shown = " / ".join(f"{v:.3g}" for v in vals)
+        out.append(f"| {label} | wet | yes (3.3) | {shown} | {'agrees' if ok else 'differs'} |")
+    return "\n".join(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("report", help="wetbed report --json of the study's runs")
+    ap.add_argument("--seeds", help="wetbed report --json of the second-seed runs")
+    a = ap.parse_args()
+    try:
+        runs = load(a.report)
+        seeds = load(a.seeds) if a.seeds else {}
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        sys.exit(f"paper_table.py: {e}")
+    print(table(runs, seeds))
+
+
+if __name__ == "__main__":
+    main()
