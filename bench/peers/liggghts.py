@@ -3,6 +3,11 @@
 
     bench/peers/liggghts.py                                  # LIGGGHTS alone, 3 rounds
     bench/peers/liggghts.py --wetbed build/release/bench/wetbed_protocol_bench --rounds 5
+    bench/peers/liggghts.py --liggghts build/peers/lmp_native --wetbed build/release/bench/wetbed_protocol_bench
+
+The last against LIGGGHTS built as wetbed is (-O3 -march=native, the protocol's contact
+models only: scripts/build_liggghts.sh, or scripts/deps.sh --peers-optimised); Debian's
+package is a generic -O2 build.
 
 The targets are ratios to LIGGGHTS on the same machine, and figures taken on another
 machine or day say little about them. This script runs the same protocol in
