@@ -98,13 +98,14 @@ def settled_bed(exe, cache, settle, skin):
     return restart, data
 
 
-def wetbed_rate(binary, segment, threads, workdir):
-    """particle_steps_per_s of wetbed's BM_Protocol/<segment>/threads:<threads>."""
+def wetbed_rate(binary, segment, threads, workdir, cache):
+    """particle_steps_per_s of wetbed's BM_Protocol/<segment>/threads:<threads>, its settled
+    bed kept in `cache` (not in the working directory)."""
     out = os.path.join(workdir, "wetbed.json")
     filt = f"^BM_Protocol/{segment}/threads:{threads}/"
     r = subprocess.run([binary, f"--benchmark_filter={filt}", "--benchmark_format=json",
                         f"--benchmark_out={out}", "--benchmark_out_format=json"],
-                       capture_output=True, text=True)
+                       capture_output=True, text=True, env={**os.environ, "WETBED_BENCH_CACHE": cache})
     if r.returncode != 0:
         fail(f"{binary} failed: {r.stderr.strip()[-500:]}")
     runs = [b for b in json.load(open(out))["benchmarks"] if b.get("run_type") == "iteration"]
@@ -167,7 +168,7 @@ def main():
                         rates.setdefault(("liggghts", seg, n), []).append(PARTICLES * steps / secs)
 
                     def run_wetbed():
-                        rates.setdefault(("wetbed", seg, n), []).append(wetbed_rate(a.wetbed, seg, n, work))
+                        rates.setdefault(("wetbed", seg, n), []).append(wetbed_rate(a.wetbed, seg, n, work, a.cache))
 
                     order = [run_liggghts] + ([run_wetbed] if a.wetbed else [])
                     for f in (order if rnd % 2 == 0 else order[::-1]):
