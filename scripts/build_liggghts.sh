@@ -20,21 +20,27 @@ if [ -x "$exe" ]; then
   exit 0
 fi
 command -v mpicxx >/dev/null || { echo "build_liggghts: mpicxx missing (scripts/deps.sh installs libopenmpi-dev)" >&2; exit 1; }
+command -v xz >/dev/null || { echo "build_liggghts: xz missing (apt-get install xz-utils)" >&2; exit 1; }
 
 sudo_cmd=()
-[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "build_liggghts: run as root or install sudo (to add a deb-src entry)" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
 tarball=$(ls "$dir"/liggghts_3.8.0*.orig.tar.xz 2>/dev/null | head -1 || true)
 if [ -z "$tarball" ]; then
   src_list=/etc/apt/sources.list.d/wetbed-deb-src.sources
   if ! grep -rqs '^Types:.*deb-src' /etc/apt/sources.list.d/ && ! grep -qs '^deb-src' /etc/apt/sources.list; then
+    [ -f /etc/apt/sources.list.d/debian.sources ] ||
+      { echo "build_liggghts: no /etc/apt/sources.list.d/debian.sources to take a deb-src entry from; add one" >&2; exit 1; }
     # Debian's deb822 entries with Types: deb-src, the same archives and suites.
     sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources | "${sudo_cmd[@]}" tee "$src_list" >/dev/null
   fi
   "${sudo_cmd[@]}" apt-get update -qq
   # The Debian patch tarball is not needed (its patches are packaging): the original suffices.
-  (cd "$dir" && apt-get source --download-only liggghts >/dev/null 2>&1 || true)
+  (cd "$dir" && apt-get source --download-only liggghts >"$dir/source.log" 2>&1 || true)
   tarball=$(ls "$dir"/liggghts_3.8.0*.orig.tar.xz 2>/dev/null | head -1 || true)
-  [ -n "$tarball" ] || { echo "build_liggghts: apt-get source liggghts fetched no orig tarball into $dir" >&2; exit 1; }
+  [ -n "$tarball" ] || { tail -5 "$dir/source.log" >&2; echo "build_liggghts: apt-get source liggghts fetched no orig tarball into $dir" >&2; exit 1; }
 fi
 
 work="$dir/src"

@@ -9,9 +9,12 @@ wetbed's, with its uncertainty and a verdict, as a Markdown table for docs/resul
 A figure with an error (`<key>_err` in the report: a mean's autocorrelation-corrected
 standard error, a std's or frequency's from the window halves) agrees when it lies within
 two errors of the paper's; otherwise the row says by how much it differs and in how many
-errors. A figure the report gives without an error (the mixing time, the profile figures)
-takes the seed spread where --seeds has the same case (|a - b| / sqrt 2, the spread of one
-run), and else is compared by its difference alone. The paper's numbers carry no error of
+errors. Where --seeds has the same case the seed spread (|a - b| / sqrt 2, the spread of one run)
+is the error of a figure the report gives without one (the mixing time, the profile
+figures), and is added in quadrature to the error of one that has it; without either
+the figure is compared by its difference alone. The orderings with V* compare the values
+alone. The runs are matched to the paper's cases by their report names (the case files'
+names: wet_1e-4, dry_u0.9, ...). The paper's numbers carry no error of
 their own. A case missing from the report leaves its rows as "not run".
 """
 import argparse
@@ -38,7 +41,7 @@ NUMBERS = [
     ("dominant frequency, 5 s segments (Hz)", "wet_1e-4", "dominant_frequency_long", 4.80, "3.2, Fig. 11", 2),
 ]
 
-# The profile shapes the paper describes (Fig. 7, 16, 17): symmetric with a central
+# The profile shapes the paper describes (Fig. 7, 17; the maps of Fig. 16): symmetric with a central
 # up-core for the dry bed and the two lower liquid contents, antisymmetric at 0.1 %.
 SHAPES = [("dry_u0.9", "symmetric"), ("dry_u0.6", "symmetric"), ("wet_1e-5", "symmetric"),
           ("wet_1e-4", "symmetric"), ("wet_1e-3", "antisymmetric")]
@@ -55,12 +58,19 @@ def number(r, key):
 
 
 def error_of(case, key, runs, seeds):
+    """The figure's error: its own (the report's), the seed spread, or both in quadrature
+    (a window's error does not hold the spread between beds)."""
     e = number(runs.get(case), key + "_err")
+    a, b = number(runs.get(case), key), number(seeds.get(case), key)
+    spread = abs(a - b) / math.sqrt(2.0) if a is not None and b is not None else None
+    if spread == 0.0:
+        spread = None
+    if e is not None and spread is not None:
+        return math.hypot(e, spread), "with the seed spread"
     if e is not None:
         return e, ""
-    a, b = number(runs.get(case), key), number(seeds.get(case), key)
-    if a is not None and b is not None:
-        return abs(a - b) / math.sqrt(2.0), "seed spread"
+    if spread is not None:
+        return spread, "seed spread"
     return None, ""
 
 
@@ -104,10 +114,13 @@ def table(runs, seeds):
             out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | not run | - |")
             continue
         ours = "symmetric" if s > 0.5 else "antisymmetric" if s < -0.5 else "neither"
-        up = "a central up-core" if core > 0 else "centre down, walls up"
+        shown = f"{ours} (mirror correlation {s:+.2f})"
+        if shape == "symmetric":  # the paper's symmetric beds rise in the centre
+            up = "a central up-core" if core > 0 else "no central up-core"
+            shown += f", {up} (centre minus walls {1e3 * core:+.0f} mm/s)"
         agree = ours == shape and (shape != "symmetric" or core > 0)
-        out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | {ours} (mirror correlation "
-                   f"{s:+.2f}), {up} ({1e3 * core:+.0f} mm/s) | {'agrees' if agree else 'differs'} |")
+        out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | {shown} | "
+                   f"{'agrees' if agree else 'differs'} |")
     # Orderings the paper states: the pressure std rises and U_mf falls with the liquid.
     for label, key, rising in (("pressure-drop std rises with V*", "pressure_drop_std", True),
                                ("U_mf falls with V*", "u_mf", False)):

@@ -144,7 +144,7 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w);
 
 // What the time-averaged profiles across x (MODEL.md 7.5, 7.6: [height][x] bins of a box
 // of width W, centres `x`) say in three numbers, for the paper's statements about them
-// (Fig. 8, 17, 18): the mirror correlation of v_z, sum v(x) v(W - x) / sum v^2 pooled over
+// (Fig. 7, 8, 17, 18): the mirror correlation of v_z, sum v(x) v(W - x) / sum v^2 pooled over
 // the heights (+1 symmetric about the centre, -1 antisymmetric, 0 neither); v_z within
 // 3W/22 of the centre minus v_z within W/11 of either wall (6 and 4 mm in the 44 mm bed,
 // as scripts/sensitivity.py), averaged over the heights (> 0: a central up-core); and the

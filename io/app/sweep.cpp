@@ -419,7 +419,9 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
     for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
       const std::size_t slot = todo[q];
       const int code = run_entry(entries[slot], per_run, options, [&, slot](double t, std::int64_t steps) {
-        start_time[slot] = std::max(0.0, entries[slot].resumed_from);  // set before the run starts
+        // run_entry sets resumed_from before the run's first record reaches here. A resumed run
+        // still queued counts from 0 until then, so the ETA is high until it starts.
+        start_time[slot] = std::max(0.0, entries[slot].resumed_from);
         done_time[slot] = t;
         done_steps[slot] = steps;
       });

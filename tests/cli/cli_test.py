@@ -427,7 +427,7 @@ class PaperTable(unittest.TestCase):
         runs += [{"name": "dry_u0.9", "theta_zz_mean": 0.04, "mixing_time": 2.4, "dominant_frequency_long": 3.3,
                   "dominant_frequency_long_err": 0.5},
                  {"name": "dry_u0.6", "theta_zz_mean": 0.01}]
-        seeds = [{"name": "wet_1e-4", "mixing_time": 3.2}]
+        seeds = [{"name": "wet_1e-4", "mixing_time": 3.2, "pressure_drop_std": 49.0}]
         with tempfile.TemporaryDirectory() as tmp:
             paths = []
             for name, body in (("paper.json", runs), ("seeds.json", seeds)):
@@ -440,7 +440,7 @@ class PaperTable(unittest.TestCase):
         rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
         std = "pressure-drop std (Pa)"
         self.assertIn("agrees (-0.1, 0.1 errors)", rows[(std, "wet_1e-5")])
-        self.assertIn("differs by +6.6 (+17 %, 6.6 errors)", rows[(std, "wet_1e-4")])
+        self.assertIn("differs by +6.6 (+17 %, 2.2 errors)", rows[(std, "wet_1e-4")])
         self.assertIn("differs by +5.7", rows[(std, "wet_1e-3")])  # 2.9 errors
         self.assertIn("no error to judge it by", rows[("U_mf (m/s)", "wet_1e-5")])
         # The seed spread |3.0 - 3.2| / sqrt 2 = 0.14 s: 3.0 is 2.1 of it from 3.3.
@@ -451,9 +451,11 @@ class PaperTable(unittest.TestCase):
         self.assertIn("4.00", rows[("theta_zz, 0.9 over 0.6 m/s", "dry")])
         self.assertIn("differs", rows[("theta_zz, 0.9 over 0.6 m/s", "dry")])
         shape = "v_z profile shape"
-        self.assertIn("centre down, walls up (-200 mm/s) | differs", rows[(shape, "wet_1e-5")])
-        self.assertIn("a central up-core (+20 mm/s) | agrees", rows[(shape, "wet_1e-4")])
-        self.assertIn("antisymmetric (mirror correlation -0.80)", rows[(shape, "wet_1e-3")])
+        self.assertIn("no central up-core (centre minus walls -200 mm/s) | differs", rows[(shape, "wet_1e-5")])
+        self.assertIn("a central up-core (centre minus walls +20 mm/s) | agrees", rows[(shape, "wet_1e-4")])
+        self.assertIn("antisymmetric (mirror correlation -0.80) | agrees", rows[(shape, "wet_1e-3")])
+        # A figure with its own error and a seed spread: both in quadrature, hypot(1.0, 2.83).
+        self.assertIn("45.0 +- 3.0 (with the seed spread)", rows[(std, "wet_1e-4")])
         self.assertIn("| agrees |", rows[("pressure-drop std rises with V*", "wet")])
         self.assertIn("| differs |", rows[("U_mf falls with V*", "wet")])  # 0.64, 0.66, 0.50
 
