@@ -25,7 +25,8 @@ wetbed_test(physics_tests physics/collision_test.cpp physics/wet_collision_test.
   physics/wet_wall_test.cpp physics/vibrating_floor_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)
 wetbed_test(gas_tests gas/poiseuille_test.cpp gas/coupling_test.cpp)
-wetbed_test(io_tests io/case_file_test.cpp)
+wetbed_test(io_tests io/case_file_test.cpp io/progress_test.cpp)
+target_link_libraries(io_tests PRIVATE wetbed_app)
 
 # End-to-end: the command line, its exit codes and its output files, read back by h5py.
 # Debian's python3 has h5py (python3-h5py); a pyenv or venv python usually does not.

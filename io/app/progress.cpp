@@ -15,6 +15,11 @@ std::string format_duration(double s) {
   return fmt::format("{}:{:02}:{:02}", total / 3600, (total / 60) % 60, total % 60);
 }
 
+double progress_eta(double wall, double time, double start_time, double end_time) {
+  const double done = end_time > start_time ? (time - start_time) / (end_time - start_time) : 1.0;
+  return done > 0 ? wall * (1.0 - done) / done : NAN;
+}
+
 Progress::Progress(std::string label, double end_time, std::size_t particles, bool quiet, double start_time)
     : label_(std::move(label)),
       end_time_(end_time),
@@ -37,9 +42,7 @@ void Progress::update(double time, std::int64_t steps_done, const std::string& e
   const double rate =
       wall > 0 ? static_cast<double>(steps_done) * static_cast<double>(particles_) / wall : 0.0;
   const double fraction = end_time_ > 0 ? time / end_time_ : 1.0;
-  // From the rate since this process started (a resumed run began at start_time_).
-  const double done = end_time_ > start_time_ ? (time - start_time_) / (end_time_ - start_time_) : 1.0;
-  const double eta = done > 0 ? wall * (1.0 - done) / done : NAN;
+  const double eta = progress_eta(wall, time, start_time_, end_time_);
   const std::string line =
       fmt::format("[{}] t = {:.4f} / {:.4f} s ({:5.1f} %)  {:.3g} particle-steps/s  ETA {}  {}", label_, time,
                   end_time_, 100.0 * fraction, rate, format_duration(eta), extra);

@@ -31,4 +31,8 @@ class Progress {
 
 std::string format_duration(double seconds);
 
+// Seconds left when `wall` seconds took the run from start_time to `time` of end_time, at
+// that rate; NaN before any progress.
+double progress_eta(double wall, double time, double start_time, double end_time);
+
 }  // namespace wetbed::io
