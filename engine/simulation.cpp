@@ -36,6 +36,11 @@ Simulation::Simulation(const Scene& scene, ParticleStore initial, int threads)
   initialise();
 }
 
+void Simulation::set_threads(int threads) {
+  if (threads > 0 && threads == this->threads()) return;
+  arena_ = make_arena(threads);
+}
+
 void Simulation::initialise() {
   if (scene_.packing.tag_by_median_height) tag_by_median_height(p_.z, p_.tag);
   laws_.pp = ContactConstants::from(scene_.particle_material);

@@ -94,6 +94,9 @@ class Simulation {
   std::int64_t rebuilds() const { return nb_.rebuilds; }
   double weight() const;  // total particle weight, N
   int threads() const { return arena_->max_concurrency(); }
+  // Steps from now on run on `threads` threads (0: every core TBB offers). Between steps
+  // only, never from inside in_arena(). The results stay the same bits (engine/parallel.hpp).
+  void set_threads(int threads);
 
   // Runs f inside this simulation's thread arena (its thread count).
   template <class F>

@@ -258,6 +258,13 @@ class CaseRun {
   void advance_to(std::int64_t target) {
     using Clock = std::chrono::steady_clock;
     while (sim_->step() < target && interrupt_signal() == 0) {
+      if (options_.threads_wanted) {
+        const int wanted = options_.threads_wanted->load(std::memory_order_relaxed);
+        if (wanted > 0 && wanted != sim_->threads()) {
+          sim_->set_threads(wanted);
+          summary_.threads = std::max(summary_.threads, sim_->threads());
+        }
+      }
       const Clock::time_point t0 = Clock::now();
       sim_->advance(std::min(chunk_, target - sim_->step()));
       const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -1,5 +1,6 @@
 #pragma once
 // Running one case: the simulation with its outputs, progress and summary.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -20,6 +21,9 @@ struct RunOptions {
   // Continue a checkpointed run (the case must be the checkpoint's; see io/checkpoint.hpp).
   const Checkpoint* resume = nullptr;
   std::string resume_path;  // named in messages
+  // When set, the run moves to this many threads between chunks of steps (a sweep gives a
+  // run the cores its finished neighbours left); the results stay the same bits.
+  const std::atomic<int>* threads_wanted = nullptr;
 };
 
 // Exit codes of the command line.

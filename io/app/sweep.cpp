@@ -281,11 +281,13 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
 }
 
 int run_entry(Entry& e, int threads, const SweepOptions& options,
-              const std::function<void(double, std::int64_t)>& on_progress) {
+              const std::function<void(double, std::int64_t)>& on_progress,
+              const std::atomic<int>* threads_wanted) {
   h5::silence_errors();  // HDF5's error stack is per thread
   RunOptions ro;
   ro.out_dir = e.out_dir;
   ro.threads = threads;
+  ro.threads_wanted = threads_wanted;
   ro.quiet = true;
   ro.command_line = options.command_line + " [run " + e.name + "]";
   // An unfinished run of the same resolved case continues from its checkpoint.
@@ -415,20 +417,47 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   }
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0}, failed{0}, running{0};
+  // Threads each run is to use: per_run while runs wait; once none waits, the cores of the
+  // finished runs go to the ones still running (share_cores), so that a sweep keeps every
+  // core busy to its end. The bits do not depend on it (engine/parallel.hpp).
+  std::vector<std::atomic<int>> wanted(entries.size());
+  std::vector<std::atomic<bool>> active(entries.size());
+  for (std::size_t k : todo) {
+    wanted[k] = per_run;
+    active[k] = false;
+  }
   auto worker = [&] {
     for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
       const std::size_t slot = todo[q];
-      const int code = run_entry(entries[slot], per_run, options, [&, slot](double t, std::int64_t steps) {
-        // run_entry sets resumed_from before the run's first record reaches here. A resumed run
-        // still queued counts from 0 until then, so the ETA is high until it starts.
-        start_time[slot] = std::max(0.0, entries[slot].resumed_from);
-        done_time[slot] = t;
-        done_steps[slot] = steps;
-      });
+      active[slot] = true;
+      const int code = run_entry(
+          entries[slot], per_run, options,
+          [&, slot](double t, std::int64_t steps) {
+            // run_entry sets resumed_from before the run's first record reaches here. A
+            // resumed run still queued counts from 0 until then, so the ETA is high until it
+            // starts.
+            start_time[slot] = std::max(0.0, entries[slot].resumed_from);
+            done_time[slot] = t;
+            done_steps[slot] = steps;
+          },
+          &wanted[slot]);
+      active[slot] = false;
       if (code != exit_ok) ++failed;
       ++finished;
     }
     --running;
+  };
+  auto share_cores = [&] {
+    if (next.load() < todo.size()) return;  // runs still wait for a core
+    std::vector<std::size_t> now;
+    for (std::size_t k : todo)
+      if (active[k]) now.push_back(k);
+    // A run just taken from the queue but not yet marked: wait for the next look.
+    const int in_flight = static_cast<int>(todo.size()) - finished.load();
+    if (now.empty() || static_cast<int>(now.size()) < in_flight) return;
+    const int n = static_cast<int>(now.size());
+    for (int i = 0; i < n; ++i)
+      wanted[now[static_cast<std::size_t>(i)]] = cores / n + (i < cores % n ? 1 : 0);
   };
   Progress progress("sweep " + fs::path(path).stem().string(), total_time, 1, options.quiet);
   std::vector<std::thread> pool;
@@ -439,6 +468,7 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   }
   while (running.load() > 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    share_cores();
     double t = 0.0, t_start = 0.0;
     std::int64_t steps = 0;
     for (std::size_t k : todo) {

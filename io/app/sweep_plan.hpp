@@ -2,6 +2,7 @@
 // The pieces of a sweep shared by the threaded runner (io/app/sweep.cpp) and the MPI one
 // (io/app/sweep_mpi.cpp): the plan (every run read and checked), one run (resumed from its
 // checkpoint when it has one), and the record at the end (sweep.json and the table).
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -38,9 +39,11 @@ bool plan_sweep(const std::string& path, const SweepOptions& options, SweepPlan&
 // A completed run by another build is not done: e.note then says so.
 bool completed_before(Entry& e, bool other_builds);
 // Runs one entry on `threads` threads; on_progress(t, particle-steps done). Returns the
-// run's exit code and sets the entry's status, wall time and rate.
+// run's exit code and sets the entry's status, wall time and rate. With threads_wanted the
+// run moves to that many threads whenever it changes (RunOptions::threads_wanted).
 int run_entry(Entry& e, int threads, const SweepOptions& options,
-              const std::function<void(double, std::int64_t)>& on_progress);
+              const std::function<void(double, std::int64_t)>& on_progress,
+              const std::atomic<int>* threads_wanted = nullptr);
 // Writes out/sweep.json, prints the table; returns the sweep's exit code.
 int finish_sweep(const SweepPlan& plan, const SweepOptions& options);
 

@@ -717,6 +717,30 @@ class Sweep(unittest.TestCase):
         self.assertIn("sweep.runs: element 3 needs a name", bad.stderr)  # not outside the sweep's folder
 
 
+    def test_a_run_left_alone_takes_the_finished_runs_threads(self):
+        """Two runs on two cores, one at a time each on one thread; once the short one is
+        done the long one goes on with both threads (its summary says 2), and its bytes are
+        those of the same run on one thread throughout."""
+        sweep = os.path.join(self.tmp.name, "share.sweep.toml")
+        with open(sweep, "w") as f:
+            f.write('[sweep]\ncase = "bed.toml"\nout = "share"\n'
+                    'runs = [{name = "short", set = ["run.duration=0.002"]}, {name = "long"}]\n')
+        proc = run(["sweep", sweep, "--jobs", "2", "--threads", "2", "--quiet"])
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        threads = {}
+        for name in ("short", "long"):
+            with open(os.path.join(self.tmp.name, "share", name, name + ".summary.json")) as f:
+                threads[name] = json.load(f)["threads"]
+        self.assertEqual(threads, {"short": 1, "long": 2})
+        alone = os.path.join(self.tmp.name, "alone")
+        single = run(["run", os.path.join(self.tmp.name, "bed.toml"), "--out", alone, "--threads", "1", "--quiet"])
+        self.assertEqual(single.returncode, 0, single.stderr)
+        with h5py.File(os.path.join(self.tmp.name, "share", "long", "long.h5"), "r") as a, \
+                h5py.File(os.path.join(alone, "bed.h5"), "r") as b:
+            for field in ("position", "velocity"):
+                x, y = a["snapshots/" + field][-1], b["snapshots/" + field][-1]
+                self.assertEqual(x.tobytes(), y.tobytes(), field)
+
 class Convergence(unittest.TestCase):
     """`wetbed convergence` over the time step of the wet sphere-wall impact."""
 

@@ -45,6 +45,28 @@ TEST(Determinism, IdenticalBytesForOneTwoAndEightThreads) {
   }
 }
 
+// A sweep hands a run more threads once the runs beside it are done (io/app/sweep.cpp):
+// changing the count between steps keeps the bytes of a run that kept one count, wet and
+// through the rebuilds and reorders the OwnedBlocks cuts follow.
+TEST(Determinism, ThreadCountChangedMidRunKeepsTheBytes) {
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  Scene s = test::agitated_lattice(99);
+  s.liquid.relative_volume = 1e-4;
+  Simulation fixed(s, 2), changed(s, 1);
+  fixed.advance(6000);
+  for (const int threads : {1, 2, 8, 1, 2}) {
+    changed.set_threads(threads);
+    ASSERT_EQ(changed.threads(), threads);
+    changed.advance(1200);
+  }
+  ASSERT_GT(fixed.diagnostics().rebuilds, 5);
+  ASSERT_GT(fixed.diagnostics().bridges, 0);
+  ParticleStore& a = fixed.mutable_particles();
+  ParticleStore& b = changed.mutable_particles();
+  EXPECT_EQ(a.id, b.id);
+  for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(a.*field, b.*field));
+}
+
 // The pair pass runs the contact law as vector code: every pair evaluates the whole law
 // and selects. It must give the bits of the scalar law (same IEEE operations per lane),
 // over collisions, sliding, the spring's rotation, clamps, walls, rebuilds and reorders;
