@@ -9,8 +9,9 @@ bubbling-bed benchmark (BM_Fluidised of wetbed_gas_bench, bench/fluidised_bed.hp
 Each case's bed time divided by its bed's rate (bed seconds per wall second): the dry cases
 at the dry bed's rate (U = 0.6 m/s is taken at the 0.9 m/s bed's: a quieter bed costs no
 more), each wet case at its V*'s. Two ways to spend two cores: one case at a time on two
-threads, or two cases at once on one thread each (`wetbed sweep --jobs 2`; the longest
-cases first, packed greedily onto the two). Medians over repetitions when the file has them.
+threads, or two cases at once on one thread each (`wetbed sweep --jobs 2 --threads 2`: in
+the sweep's order, the last run left alone on both threads). Medians over repetitions when
+the file has them.
 """
 import argparse
 import json
@@ -18,9 +19,9 @@ import re
 import statistics
 import sys
 
-# (case, bed, bed seconds): paper.sweep.toml's cases and their run.duration.
-STUDY = [("dry_u0.6", "dry", 15.0), ("dry_u0.9", "dry", 15.0), ("wet_1e-5", "wet_1e5", 25.0),
-         ("wet_1e-4", "wet_1e4", 25.0), ("wet_1e-3", "wet_1e3", 25.0)]
+# (case, bed, bed seconds): paper.sweep.toml's cases in its order and their run.duration.
+STUDY = [("wet_1e-4", "wet_1e4", 25.0), ("dry_u0.9", "dry", 15.0), ("wet_1e-5", "wet_1e5", 25.0),
+         ("dry_u0.6", "dry", 15.0), ("wet_1e-3", "wet_1e3", 25.0)]
 
 
 def rates(path):
@@ -37,12 +38,25 @@ def rates(path):
     return {k: statistics.median(v) for k, v in seen.items()}
 
 
-def two_at_once(hours):
-    """Wall time of jobs on two one-thread workers, longest first onto the less loaded."""
-    load = [0.0, 0.0]
-    for h in sorted(hours, reverse=True):
-        load[load.index(min(load))] += h
-    return max(load)
+def two_at_once(cases):
+    """Wall time of `wetbed sweep --jobs 2 --threads 2`: cases in the sweep's order, each on
+    one thread, the next case onto the first worker free; once none waits, the run left
+    alone goes on with both threads. cases: (1-thread hours, 2-thread hours) per case."""
+    queue = list(cases)
+    running = []  # [fraction of the case left, 1-thread hours, 2-thread hours]
+    clock = 0.0
+    while queue or running:
+        while queue and len(running) < 2:
+            h1, h2 = queue.pop(0)
+            running.append([1.0, h1, h2])
+        alone = not queue and len(running) == 1
+        speed = [1.0 / (c[2] if alone else c[1]) for c in running]  # fraction per hour
+        dt = min(c[0] / v for c, v in zip(running, speed))
+        clock += dt
+        for c, v in zip(running, speed):
+            c[0] -= v * dt
+        running = [c for c in running if c[0] > 1e-12]
+    return clock
 
 
 def main():
@@ -64,8 +78,9 @@ def main():
         print(" ".join(row))
     if None not in total[2]:
         print(f"one case at a time on 2 threads: {sum(total[2]):.2f} h")
-    if None not in total[1]:
-        print(f"two cases at once on 1 thread each (--jobs 2): {two_at_once(total[1]):.2f} h")
+    if None not in total[1] and None not in total[2]:
+        print(f"two cases at once on 1 thread each, the last alone on 2 (--jobs 2): "
+              f"{two_at_once(list(zip(total[1], total[2]))):.2f} h")
 
 
 if __name__ == "__main__":

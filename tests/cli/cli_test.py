@@ -741,6 +741,38 @@ class Sweep(unittest.TestCase):
                 x, y = a["snapshots/" + field][-1], b["snapshots/" + field][-1]
                 self.assertEqual(x.tobytes(), y.tobytes(), field)
 
+class StudyEstimate(unittest.TestCase):
+    """bench/study_estimate.py: the study's wall time from made-up bed rates whose answer is
+    known by hand."""
+
+    def estimate(self, rates):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "fluid.json")
+            with open(path, "w") as f:
+                json.dump({"benchmarks": [{"name": f"BM_Fluidised/{bed}/threads:{t}", "bed_s_per_s": r}
+                                          for bed, pair in rates.items() for t, r in zip((1, 2), pair)]}, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "study_estimate.py"), path],
+                                  capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        one = float(re.search(r"one case at a time on 2 threads: ([\d.]+) h", proc.stdout).group(1))
+        two = float(re.search(r"\(--jobs 2\): ([\d.]+) h", proc.stdout).group(1))
+        return one, two
+
+    def test_wall_times_of_both_ways(self):
+        # Threads that scale perfectly: both ways take the same time, 15 + 15 + 3 x 25 bed s
+        # at 2 x 1e-3 bed s per wall s = 14.58 h.
+        one, two = self.estimate({b: (1e-3, 2e-3) for b in ("dry", "wet_1e5", "wet_1e4", "wet_1e3")})
+        self.assertAlmostEqual(one, 105.0 / 2e-3 / 3600, places=2)
+        self.assertAlmostEqual(two, one, places=2)
+        # No gain from a second thread (a wet case takes 25 ks, a dry one 15 ks on one or two):
+        # worker A takes wet_1e-4 (0-25 ks), then dry_u0.6 (25-40 ks); worker B dry_u0.9
+        # (0-15 ks), wet_1e-5 (15-40 ks); wet_1e-3 starts alone at 40 ks on both threads,
+        # which help nothing: 65 ks, against 105 ks one at a time.
+        one, two = self.estimate({"dry": (1e-3, 1e-3), "wet_1e5": (1e-3, 1e-3), "wet_1e4": (1e-3, 1e-3),
+                                  "wet_1e3": (1e-3, 1e-3)})
+        self.assertAlmostEqual(one, 105.0 / 1e-3 / 3600, places=1)
+        self.assertAlmostEqual(two, 65.0 / 1e-3 / 3600, places=1)
+
 class Convergence(unittest.TestCase):
     """`wetbed convergence` over the time step of the wet sphere-wall impact."""
 
