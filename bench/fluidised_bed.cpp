@@ -2,10 +2,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <toml++/toml.h>
 
 #include "bench_options.hpp"
 #include "io/case_file.hpp"
@@ -15,33 +16,30 @@
 namespace wetbed::bench {
 namespace {
 
-double liquid_of(FluidBed bed) {
+// The study's case of this bed (cases/muller/paper.sweep.toml): its liquid, gas and
+// inflow schedule as the study runs them.
+const char* study_case(FluidBed bed) {
   switch (bed) {
-    case FluidBed::Dry: return 0.0;
-    case FluidBed::Wet1e5: return 1e-5;
-    case FluidBed::Wet1e4: return 1e-4;
-    case FluidBed::Wet1e3: return 1e-3;
+    case FluidBed::Dry: return "dry_u0.9";
+    case FluidBed::Wet1e5: return "wet_1e-5";
+    case FluidBed::Wet1e4: return "wet_1e-4";
+    case FluidBed::Wet1e3: return "wet_1e-3";
   }
-  return 0.0;
+  return "?";
 }
 
+// The study's case with fluidise_dry.toml's [packing] in place of its run file (which a
+// fresh checkout lacks): the bench's own settled dry bed (bench/settled_bed.hpp) then
+// stands in for runs/settle/settle.h5, as the study's start.
 io::ResolvedCase fluidised_case(FluidBed bed) {
-  std::vector<std::string> overrides;
-  if (bed != FluidBed::Dry) {
-    // The liquid of the wet cases (settle_wet_1e-4.toml: MODEL.md 2's water) at this V*.
-    const Liquid q = muller_scene("settle_wet_1e-4").liquid;
-    const auto set = [&](const char* key, double v) {
-      std::ostringstream s;
-      s << key << '=' << std::setprecision(17) << v;
-      overrides.push_back(s.str());
-    };
-    set("liquid.relative_volume", liquid_of(bed));
-    set("liquid.surface_tension", q.surface_tension);
-    set("liquid.contact_angle", q.contact_angle);
-    set("liquid.viscosity", q.viscosity);
-    set("liquid.h_min", q.h_min);
-  }
-  return io::load_case(std::string(WETBED_SOURCE_DIR "/cases/muller/fluidise_dry.toml"), overrides);
+  const std::string dir = WETBED_SOURCE_DIR "/cases/muller/";
+  const std::string path = dir + study_case(bed) + ".toml";
+  toml::table tbl = toml::parse_file(path);
+  const toml::table base = toml::parse_file(dir + "fluidise_dry.toml");
+  tbl.insert_or_assign("packing", *base["packing"].as_table());
+  std::ostringstream text;
+  text << tbl;
+  return io::load_case_text(text.str(), path);
 }
 
 std::string cache_path(FluidBed bed) {
@@ -57,13 +55,13 @@ const StateArchive& fluidised_state(FluidBed bed, const io::ResolvedCase& rc) {
   std::unique_ptr<StateArchive>& state = states[static_cast<int>(bed)];
   if (state) return *state;
   const double t = fluidised_time();
-  const std::string key = rc.resolved_toml + "\n# fluidised for " + std::to_string(t) +
-                          " s from the settled " + (bed == FluidBed::Dry ? "dry" : "wet") + " bed\n";
+  const std::string key =
+      rc.resolved_toml + "\n# run for " + std::to_string(t) + " s from the settled dry bed\n";
   const auto steps = static_cast<std::int64_t>(t / rc.scene.dt + 0.5);
   const std::string what = std::string("fluidising the ") + fluid_bed_name(bed) + " bed for " +
                            std::to_string(t) + " s, " + std::to_string(steps) + " steps";
   state = std::make_unique<StateArchive>(cached_state(cache_path(bed), key, what.c_str(), [&] {
-    auto sim = settled_muller(bed == FluidBed::Dry ? Bed::Dry : Bed::Wet, 0, &rc.scene);
+    auto sim = settled_muller(Bed::Dry, 0, &rc.scene);
     constexpr int parts = 10;
     for (int k = 0; k < parts; ++k) {
       sim->advance(steps * (k + 1) / parts - steps * k / parts);
@@ -88,7 +86,7 @@ const char* fluid_bed_name(FluidBed bed) {
 
 double fluidised_time() {
   if (const char* t = std::getenv("WETBED_BENCH_FLUID_TIME")) return std::atof(t);
-  return 2.0;
+  return 3.0;
 }
 
 Scene fluidised_bed_scene(FluidBed bed) { return fluidised_case(bed).scene; }
