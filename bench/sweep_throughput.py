@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Sweep throughput: the four-case liquid-content sweep of the Müller bed run two
-cases at a time on one thread each, against one case at a time on two threads. Each
+cases at a time on one thread each (a run left alone, the sweep's last, on both), against one
+case at a time on two threads. Each
 configuration runs the whole sweep from scratch (a fresh output directory, so nothing is
 reused) `--reps` times; the figure is the sweep's particle-steps (the sum over its runs of
 steps x particles, from their summary.json) over its wall time, median over the reps.

@@ -439,6 +439,7 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   h5::write_attribute(g, "steps", s.steps);
   h5::write_attribute(g, "particle_steps_per_second", s.particle_steps_per_second);
   h5::write_attribute(g, "threads", static_cast<std::int64_t>(s.threads));
+  h5::write_attribute(g, "threads_start", static_cast<std::int64_t>(s.threads_start));
   h5::write_attribute(g, "weight", s.weight);
   for (const auto& [part, seconds] : s.phase_seconds) h5::write_attribute(g, "seconds_in_" + part, seconds);
   for (const RealColumn& col : real_columns) h5::write_attribute(g, col.name, d.*col.field);
@@ -464,6 +465,7 @@ void RunOutput::finish(const RunSummary& s, const BedResults* analysis) {
   j["steps"] = s.steps;
   j["particle_steps_per_second"] = json_number(s.particle_steps_per_second);
   j["threads"] = s.threads;
+  j["threads_start"] = s.threads_start;
   j["particles"] = particles_;
   j["weight"] = json_number(s.weight);
   j["memory_bytes"] = s.memory_bytes;

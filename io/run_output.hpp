@@ -31,6 +31,7 @@ struct RunSummary {
   std::int64_t steps = 0;
   double particle_steps_per_second = 0.0;
   int threads = 0;               // the most the run used (a sweep may add threads to a run)
+  int threads_start = 0;         // what it began with
   std::size_t memory_bytes = 0;  // the particle phase (Simulation::memory_bytes) at the end
   std::vector<std::pair<std::string, std::size_t>> memory_parts;  // its parts (memory_breakdown)
   // Where this process's steps spent their time (Simulation::phase_seconds), by part; a

@@ -38,7 +38,9 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
   if (!s.message.empty()) fmt::print("  error             {}\n", s.message);
   fmt::print("  simulated         {:.4f} s in {} steps of {:.4g} s\n", d.time, s.steps, sc.dt);
   fmt::print("  wall time         {:.1f} s on {} threads: {:.3g} particle-steps/s\n", s.wall_seconds,
-             s.threads, s.particle_steps_per_second);
+             s.threads == s.threads_start ? fmt::format("{}", s.threads)
+                                          : fmt::format("{} then {}", s.threads_start, s.threads),
+             s.particle_steps_per_second);
   fmt::print(
       "  memory            {:.1f} MB for the particles, pairs and cells ({:.0f} B per particle; "
       "the gas and the output not counted)\n",
@@ -212,7 +214,7 @@ class CaseRun {
         prior_wall_(options.resume ? options.resume->wall_seconds : 0.0),
         progress_(rc.name, static_cast<double>(schedule_.total) * rc.scene.dt, sim_->particles().size(),
                   options.quiet, sim_->time()) {
-    summary_.threads = sim_->threads();
+    summary_.threads = summary_.threads_start = sim_->threads();
     summary_.weight = sim_->weight();
     last_ = sim_->diagnostics();
   }

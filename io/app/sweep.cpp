@@ -456,6 +456,7 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
     const int in_flight = static_cast<int>(todo.size()) - finished.load();
     if (now.empty() || static_cast<int>(now.size()) < in_flight) return;
     const int n = static_cast<int>(now.size());
+    // More runs than cores (--jobs above --threads): a share of 0 leaves a run as it is.
     for (int i = 0; i < n; ++i)
       wanted[now[static_cast<std::size_t>(i)]] = cores / n + (i < cores % n ? 1 : 0);
   };

@@ -730,8 +730,9 @@ class Sweep(unittest.TestCase):
         threads = {}
         for name in ("short", "long"):
             with open(os.path.join(self.tmp.name, "share", name, name + ".summary.json")) as f:
-                threads[name] = json.load(f)["threads"]
-        self.assertEqual(threads, {"short": 1, "long": 2})
+                summary = json.load(f)
+                threads[name] = (summary["threads_start"], summary["threads"])
+        self.assertEqual(threads, {"short": (1, 1), "long": (1, 2)})
         alone = os.path.join(self.tmp.name, "alone")
         single = run(["run", os.path.join(self.tmp.name, "bed.toml"), "--out", alone, "--threads", "1", "--quiet"])
         self.assertEqual(single.returncode, 0, single.stderr)
@@ -740,6 +741,7 @@ class Sweep(unittest.TestCase):
             for field in ("position", "velocity"):
                 x, y = a["snapshots/" + field][-1], b["snapshots/" + field][-1]
                 self.assertEqual(x.tobytes(), y.tobytes(), field)
+
 
 class StudyEstimate(unittest.TestCase):
     """bench/study_estimate.py: the study's wall time from made-up bed rates whose answer is

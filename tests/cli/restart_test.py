@@ -37,7 +37,7 @@ assert "checkpoint_interval" in BED
 
 # Written at the end of a run (status, wall time, rates, the step loop's time by part):
 # not part of the trajectory.
-RUN_ONLY = {"wall_seconds", "particle_steps_per_second", "threads", "status", "message"}
+RUN_ONLY = {"wall_seconds", "particle_steps_per_second", "threads", "threads_start", "status", "message"}
 RUN_ONLY_PREFIXES = ("seconds_in_",)
 
 
