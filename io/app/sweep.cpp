@@ -379,6 +379,68 @@ int finish_sweep(const SweepPlan& plan, const SweepOptions& options) {
   return count("failed") + count("interrupted") > 0 ? exit_run_failed : exit_ok;
 }
 
+namespace {
+
+// The threads each run of a sweep is to use: per_run while runs wait; once none waits,
+// share() hands the cores of the finished runs to those still running, so that a sweep
+// keeps every core busy to its end. The bits do not depend on it (engine/parallel.hpp).
+class CoreShares {
+ public:
+  CoreShares(std::size_t runs, int cores, int per_run) : cores_(cores), wanted_(runs), active_(runs) {
+    for (auto& w : wanted_) w = per_run;
+    for (auto& a : active_) a = false;
+  }
+  void begin(std::size_t slot) { active_[slot] = true; }
+  void end(std::size_t slot) { active_[slot] = false; }
+  const std::atomic<int>* wanted(std::size_t slot) const { return &wanted_[slot]; }
+  // in_flight: the runs taken from the queue and not finished. One just taken but not yet
+  // begun, or just ended but not yet counted, waits for the next call.
+  void share(int in_flight) {
+    std::vector<std::size_t> now;
+    for (std::size_t k = 0; k < active_.size(); ++k)
+      if (active_[k]) now.push_back(k);
+    if (now.empty() || static_cast<int>(now.size()) != in_flight) return;
+    const int n = static_cast<int>(now.size());
+    // More runs than cores (--jobs above --threads): a share of 0 leaves a run as it is.
+    for (int i = 0; i < n; ++i)
+      wanted_[now[static_cast<std::size_t>(i)]] = cores_ / n + (i < cores_ % n ? 1 : 0);
+  }
+
+ private:
+  int cores_;
+  std::vector<std::atomic<int>> wanted_;
+  std::vector<std::atomic<bool>> active_;
+};
+
+// Simulated time and particle-steps of each run so far, and where each began in this
+// process (a resumed one at its checkpoint's time, so that the ETA comes from the time
+// simulated here, not from what earlier processes did), for the one progress line.
+struct RunTally {
+  explicit RunTally(std::size_t runs) : time(runs), steps(runs), start(runs) {
+    for (std::size_t k = 0; k < runs; ++k) {
+      time[k] = 0.0;
+      steps[k] = 0;
+      start[k] = 0.0;
+    }
+  }
+  void show(Progress& progress, const std::vector<std::size_t>& todo, const std::string& what) const {
+    double t = 0.0, t_start = 0.0;
+    std::int64_t n = 0;
+    for (std::size_t k : todo) {
+      t += time[k];
+      t_start += start[k];
+      n += steps[k];
+    }
+    progress.set_start_time(t_start);
+    progress.update(t, n, what);
+  }
+  std::vector<std::atomic<double>> time;
+  std::vector<std::atomic<std::int64_t>> steps;
+  std::vector<std::atomic<double>> start;
+};
+
+}  // namespace
+
 int run_sweep(const std::string& path, const SweepOptions& options) {
   SweepPlan plan;
   if (!plan_sweep(path, options, plan, true)) return exit_bad_input;
@@ -402,63 +464,32 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
                plan.out_dir);
   std::fflush(stdout);
 
-  // Simulated time and particle-steps of each run so far, for the one progress line.
-  std::vector<std::atomic<double>> done_time(entries.size());
-  std::vector<std::atomic<std::int64_t>> done_steps(entries.size());
-  // Where each run began in this process (a resumed one at its checkpoint's time), so that
-  // the ETA comes from the time simulated here, not from what earlier processes did.
-  std::vector<std::atomic<double>> start_time(entries.size());
+  RunTally tally(entries.size());
   double total_time = 0.0;
-  for (std::size_t k : todo) {
-    done_time[k] = 0.0;
-    start_time[k] = 0.0;
-    done_steps[k] = 0;
-    total_time += entries[k].rc.scene.duration;
-  }
+  for (std::size_t k : todo) total_time += entries[k].rc.scene.duration;
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0}, failed{0}, running{0};
-  // Threads each run is to use: per_run while runs wait; once none waits, the cores of the
-  // finished runs go to the ones still running (share_cores), so that a sweep keeps every
-  // core busy to its end. The bits do not depend on it (engine/parallel.hpp).
-  std::vector<std::atomic<int>> wanted(entries.size());
-  std::vector<std::atomic<bool>> active(entries.size());
-  for (std::size_t k : todo) {
-    wanted[k] = per_run;
-    active[k] = false;
-  }
+  CoreShares shares(entries.size(), cores, per_run);
   auto worker = [&] {
     for (std::size_t q = next++; q < todo.size() && interrupt_signal() == 0; q = next++) {
       const std::size_t slot = todo[q];
-      active[slot] = true;
+      shares.begin(slot);
       const int code = run_entry(
           entries[slot], per_run, options,
           [&, slot](double t, std::int64_t steps) {
             // run_entry sets resumed_from before the run's first record reaches here. A
             // resumed run still queued counts from 0 until then, so the ETA is high until it
             // starts.
-            start_time[slot] = std::max(0.0, entries[slot].resumed_from);
-            done_time[slot] = t;
-            done_steps[slot] = steps;
+            tally.start[slot] = std::max(0.0, entries[slot].resumed_from);
+            tally.time[slot] = t;
+            tally.steps[slot] = steps;
           },
-          &wanted[slot]);
-      active[slot] = false;
+          shares.wanted(slot));
+      shares.end(slot);
       if (code != exit_ok) ++failed;
       ++finished;
     }
     --running;
-  };
-  auto share_cores = [&] {
-    if (next.load() < todo.size()) return;  // runs still wait for a core
-    std::vector<std::size_t> now;
-    for (std::size_t k : todo)
-      if (active[k]) now.push_back(k);
-    // A run just taken from the queue but not yet marked: wait for the next look.
-    const int in_flight = static_cast<int>(todo.size()) - finished.load();
-    if (now.empty() || static_cast<int>(now.size()) < in_flight) return;
-    const int n = static_cast<int>(now.size());
-    // More runs than cores (--jobs above --threads): a share of 0 leaves a run as it is.
-    for (int i = 0; i < n; ++i)
-      wanted[now[static_cast<std::size_t>(i)]] = cores / n + (i < cores % n ? 1 : 0);
   };
   Progress progress("sweep " + fs::path(path).stem().string(), total_time, 1, options.quiet);
   std::vector<std::thread> pool;
@@ -469,18 +500,11 @@ int run_sweep(const std::string& path, const SweepOptions& options) {
   }
   while (running.load() > 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    share_cores();
-    double t = 0.0, t_start = 0.0;
-    std::int64_t steps = 0;
-    for (std::size_t k : todo) {
-      t += done_time[k];
-      t_start += start_time[k];
-      steps += done_steps[k];
-    }
-    progress.set_start_time(t_start);
-    progress.update(t, steps,
-                    fmt::format("runs {}/{} finished{}", finished.load(), todo.size(),
-                                failed.load() ? fmt::format(", {} failed", failed.load()) : ""));
+    // Once no run waits, the cores of the finished runs go to those still running.
+    if (next.load() >= todo.size()) shares.share(static_cast<int>(todo.size()) - finished.load());
+    tally.show(progress, todo,
+               fmt::format("runs {}/{} finished{}", finished.load(), todo.size(),
+                           failed.load() ? fmt::format(", {} failed", failed.load()) : ""));
   }
   for (auto& th : pool) th.join();
   progress.finish();
