@@ -123,8 +123,12 @@ int run_report(const std::vector<std::string>& files, bool json) {
     fmt::print("{}", json_text(out));
     return exit_ok;
   }
+  // Each column as wide as its widest cell and two spaces, so that cells never touch.
   std::size_t width = 16;
-  for (const RunReport& r : runs) width = std::max(width, r.name.size() + 2);
+  for (const RunReport& r : runs) {
+    width = std::max(width, r.name.size() + 2);
+    for (const Row& row : rows()) width = std::max(width, cell(row, r).size() + 2);
+  }
   fmt::print("{:<26}", "run");
   for (const RunReport& r : runs) fmt::print("{:>{}}", r.name, width);
   fmt::print("\n{:<26}", "status");
