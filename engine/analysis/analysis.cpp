@@ -205,6 +205,7 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
     sdd[k + 1] = sdd[k] + y * y;
   }
   double best_sse = std::numeric_limits<double>::infinity();
+  std::size_t best_split = 0;
   const std::size_t lo = std::max<std::size_t>(5, n / 20), hi = n - std::max<std::size_t>(5, n / 20);
   for (std::size_t split = lo; split <= hi; ++split) {
     // Fixed bed: the first `split` points; plateau: the rest.
@@ -221,6 +222,7 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
     const double sse_plateau = std::max(0.0, (sdd[n] - sdd[split]) - r * c * c);
     if (sse_line + sse_plateau < best_sse && b > 0.0) {
       best_sse = sse_line + sse_plateau;
+      best_split = split;
       best.found = true;
       best.intercept = a;
       best.slope = b;
@@ -229,12 +231,26 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
   }
   if (!best.found) return best;
   best.velocity = (best.plateau - best.intercept) / best.slope;
-  // A knee must explain the data far better than one straight line through all of it
-  // (a bed that never fluidised, or never defluidised, has no U_mf).
-  const double N = static_cast<double>(n);
-  const double sxx = suu[n] - su[n] * su[n] / N, sxy = sud[n] - su[n] * sd[n] / N;
-  const double sse_one = sxx > 0.0 ? std::max(0.0, (sdd[n] - sd[n] * sd[n] / N) - sxy * sxy / sxx) : 0.0;
-  if (!(best_sse < 0.5 * sse_one)) best.found = false;
+  // A knee must be there on both sides of the break, each judged by its own points (the
+  // plateau of a bubbling bed is noisy, so one line through everything is no yardstick):
+  // below it the fixed-bed line must leave less than half the squared residual of the
+  // plateau's level (a bed that never defluidised has no slope there), and above it the
+  // plateau less than half that of the fixed-bed line carried on (a bed that never
+  // fluidised keeps rising).
+  const double a = best.intercept, b = best.slope, c = best.plateau;
+  double line_below = 0.0, level_below = 0.0, level_above = 0.0, line_above = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = u[order[k]], y = dp[order[k]];
+    const double e_line = y - (a + b * x), e_level = y - c;
+    if (k < best_split) {
+      line_below += e_line * e_line;
+      level_below += e_level * e_level;
+    } else {
+      line_above += e_line * e_line;
+      level_above += e_level * e_level;
+    }
+  }
+  if (!(line_below < 0.5 * level_below) || !(level_above < 0.5 * line_above)) best.found = false;
   best.rms_residual = std::sqrt(best_sse / static_cast<double>(n));
   // A packed bed's pressure drop vanishes with the flow (Ergun): the fixed-bed line must
   // run to near zero at U = 0. A "line" through noise on a sliver of the ramp (a run that

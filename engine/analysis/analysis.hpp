@@ -71,8 +71,10 @@ class BinStatistics {
 // U_mf from a ramp (MODEL.md 7.5): the records (U, pressure drop) split at a break U_b
 // into a fixed-bed line dp = a + b U below it and a plateau dp = c above it, the break
 // chosen by least squares; U_mf is where the line meets the plateau, (c - a)/b. Found
-// only when the two pieces leave less than half the squared residual of one straight
-// line through all records, and U_mf lies within the ramp.
+// only when each side of the break is told apart from the other piece: below it the line
+// leaves less than half the squared residual of the level c, above it the level less than
+// half that of the line carried on; the line runs near zero at U = 0 and U_mf lies within
+// the ramp.
 struct MinimumFluidisation {
   bool found = false;
   double velocity = 0.0;                // U_mf, m/s

@@ -256,6 +256,34 @@ TEST(MinimumFluidisation, FixedBedLineMeetsThePlateau) {
   EXPECT_FALSE(fit_minimum_fluidisation(u, line).found);
 }
 
+TEST(MinimumFluidisation, KneeUnderABubblingPlateau) {
+  // A bubbling bed's plateau is noisy (std 50 Pa, the wet bed's) where its fixed bed is
+  // quiet (5 Pa): dp = min(W U / U_mf, W) with U_mf = 0.5 m/s over a ramp of 10 000
+  // records. One straight line through all of it leaves only ~1.5x the two pieces' squared
+  // residual (the plateau's noise dominates both), yet the knee is plain: each side of the
+  // break is told apart from the other piece. U_mf within 2 % (the plateau's mean is known
+  // to 50 / sqrt(4400) Pa, the break's position to the fixed-bed noise).
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> quiet(0.0, 5.0), bubbling(0.0, 50.0);
+  const double w = 186.0, umf = 0.5;
+  std::vector<double> u, dp;
+  for (int k = 0; k < 10000; ++k) {
+    u.push_back(0.9 * (1.0 - k / 9999.0));
+    dp.push_back(u.back() < umf ? w / umf * u.back() + quiet(rng) : w + bubbling(rng));
+  }
+  const MinimumFluidisation m = fit_minimum_fluidisation(u, dp);
+  ASSERT_TRUE(m.found);
+  EXPECT_NEAR(m.velocity, umf, 0.02 * umf);
+  EXPECT_NEAR(m.plateau, w, 3.0);
+  // A bed that never defluidised (the bubbling plateau down to U = 0) has no U_mf, though
+  // a "line" through the noise of its lowest points always has some slope.
+  for (int draw = 0; draw < 10; ++draw) {
+    std::vector<double> flat;
+    for (std::size_t k = 0; k < u.size(); ++k) flat.push_back(w + bubbling(rng));
+    EXPECT_FALSE(fit_minimum_fluidisation(u, flat).found) << "draw " << draw;
+  }
+}
+
 TEST(MinimumFluidisation, NoneFromASliverOfTheRamp) {
   // A run stopped 35 ms into the ramp (U from 0.9 to 0.897 m/s) sees only the fluidised
   // bed's fluctuations (dp = 181 +- 50 Pa, the wet bed's): any "knee" there is noise, and
