@@ -8,6 +8,9 @@
 //       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
+#include "engine/liquid/bridge_model.hpp"
 #include "settled_bed.hpp"
 
 namespace wetbed::bench {
@@ -89,6 +92,34 @@ void BM_Step(benchmark::State& state) { run_step(state, true); }
 // vector pass (the default) matches to the bit: the speed-up measured in one run.
 void BM_PairPassScalar(benchmark::State& state) { run_pair_pass(state, false); }
 void BM_StepScalar(benchmark::State& state) { run_step(state, false); }
+
+// One pair bridge's law above H_min (capillary force and both lubrication coefficients,
+// kernels/bridge.hpp), equal spheres of the Müller bed at V* = 1e-4 and mu_lb = 1e-4 Pa s,
+// over 4096 gaps spread across (H_min, H_cr]: from the formulas (table:0) or from
+// liquid.bridge_table (table:1). One thread; ns per bridge is 1e9 / bridges_per_s.
+void BM_BridgeLaw(benchmark::State& state) {
+  Liquid q;
+  q.relative_volume = 1e-4;
+  q.viscosity = 1e-4;
+  q.bridge_table = state.range(0) != 0;
+  const BridgeConstants c = BridgeConstants::from(q, 0.6e-3);
+  const BridgeConstants::AtHmin& at = c.pair_at_h_min;
+  std::vector<double> gaps(4096);
+  for (std::size_t k = 0; k < gaps.size(); ++k)
+    gaps[k] = c.h_min + (c.uniform_h_cr - c.h_min) * (static_cast<double>(k) + 0.5) / 4096.0;
+  const Vec3 v_rt(0.01, -0.02, 0.0);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const double h : gaps) {
+      const BridgeForce b = bridge_force<false>(c, h, at.r_b, at.r_lub, at.volume, 0.03, v_rt);
+      sum += b.f_n + b.f_t.x();
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["bridges_per_s"] =
+      benchmark::Counter(static_cast<double>(gaps.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BridgeLaw)->Arg(0)->Arg(1)->ArgName("table")->Unit(benchmark::kMicrosecond);
 
 // {threads, bed}: 1, 2 and all threads, dry and wet.
 #define WETBED_THREADS               \

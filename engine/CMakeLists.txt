@@ -10,6 +10,7 @@ add_library(wetbed_engine STATIC
   gas/gas_solver.cpp
   gas/sparse_spd.cpp
   guards.cpp
+  liquid/bridge_table.cpp
   liquid/implicit_lubrication.cpp
   simulation.cpp
   simulation_forces.cpp

@@ -67,6 +67,10 @@ struct Liquid {
   // pair by pair in a fixed order (Simulation::relax_lubrication); stable at any step.
   // Off: the viscous forces are explicit and bound the time step (MODEL.md 6).
   bool implicit_lubrication = false;
+  // Equal spheres' capillary force and tangential lubrication above H_min from a per-scene
+  // table in H (engine/liquid/bridge_table.hpp: within 1e-10 relative of the formulas),
+  // not from the formulas (roots, a sine, a logarithm per bridge).
+  bool bridge_table = false;
 
   bool wet() const { return relative_volume > 0.0; }
 };

@@ -202,6 +202,7 @@ void read_liquid(Reader& r, Scene& s) {
   if (auto v = r.choice("liquid.lubrication_radius", std::string("paper"), {"paper", "reduced"}))
     q.lubrication_radius = *v == "reduced" ? LubricationRadius::Reduced : LubricationRadius::Paper;
   if (auto v = r.boolean("liquid.wall_bridges", true)) q.wall_bridges = *v;
+  if (auto v = r.boolean("liquid.bridge_table", false)) q.bridge_table = *v;
   if (auto v = r.real("liquid.bridge_volume_fraction", 1.0 / 12.0, "")) {
     q.bridge_volume_fraction = *v;
     if (!(*v > 0.0 && *v <= 0.5))

@@ -20,7 +20,7 @@ wetbed_test(engine_tests engine/pair_table_test.cpp engine/neighbor_test.cpp
   engine/determinism_test.cpp engine/bridge_state_test.cpp engine/guards_test.cpp
   engine/analysis_test.cpp engine/checkpoint_test.cpp engine/contact_lanes_test.cpp
   engine/parallel_test.cpp engine/phase_seconds_test.cpp engine/pair_force_test.cpp
-  engine/time_step_test.cpp)
+  engine/time_step_test.cpp engine/bridge_table_test.cpp)
 wetbed_test(physics_tests physics/collision_test.cpp physics/wet_collision_test.cpp
   physics/wet_wall_test.cpp physics/vibrating_floor_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)

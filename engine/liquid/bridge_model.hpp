@@ -4,8 +4,10 @@
 // themselves live in kernels/bridge.hpp.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
+#include "engine/liquid/bridge_table.hpp"
 #include "engine/scene.hpp"
 #include "kernels/bridge.hpp"
 
@@ -26,9 +28,12 @@ struct BridgeConstants {
   // Equal spheres at gaps below H_min (every pair in contact) see the force laws at
   // H_min: the same capillary force and viscous coefficients for all of them, computed
   // once (the same calls with the same arguments, so the same bits).
+  // Above H_min, up to the rupture distance, the same spheres may take the capillary force
+  // and the tangential coefficient from a table (liquid.bridge_table; null without).
   struct AtHmin {
     double r_b = -1.0, r_lub = -1.0, volume = -1.0;
     double f_cap = 0.0, c_n = 0.0, c_t = 0.0;
+    std::shared_ptr<const BridgeTable> table;
   } pair_at_h_min, wall_at_h_min;
 
   static BridgeConstants from(const Liquid& q, double uniform_radius = -1.0) {
@@ -54,6 +59,10 @@ struct BridgeConstants {
           c.at_h_min<false>(kernels::bridge_radius(r, r),
                             kernels::lubrication_radius(r, r, c.reduced_lubrication), c.uniform_volume);
       c.wall_at_h_min = c.at_h_min<true>(r, r, c.uniform_wall_volume);
+      if (q.bridge_table) {
+        c.pair_at_h_min.table = c.table_of<false>(c.pair_at_h_min, c.uniform_h_cr);
+        c.wall_at_h_min.table = c.table_of<true>(c.wall_at_h_min, c.uniform_wall_h_cr);
+      }
     }
     return c;
   }
@@ -110,6 +119,20 @@ struct BridgeConstants {
     return a;
   }
 
+  // The table of one geometry over (H_min, h_cr]; null when none meets its tolerance.
+  template <bool Wall>
+  std::shared_ptr<const BridgeTable> table_of(const AtHmin& at, double h_cr) const {
+    const auto capillary = [&](double h) {
+      return Wall ? kernels::capillary_force_pw(h, at.r_b, at.volume, gamma, angle)
+                  : kernels::capillary_force_pp(h, at.r_b, at.volume, gamma, angle);
+    };
+    const auto tangential = [&](double h) {
+      return kernels::viscous_tangential_coefficient(h, at.r_lub, mu);
+    };
+    auto t = std::make_shared<const BridgeTable>(h_min, h_cr, capillary, tangential);
+    return t->empty() ? nullptr : t;
+  }
+
   // Whether a bridge joins a pair at gap h, given whether one did before (MODEL.md 2).
   bool exists(double h, double h_cr, bool before) const {
     if (contact_formation) return h <= 0.0 || (before && h <= h_cr);
@@ -143,6 +166,9 @@ inline BridgeForce bridge_force(const BridgeConstants& c, double h, double r_b, 
     f_cap = at.f_cap;  // a pair in contact: the laws at H_min, precomputed
     c_n = at.c_n;
     c_t = at.c_t;
+  } else if (at.table && at.table->covers(h) && r_b == at.r_b && r_lub == at.r_lub && volume == at.volume) {
+    at.table->eval(h, f_cap, c_t);
+    c_n = kernels::viscous_normal_coefficient(h_eff, r_lub, c.mu);
   } else {
     f_cap = Wall ? kernels::capillary_force_pw(h_eff, r_b, volume, c.gamma, c.angle)
                  : kernels::capillary_force_pp(h_eff, r_b, volume, c.gamma, c.angle);

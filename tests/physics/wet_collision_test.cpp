@@ -250,6 +250,30 @@ TEST(WetHeadOn, CaptureThresholdAgreesWithTheReference) {
   EXPECT_NEAR(v_engine, v_ref, 0.02 * v_ref);
 }
 
+TEST(WetHeadOn, TheBridgeTableFollowsTheFormulas) {
+  // liquid.bridge_table gives the capillary force and the tangential coefficient within
+  // 1e-10 relative of the formulas (tests/engine/bridge_table_test.cpp), far below the
+  // single precision the pair forces are stored in, so most forces round to the same
+  // float. A two-body collision does not amplify a difference (no chaos, and no threshold
+  // lies within 1e-10 of a crossing): above capture, through contact and rupture, and just
+  // above the capture threshold, where the rebound barely climbs out of the well, the
+  // trajectories agree to 1e-8 of H_cr and the final speeds to 1e-8 relative.
+  const Scene base = wet_scene(1e-6);
+  const Pair p = make_pair(base);
+  const double dt = every / std::round(every / (t_c(base) / 20.0));
+  for (const double w0 : {0.5, 0.1}) {
+    Scene s = wet_scene(dt), t = wet_scene(dt);
+    t.liquid.bridge_table = true;
+    const int samples = samples_for(w0, p.h_cr);
+    const Trajectory a = engine(s, 1.2 * p.h_cr, w0, every, samples);
+    const Trajectory b = engine(t, 1.2 * p.h_cr, w0, every, samples);
+    double max_h = 0.0;
+    for (std::size_t k = 0; k < a.h.size(); ++k) max_h = std::max(max_h, std::abs(a.h[k] - b.h[k]));
+    EXPECT_LE(max_h, 1e-8 * p.h_cr) << w0;
+    EXPECT_LE(std::abs(a.w.back() - b.w.back()), 1e-8 * std::abs(a.w.back())) << w0;
+  }
+}
+
 // A viscous liquid (mu_lb = 1 Pa s, 1000 x water): the lubrication time m_eff/c_n falls to
 // ~1e-6 s near contact, below the contact's step t_c/20 = 3.7e-6 s. The pair approaches at
 // 5 cm/s, the bridge forms at H_cr, the viscous force stops the approach within
