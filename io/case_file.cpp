@@ -109,6 +109,15 @@ ResolvedCase load_case_text(const std::string& text, const std::string& source,
   return load_parsed(std::move(table), source, overrides);
 }
 
+bool same_resolved_case(const std::string& recorded, const ResolvedCase& now) {
+  if (recorded == now.resolved_toml) return true;
+  try {
+    return load_case_text(recorded, now.source).resolved_toml == now.resolved_toml;
+  } catch (const std::exception&) {
+    return false;  // no longer a valid case (a key since removed or renamed): another case
+  }
+}
+
 ResolvedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in) throw CaseError({fmt::format("{}: cannot open the case file", path)});

@@ -39,4 +39,10 @@ ResolvedCase load_case(const std::string& path, const std::vector<std::string>& 
 ResolvedCase load_case_text(const std::string& text, const std::string& source,
                             const std::vector<std::string>& overrides = {});
 
+// Whether `recorded`, a resolved case written by this or an earlier build (a run's
+// .resolved.toml, a checkpoint's case), is the case `now`: the same text, or the same once
+// this build resolves it again. A key added since then takes its default there, which
+// keeps the earlier behaviour, so a new key alone does not make a stopped run start afresh.
+bool same_resolved_case(const std::string& recorded, const ResolvedCase& now);
+
 }  // namespace wetbed::io

@@ -62,7 +62,7 @@ bool completed_before(Entry& e, bool other_builds) {
     return it != summary.end() && it->is_string() ? it->get<std::string>() : otherwise;
   };
   if (text("status", "") != "completed") return false;
-  if (read_text(toml_file) != e.rc.resolved_toml) return false;
+  if (!same_resolved_case(read_text(toml_file), e.rc)) return false;
   if (other_builds) return true;
   // The build that finished it (older summaries do not say).
   const std::string earlier = text("engine", "an unrecorded build");
@@ -296,7 +296,7 @@ int run_entry(Entry& e, int threads, const SweepOptions& options,
   if (fs::exists(ckpt_file)) {
     try {
       ckpt = read_checkpoint(ckpt_file);
-      if (ckpt->case_toml != e.rc.resolved_toml) ckpt.reset();  // another case: start afresh
+      if (!same_resolved_case(ckpt->case_toml, e.rc)) ckpt.reset();  // another case: start afresh
       else if (!options.other_builds && ckpt->engine != engine_identity()) {
         fmt::print(stderr,
                    "\nwetbed: run {}: its checkpoint is from another build of wetbed ({}; this is {}), "

@@ -217,6 +217,26 @@ TEST(CaseFile, BridgeVolumeFractionSetsTheBridgeVolumes) {
   EXPECT_NEAR(l.wall_volume(r), 0.05 * v_liq, 1e-15 * v_liq);
 }
 
+// A stopped run continues under a build that added a key (its default keeps the earlier
+// behaviour): the run's recorded case, without the key, is the same case; a recorded case
+// that differs in a value, or names the key with another value, is not.
+TEST(CaseFile, ARecordedCaseWithoutANewKeyIsTheSameCase) {
+  const ResolvedCase now = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-4"});
+  const std::string key = "bridge_table = false\n";
+  const std::size_t at = now.resolved_toml.find(key);
+  ASSERT_NE(at, std::string::npos) << now.resolved_toml;
+  std::string older = now.resolved_toml;
+  older.erase(at, key.size());
+  EXPECT_TRUE(same_resolved_case(now.resolved_toml, now));
+  EXPECT_TRUE(same_resolved_case(older, now));
+  std::string other = now.resolved_toml;
+  other.replace(at, key.size(), "bridge_table = true\n");
+  EXPECT_FALSE(same_resolved_case(other, now));
+  const ResolvedCase wetter = load_case_text(valid_case, "wet.toml", {"liquid.relative_volume=1e-3"});
+  EXPECT_FALSE(same_resolved_case(wetter.resolved_toml, now));
+  EXPECT_FALSE(same_resolved_case("not = [toml", now));
+}
+
 // A run note where the wall bridges' H_cr <= H_min (MODEL.md 2): at V* = 1e-5 their
 // rupture distance (V_lb = V_liq/12: H_cr = (pi d^3/6 1e-5 / 12)^(1/3) = 9.1 um) lies below
 // the 10 um H_min, the pair's (11.5 um) above; at V* = 1e-4 both lie above. An H_min at or
