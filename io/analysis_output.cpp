@@ -109,8 +109,8 @@ std::vector<double> read_series(hid_t file, const char* path) {
   return out;
 }
 
-// The headline figures of a run that stopped before writing /analysis (killed, or still
-// running), from its time series so far: the window clipped to the last record.
+// The headline figures of a run's time series (for a run that stopped before writing
+// /analysis, killed or still running, those so far: the window clipped to the last record).
 void figures_from_series(hid_t file, double t0, double t1, double segment, double long_segment,
                          double plateau_fraction, std::map<std::string, double>& fig) {
   const std::vector<double> t = read_series(file, "/timeseries/time");
@@ -203,6 +203,10 @@ RunReport read_run_report(const std::string& path) {
     H5Aiterate2(a.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute, &r.figures);
     r.has_analysis = true;
   }
+  // The time-series figures as this build computes them, from the records (for a run of
+  // this build the same as its /analysis; for an older build's, with today's estimators).
+  // An unfinished run's window is clipped to its last record.
+  figures_from_series(file.get(), t0, t1, segment, long_segment, plateau, r.figures);
   if (r.has_analysis) {
     const Array x = read_array(path, "/analysis/profiles/x");
     const Array vz = read_array(path, "/analysis/profiles/vz");
@@ -212,7 +216,6 @@ RunReport read_run_report(const std::string& path) {
     r.figures["vz_centre_minus_wall"] = p.centre_minus_wall;
     r.figures["theta_zz_mean"] = p.theta_zz_mean;
   } else {
-    figures_from_series(file.get(), t0, t1, segment, long_segment, plateau, r.figures);
     r.from_series = !r.figures.empty();
   }
   return r;

@@ -7,7 +7,7 @@ wetbed's, with its uncertainty and a verdict, as a Markdown table for docs/resul
     python3 scripts/paper_table.py docs/results/paper.json [--seeds docs/results/seeds.json]
 
 A figure with an error (`<key>_err` in the report: a mean's autocorrelation-corrected
-standard error, a std's or frequency's from the window halves) agrees when it lies within
+standard error, a std's from five blocks of the window, a frequency's from its halves) agrees when it lies within
 two errors of the paper's; otherwise the row says by how much it differs and in how many
 errors. Where --seeds has the same case the seed spread (|a - b| / sqrt 2, the spread of one run)
 is the error of a figure the report gives without one (the mixing time, the profile

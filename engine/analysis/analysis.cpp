@@ -363,6 +363,28 @@ Estimate with_halves(const std::vector<double>& v, F figure) {
   return e;
 }
 
+// A figure of the whole window with the standard error of its mean over `blocks`
+// consecutive blocks (batch means: sd of the block figures / sqrt(blocks)). Five blocks of
+// a 10 s window are 2 s each, many correlation times of a bubbling bed (~0.2 s), and give
+// the error 4 degrees of freedom where two halves give 1 (and |a - b|/2 comes out near 0
+// by chance one time in four).
+template <class F>
+Estimate with_blocks(const std::vector<double>& v, F figure, std::size_t blocks) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Estimate e{nan, nan};
+  if (v.size() < 2) return e;
+  e.value = figure(std::span<const double>(v));
+  const std::size_t size = v.size() / blocks;
+  if (size < 2) return e;
+  std::vector<double> b;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    const std::size_t end = k + 1 == blocks ? v.size() : (k + 1) * size;
+    b.push_back(figure(std::span<const double>(v).subspan(k * size, end - k * size)));
+  }
+  e.error = sample_std(b) / std::sqrt(static_cast<double>(blocks));
+  return e;
+}
+
 Estimate mean_estimate(const std::vector<double>& v) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (v.empty()) return {nan, nan};
@@ -374,17 +396,18 @@ Estimate mean_estimate(const std::vector<double>& v) {
 }  // namespace
 
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
+  constexpr std::size_t std_blocks = 5;
   WindowFigures f;
   const std::vector<double> dp = in_window(s.time, s.pressure_drop, w.t0, w.t1);
   const std::vector<double> face = in_window(s.time, s.face_pressure_drop, w.t0, w.t1);
   const std::vector<double> h = in_window(s.time, s.bed_height, w.t0, w.t1);
   for (const double t : s.time) f.frames += t >= w.t0 && t <= w.t1;
   f.pressure_drop_mean = mean_estimate(dp);
-  f.pressure_drop_std = with_halves(dp, sample_std);
+  f.pressure_drop_std = with_blocks(dp, sample_std, std_blocks);
   f.face_pressure_drop_mean = mean_estimate(face);
-  f.face_pressure_drop_std = with_halves(face, sample_std);
+  f.face_pressure_drop_std = with_blocks(face, sample_std, std_blocks);
   f.bed_height_mean = mean_estimate(h);
-  f.bed_height_std = with_halves(h, sample_std);
+  f.bed_height_std = with_blocks(h, sample_std, std_blocks);
   f.mixing_final = mean_estimate(in_window(s.time, s.mixing, w.t0, w.t1));
   f.mixing_final_paper = mean_estimate(in_window(s.time, s.mixing_paper, w.t0, w.t1));
   // The dominant frequency: Welch over the window, and over each half with segments no

@@ -120,9 +120,10 @@ struct Estimate {
 
 // The headline figures of the per-frame series over [t0, t1] (MODEL.md 7.1-7.4), each
 // with its uncertainty: a mean with its autocorrelation-corrected standard error
-// (mean_standard_error), a standard deviation or a dominant frequency with the standard
-// error of the mean of its values over the window's two halves, |a - b|/2 (a frequency's
-// at least half a bin of its spectrum). Series may be empty (figures NaN); NaN samples
+// (mean_standard_error), a standard deviation with the standard error of the mean of its
+// values over five consecutive blocks of the window (batch means), a dominant frequency
+// with that of its two halves, |a - b|/2, at least half a bin of its spectrum (a block
+// shorter than the spectrum's segment would coarsen its bins). Series may be empty (figures NaN); NaN samples
 // (a series that a resumed run began late) are left out.
 struct WindowSeries {
   std::span<const double> time, pressure_drop, face_pressure_drop, bed_height, mixing, mixing_paper;

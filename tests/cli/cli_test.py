@@ -6,6 +6,7 @@ Needs h5py and numpy (scripts/deps.sh installs Debian's python3-h5py).
 """
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -655,6 +656,34 @@ class Sweep(unittest.TestCase):
         bad = run(["report", os.path.join(self.tmp.name, "bed.toml")])
         self.assertEqual(bad.returncode, 2)
         self.assertIn("bed.toml", bad.stderr)
+
+    def test_report_of_a_finished_run_recomputes_its_analysis_to_the_bit(self):
+        # The report takes the windowed figures from the time series with its own build: for
+        # a run of the same build they must be the run's /analysis, errors included.
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        out = run(["report", "--json"] + [self.h5(n) for n in self.names])
+        self.assertEqual(out.returncode, 0, out.stderr)
+        rows = json.loads(out.stdout)
+        for name, row in zip(self.names, rows):
+            self.assertFalse(row["from_series"])
+            with h5py.File(self.h5(name), "r") as f:
+                a = f["analysis"].attrs
+                for k in ["pressure_drop_mean", "pressure_drop_std", "pressure_drop_std_err",
+                          "face_pressure_drop_std_err", "dominant_frequency", "dominant_frequency_err",
+                          "mixing_final", "mixing_final_err", "mixing_time"]:
+                    v = float(a[k])
+                    if math.isnan(v):  # JSON's null
+                        self.assertIsNone(row[k], f"{name} {k}")
+                        continue
+                    # Equal up to the JSON's 9 significant digits.
+                    self.assertAlmostEqual(row[k], v, delta=1e-8 * max(1e-3, abs(v)), msg=f"{name} {k}")
+        # An older build's /analysis (here: an error it wrote otherwise) gives way to the series.
+        older = os.path.join(self.tmp.name, "older.h5")
+        shutil.copy(self.h5(self.names[0]), older)
+        with h5py.File(older, "a") as f:
+            f["analysis"].attrs["pressure_drop_std_err"] = 12345.0
+        row = json.loads(run(["report", "--json", older]).stdout)[0]
+        self.assertAlmostEqual(row["pressure_drop_std_err"], rows[0]["pressure_drop_std_err"], delta=1e-12)
 
     def test_report_of_an_unfinished_run_from_its_time_series(self):
         # A run killed before its end has no /analysis; the report computes the same

@@ -164,15 +164,19 @@ TEST(Spectrum, LongSegmentsResolveTwoTonesOneAndAHalfHertzApart) {
 }
 
 // window_figures' uncertainties on series with known answers: the mean of an AR(1) series
-// carries mean_standard_error's error; a standard deviation's error is the spread of the
-// two halves: for white noise its mean over 100 replicates lies within 15 % (three times
-// the 5 % scatter of a mean of 100 half-normal values) of E|a - b|/2 (below).
+// carries mean_standard_error's error; a standard deviation's error is the batch-means
+// standard error over five blocks: for white noise its mean over 100 replicates lies within
+// 10 % (three times the 3.4 % scatter of a mean of 100 such estimates) of its expectation
+// (below), and with 4 degrees of freedom it falls below 0.3 of the truth in 1.4 % of
+// replicates (two halves, 1 degree: 24 %).
 TEST(WindowFigures, ErrorsOfMeansAndStandardDeviations) {
   std::mt19937_64 rng(21);
   std::normal_distribution<double> w(0.0, 1.0);
   const int n = 4000;
   const double sigma = 30.0, a = 0.9;
+  const double truth = sigma / std::sqrt(2.0 * n);  // the sd of a std of n white values
   double sum_err = 0.0;
+  int low = 0;
   for (int r = 0; r < 100; ++r) {
     std::vector<double> t, x, h;
     double v = w(rng);
@@ -187,11 +191,13 @@ TEST(WindowFigures, ErrorsOfMeansAndStandardDeviations) {
     EXPECT_EQ(f.bed_height_mean.error, mean_standard_error(h).standard_error);
     EXPECT_EQ(f.face_pressure_drop_std.value, f.pressure_drop_std.value);
     sum_err += f.pressure_drop_std.error;
+    low += f.pressure_drop_std.error < 0.3 * truth;
   }
-  // Each half's std has the standard error sigma/sqrt(2 n_half), so a - b has
-  // sigma/sqrt(n_half), and E|a - b|/2 = sigma/(2 sqrt(n_half)) sqrt(2/pi).
-  const double expected = sigma / (2.0 * std::sqrt(n / 2.0)) * std::sqrt(2.0 / std::numbers::pi);
-  EXPECT_NEAR(sum_err / 100.0 / expected, 1.0, 0.15);
+  // Each block's std has the standard error sigma/sqrt(2 n_block), so the blocks' sd over
+  // sqrt(5) estimates sigma/sqrt(2 n), the whole window's, low by c4(5) = 0.9400 (the mean
+  // of a sample sd of 5 normal values).
+  EXPECT_NEAR(sum_err / 100.0 / (0.9400 * truth), 1.0, 0.10);
+  EXPECT_LE(low, 5);  // 1.4 expected; P(5 or more) = 1.5 %
   // NaN samples (frames a resumed run has no value for) are left out of the figures; the
   // window still counts every frame.
   std::vector<double> t{0.0, 1.0, 2.0, 3.0}, x{std::nan(""), 1.0, 2.0, 3.0};
