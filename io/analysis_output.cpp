@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <utility>
 
 #include <toml++/toml.h>
 
@@ -136,6 +138,24 @@ void figures_from_series(hid_t file, double t0, double t1, double segment, doubl
   fig["mixing_time"] = mixing_time(t, m, f.frames, f.mixing_final.value, plateau_fraction);
 }
 
+// U_mf and the defluidisation time of a finished run's ramp, from its records.
+void ramp_from_series(hid_t file, const std::vector<std::pair<double, double>>& inflow,
+                      std::map<std::string, double>& fig) {
+  const std::vector<double> t = read_series(file, "/timeseries/time");
+  const std::vector<double> u = read_series(file, "/timeseries/superficial_velocity");
+  const std::vector<double> dp = read_series(file, "/timeseries/pressure_drop");
+  if (t.empty() || u.size() != t.size() || dp.size() != t.size()) return;
+  const RampFigures r = ramp_figures(inflow, t, u, dp);
+  if (!r.ramp) return;
+  const MinimumFluidisation& m = r.fit;
+  fig["u_mf"] = m.found ? m.velocity : std::numeric_limits<double>::quiet_NaN();
+  fig["fixed_bed_intercept"] = m.intercept;
+  fig["fixed_bed_slope"] = m.slope;
+  fig["fluidised_plateau"] = m.plateau;
+  fig["u_mf_fit_rms"] = m.rms_residual;
+  fig["defluidisation_time"] = r.defluidisation_time;
+}
+
 // Every numeric attribute of an object, by name.
 herr_t collect_attribute(hid_t obj, const char* name, const H5A_info_t*, void* data) {
   auto* out = static_cast<std::map<std::string, double>*>(data);
@@ -161,6 +181,8 @@ RunReport read_run_report(const std::string& path) {
     throw h5::Error(path + ": not a wetbed run file (no /case group)");
   double area = 0.0, box_width = 0.0;
   double t0 = 5.0, t1 = 15.0, segment = 2.0, long_segment = 5.0, plateau = 0.95;
+  std::vector<std::pair<double, double>> inflow;
+  bool gas = false;
   {
     h5::Handle c(H5Gopen2(file.get(), "/case", H5P_DEFAULT), H5Gclose, path + ": /case");
     const std::string text = h5::read_string_attribute(c.get(), "toml");
@@ -168,9 +190,14 @@ RunReport read_run_report(const std::string& path) {
       const toml::table t = toml::parse(text);
       r.duration = t["run"]["duration"].value_or(0.0);
       r.relative_volume = t["liquid"]["relative_volume"].value_or(0.0);
-      if (const toml::array* in = t["gas"]["inflow"].as_array(); in && !in->empty())
+      if (const toml::array* in = t["gas"]["inflow"].as_array(); in && !in->empty()) {
         if (const toml::array* first = in->get(0)->as_array(); first && first->size() == 2)
           r.superficial_velocity = first->get(1)->value_or(0.0);
+        for (const toml::node& point : *in)
+          if (const toml::array* p = point.as_array(); p && p->size() == 2)
+            inflow.emplace_back(p->get(0)->value_or(0.0), p->get(1)->value_or(0.0));
+      }
+      gas = t["gas"].is_table();
       if (auto u = t["gas"]["superficial_velocity"].value<double>()) r.superficial_velocity = *u;
       box_width = t["box"]["size"][0].value_or(0.0);
       area = box_width * t["box"]["size"][1].value_or(0.0);
@@ -207,6 +234,7 @@ RunReport read_run_report(const std::string& path) {
   // this build the same as its /analysis; for an older build's, with today's estimators).
   // An unfinished run's window is clipped to its last record.
   figures_from_series(file.get(), t0, t1, segment, long_segment, plateau, r.figures);
+  if (r.has_analysis && gas) ramp_from_series(file.get(), inflow, r.figures);
   if (r.has_analysis) {
     const Array x = read_array(path, "/analysis/profiles/x");
     const Array vz = read_array(path, "/analysis/profiles/vz");

@@ -261,6 +261,36 @@ MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::spa
   return best;
 }
 
+RampFigures ramp_figures(std::span<const std::pair<double, double>> inflow, std::span<const double> t,
+                         std::span<const double> u, std::span<const double> dp) {
+  RampFigures r;
+  r.defluidisation_time = std::numeric_limits<double>::quiet_NaN();
+  std::size_t seg = 0;
+  for (std::size_t k = inflow.size(); k-- > 1;)
+    if (inflow[k].second < inflow[k - 1].second) {
+      seg = k;
+      break;
+    }
+  if (seg == 0) return r;
+  r.ramp = true;
+  r.start = inflow[seg - 1].first;
+  r.end = inflow[seg].first;
+  std::vector<double> ur, pr;
+  for (std::size_t k = 0; k < std::min({t.size(), u.size(), dp.size()}); ++k)
+    if (t[k] >= r.start && t[k] <= r.end) {
+      ur.push_back(u[k]);
+      pr.push_back(dp[k]);
+    }
+  r.frames = static_cast<std::int64_t>(ur.size());
+  r.fit = fit_minimum_fluidisation(ur, pr);
+  if (r.fit.found) {
+    // Invert U(t) on the ramp segment.
+    const double u0 = inflow[seg - 1].second, u1 = inflow[seg].second;
+    r.defluidisation_time = r.start + (u0 - r.fit.velocity) / (u0 - u1) * (r.end - r.start);
+  }
+  return r;
+}
+
 double time_to_reach(std::span<const double> t, std::span<const double> v, double plateau, double fraction) {
   const double target = fraction * plateau;
   for (std::size_t k = 0; k < std::min(t.size(), v.size()); ++k)

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/state/state_archive.hpp"
@@ -83,6 +84,19 @@ struct MinimumFluidisation {
   double rms_residual = 0.0;            // of the two-piece fit, Pa
 };
 MinimumFluidisation fit_minimum_fluidisation(std::span<const double> u, std::span<const double> dp);
+
+// The ramp of an inflow schedule (piecewise linear (t, U) points: its last segment along
+// which U falls) and what the records (t, U, pressure drop) on it give: U_mf, and the
+// time the schedule passes it (the defluidisation time, NaN without a U_mf).
+struct RampFigures {
+  bool ramp = false;
+  double start = 0.0, end = 0.0;  // s
+  std::int64_t frames = 0;        // records on the ramp
+  MinimumFluidisation fit;
+  double defluidisation_time = 0.0;  // s
+};
+RampFigures ramp_figures(std::span<const std::pair<double, double>> inflow, std::span<const double> t,
+                         std::span<const double> u, std::span<const double> dp);
 
 // The first time at which the series reaches `fraction` of `plateau` (MODEL.md 7.4);
 // NaN when it never does.

@@ -130,33 +130,17 @@ BedResults BedAnalysis::results() const {
       mixing_time(time_, mixing_, r.figures.frames, r.figures.mixing_final.value, settings_.mixing_plateau);
 
   // The ramp: the last segment of the inflow schedule along which U falls.
-  const auto& in = gas_.inflow;
-  for (std::size_t k = in.size(); gas_.enabled && k-- > 1;)
-    if (in[k].second < in[k - 1].second) {
-      r.ramp = true;
-      r.ramp_start = in[k - 1].first;
-      r.ramp_end = in[k].first;
-      break;
-    }
-  r.defluidisation_time = std::numeric_limits<double>::quiet_NaN();
-  if (r.ramp) {
-    std::vector<double> u, p;
-    for (std::size_t k = 0; k < time_.size(); ++k)
-      if (time_[k] >= r.ramp_start && time_[k] <= r.ramp_end) {
-        u.push_back(velocity_[k]);
-        p.push_back(pressure_drop_[k]);
-      }
-    r.ramp_frames = static_cast<std::int64_t>(u.size());
-    r.ramp_complete = end >= r.ramp_end - slack;
-    r.minimum_fluidisation = fit_minimum_fluidisation(u, p);
-    if (r.minimum_fluidisation.found) {
-      // Invert U(t) on the ramp segment.
-      double u0 = 0.0, u1 = 0.0;
-      for (std::size_t k = 1; k < in.size(); ++k)
-        if (in[k].first == r.ramp_end) u0 = in[k - 1].second, u1 = in[k].second;
-      const double f = (u0 - r.minimum_fluidisation.velocity) / (u0 - u1);
-      r.defluidisation_time = r.ramp_start + f * (r.ramp_end - r.ramp_start);
-    }
+  if (gas_.enabled) {
+    const RampFigures ramp = ramp_figures(gas_.inflow, time_, velocity_, pressure_drop_);
+    r.ramp = ramp.ramp;
+    r.ramp_start = ramp.start;
+    r.ramp_end = ramp.end;
+    r.ramp_frames = ramp.frames;
+    r.ramp_complete = ramp.ramp && end >= ramp.end - slack;
+    r.minimum_fluidisation = ramp.fit;
+    r.defluidisation_time = ramp.defluidisation_time;
+  } else {
+    r.defluidisation_time = std::numeric_limits<double>::quiet_NaN();
   }
 
   r.heights = settings_.profile_heights;

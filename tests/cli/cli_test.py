@@ -684,6 +684,26 @@ class Sweep(unittest.TestCase):
             f["analysis"].attrs["pressure_drop_std_err"] = 12345.0
         row = json.loads(run(["report", "--json", older]).stdout)[0]
         self.assertAlmostEqual(row["pressure_drop_std_err"], rows[0]["pressure_drop_std_err"], delta=1e-12)
+        # U_mf too is fitted anew from the records: made into a ramp from 0.9 to 0 m/s over
+        # the run's 0.1 s with a knee dp = min(372 U, 186) Pa (U_mf 0.5 m/s), the report
+        # finds it where the run's own /analysis had none, and the time the schedule passes
+        # it: (0.9 - 0.5) / 0.9 x 0.1 s.
+        with h5py.File(older, "a") as f:
+            toml = f["case"].attrs["toml"]
+            toml = toml.decode() if isinstance(toml, bytes) else toml
+            toml, n = re.subn(r"^(inflow|superficial_velocity) = .*$", "inflow = [[0.0, 0.9], [0.1, 0.0]]",
+                              toml, count=1, flags=re.M)
+            self.assertEqual(n, 1)
+            f["case"].attrs["toml"] = toml
+            t = f["timeseries/time"][:]
+            u = 0.9 * (1.0 - t / 0.1)
+            f["timeseries/superficial_velocity"][:] = u
+            f["timeseries/pressure_drop"][:] = [min(372.0 * v, 186.0) + (1.0 if k % 2 else -1.0)
+                                                for k, v in enumerate(u)]
+            self.assertTrue(math.isnan(float(f["analysis"].attrs["u_mf"])))
+        row = json.loads(run(["report", "--json", older]).stdout)[0]
+        self.assertAlmostEqual(row["u_mf"], 0.5, delta=0.01)
+        self.assertAlmostEqual(row["defluidisation_time"], 0.4 / 0.9 * 0.1, delta=0.002)
 
     def test_report_of_an_unfinished_run_from_its_time_series(self):
         # A run killed before its end has no /analysis; the report computes the same
