@@ -13,7 +13,6 @@
 
 #include <fmt/format.h>
 
-#include "engine/analysis/analysis.hpp"
 #include "io/analysis_output.hpp"
 #include "io/app/interrupt.hpp"
 #include "io/app/runner.hpp"
@@ -29,6 +28,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One figure of a run: its value and, for a windowed figure of a bed, its sampling
+// standard error (the report's <name>_err: autocorrelation-corrected for a mean, batch
+// means for a std, window halves for a frequency), else NaN.
+struct Observable {
+  std::string name;
+  double value = std::nan("");
+  double standard_error = std::nan("");
+};
+
+// A bed's figures a setting is judged on (MODEL.md 7): those with an error first.
+constexpr const char* bed_figures[] = {"pressure_drop_mean", "pressure_drop_std",   "bed_height_mean",
+                                       "dominant_frequency", "mixing_final",        "mixing_time",
+                                       "profile_symmetry",   "vz_centre_minus_wall"};
+
 struct Setting {
   std::string text;        // as given, e.g. 1e-6 or 12x3x24
   std::string toml_value;  // for --set
@@ -37,9 +50,8 @@ struct Setting {
   double wall = 0.0;
   bool ok = false;
   bool earlier = false;  // completed by an earlier study with the same resolved case
-  std::vector<std::pair<std::string, double>> observables;  // name, value or NaN
-  std::vector<double> profile;                              // v_z at ~20 mm
-  double pressure_drop_se = std::nan("");                   // standard error of the windowed mean, Pa
+  std::vector<Observable> observables;
+  std::vector<double> profile;  // v_z at ~20 mm
 };
 
 std::vector<std::string> split(const std::string& s, char c) {
@@ -56,27 +68,15 @@ void observe(Setting& s, int particles) {
     const Array v = read_array(s.h5, "/snapshots/velocity");
     double vz = std::nan("");
     if (v.shape.size() == 3 && v.shape[0] > 0) vz = v.data[(v.shape[0] - 1) * v.shape[1] * 3 + 2];
-    s.observables.emplace_back("final_vz_particle_0", vz);
+    s.observables.push_back({"final_vz_particle_0", vz});
   }
   if (r.has_analysis) {
-    auto fig = [&](const char* k) {
+    auto fig = [&](const std::string& k) {
       const auto it = r.figures.find(k);
       return it == r.figures.end() ? std::nan("") : it->second;
     };
-    s.observables.emplace_back("pressure_drop_mean", fig("pressure_drop_mean"));
-    s.observables.emplace_back("mixing_time", fig("mixing_time"));
-    // The sampling noise of the windowed mean: a bubbling bed's pressure drop is
-    // correlated over a bubble period, so the mean of a short window is uncertain.
-    const Array t = read_array(s.h5, "/timeseries/time");
-    const Array dp = read_array(s.h5, "/timeseries/pressure_drop");
-    const double t0 = fig("window_start"), t1 = fig("window_end");
-    if (t.data.size() == dp.data.size() && t.data.size() > 1 && std::isfinite(t0) && std::isfinite(t1)) {
-      const double slack = 0.5 * (t.data[1] - t.data[0]);
-      std::vector<double> in;
-      for (std::size_t k = 0; k < t.data.size(); ++k)
-        if (t.data[k] >= t0 - slack && t.data[k] <= t1 + slack) in.push_back(dp.data[k]);
-      s.pressure_drop_se = mean_standard_error(in).standard_error;
-    }
+    for (const char* name : bed_figures)
+      s.observables.push_back({name, fig(name), fig(std::string(name) + "_err")});
     const Array h = read_array(s.h5, "/analysis/profiles/heights");
     const Array vz = read_array(s.h5, "/analysis/profiles/vz");
     if (!h.data.empty() && vz.shape.size() == 2) {
@@ -210,26 +210,30 @@ int run_settings(const ConvergenceOptions& options, Study& st, std::vector<Entry
 }
 
 // Each setting's errors against the reference (the finest): |x - x_ref| for scalars,
-// relative L2 for the profile; the noise of the pressure drop's difference; the orders.
+// relative L2 for the profile; the noise of each difference that has one; the orders.
 struct Errors {
   const Study& st;
   std::vector<std::string> names;
-  std::vector<std::vector<double>> err;  // [setting][observable]
-  std::vector<double> noise;             // [setting]
-  std::ptrdiff_t dp_index = 0;           // of pressure_drop_mean in names (names.size(): none)
+  std::vector<std::vector<double>> err;    // [setting][observable]
+  std::vector<std::vector<double>> noise;  // [setting][observable], NaN without standard errors
 
   explicit Errors(const Study& study) : st(study) {
     const auto& settings = st.settings;
     const Setting& ref = settings.front();
-    for (const auto& [n, v] : ref.observables) names.push_back(n);
+    for (const Observable& o : ref.observables) names.push_back(o.name);
     const bool profile = !ref.profile.empty();
     if (profile) names.emplace_back("profile_vz_20mm_rel_l2");
     err.assign(settings.size(), std::vector<double>(names.size(), std::nan("")));
+    noise = err;
     for (std::size_t k = 1; k < settings.size(); ++k) {
       const Setting& s = settings[k];
       if (!s.ok) continue;
-      for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q)
-        err[k][q] = std::abs(s.observables[q].second - ref.observables[q].second);
+      for (std::size_t q = 0; q < ref.observables.size() && q < s.observables.size(); ++q) {
+        err[k][q] = std::abs(s.observables[q].value - ref.observables[q].value);
+        // What a difference of two windowed figures can resolve: twice the standard error
+        // of the difference (the two runs' bubbles are independent draws).
+        noise[k][q] = 2.0 * std::hypot(ref.observables[q].standard_error, s.observables[q].standard_error);
+      }
       if (profile && s.profile.size() == ref.profile.size()) {
         double num = 0.0, den = 0.0;
         for (std::size_t b = 0; b < ref.profile.size(); ++b)
@@ -240,16 +244,24 @@ struct Errors {
         err[k][names.size() - 1] = den > 0 ? std::sqrt(num / den) : std::nan("");
       }
     }
-    // What a difference of two windowed means can resolve: twice the standard error of the
-    // difference (the two runs' bubbles are independent draws).
-    noise.assign(settings.size(), std::nan(""));
-    for (std::size_t k = 1; k < settings.size(); ++k)
-      noise[k] = 2.0 * std::hypot(ref.pressure_drop_se, settings[k].pressure_drop_se);
-    dp_index = std::find(names.begin(), names.end(), "pressure_drop_mean") - names.begin();
   }
-  bool has_pressure_drop() const { return dp_index < static_cast<std::ptrdiff_t>(names.size()); }
+  bool has_noise(std::size_t q) const {
+    return std::any_of(noise.begin(), noise.end(), [&](const auto& n) { return std::isfinite(n[q]); });
+  }
+  bool any_noise() const {
+    for (std::size_t q = 0; q < names.size(); ++q)
+      if (has_noise(q)) return true;
+    return false;
+  }
   bool below_noise(std::size_t k, std::size_t q) const {
-    return static_cast<std::ptrdiff_t>(q) == dp_index && std::isfinite(noise[k]) && err[k][q] <= noise[k];
+    return std::isfinite(noise[k][q]) && err[k][q] <= noise[k][q];
+  }
+  // The figures of setting k whose difference from the reference exceeds its noise.
+  std::vector<std::size_t> beyond_noise(std::size_t k) const {
+    std::vector<std::size_t> out;
+    for (std::size_t q = 0; q < names.size(); ++q)
+      if (std::isfinite(noise[k][q]) && !(err[k][q] <= noise[k][q])) out.push_back(q);
+    return out;
   }
   double spacing(double ratio) const { return st.grid ? std::cbrt(ratio) : ratio; }  // h ratio
   // Observed order between successive settings: log(e_coarse/e_fine)/log(h_coarse/h_fine).
@@ -290,24 +302,71 @@ Json table_row(const Errors& e, std::size_t k, std::string& csv) {
   run["status"] = s.ok ? "completed" : "failed";
   run["wall_seconds"] = json_number(s.wall);
   for (std::size_t q = 0; q < e.names.size(); ++q) {
-    const double value = q < s.observables.size() ? s.observables[q].second : std::nan("");
+    const bool observed = q < s.observables.size();
+    const double value = observed ? s.observables[q].value : std::nan("");
+    const double se = observed ? s.observables[q].standard_error : std::nan("");
     const double o = e.order(k, q);
     fmt::print(" {:>26}", k == 0 ? fmt::format("ref {}", number(value))
                                  : fmt::format("{}{} ({})", e.below_noise(k, q) ? "~" : "",
                                                number(e.err[k][q]), number(o)));
-    csv += fmt::format(",{},{},{}", number(value), number(e.err[k][q]), number(o));
+    csv += fmt::format(",{},{},{},{},{}", number(value), number(e.err[k][q]), number(o), number(se),
+                       number(e.noise[k][q]));
     run[e.names[q]] = json_number(value);
     run[e.names[q] + "_error"] = json_number(e.err[k][q]);
     run[e.names[q] + "_order"] = json_number(o);
+    if (e.has_noise(q)) {
+      run[e.names[q] + "_standard_error"] = json_number(se);
+      run[e.names[q] + "_noise"] = json_number(e.noise[k][q]);
+    }
   }
-  if (e.has_pressure_drop())
-    fmt::print(" {:>22}", k == 0 ? fmt::format("se {}", number(s.pressure_drop_se)) : number(e.noise[k]));
   fmt::print("\n");
-  csv += fmt::format(",{},{}\n", number(s.pressure_drop_se), number(e.noise[k]));
-  run["pressure_drop_mean_standard_error"] = json_number(s.pressure_drop_se);
-  run["pressure_drop_mean_noise"] = json_number(e.noise[k]);
+  csv += "\n";
+  if (k > 0 && e.any_noise()) {
+    Json beyond = Json::array();
+    for (const std::size_t q : e.beyond_noise(k)) beyond.push_back(e.names[q]);
+    run["within_noise"] = s.ok && beyond.empty();
+    run["beyond_noise"] = std::move(beyond);
+  }
   run["done_earlier"] = s.earlier;
   return run;
+}
+
+// The noise of each difference (twice its standard error) and, per setting, the figures
+// whose difference from the reference exceeds it: the verdict a default needs.
+void print_noise(const Errors& e) {
+  const Study& st = e.st;
+  fmt::print("  noise of each difference, twice its standard error (reference: the standard error):\n");
+  fmt::print("  {:>14}", st.key);
+  for (std::size_t q = 0; q < e.names.size(); ++q)
+    if (e.has_noise(q)) fmt::print(" {:>22}", e.names[q]);
+  fmt::print("\n");
+  for (std::size_t k = 0; k < st.settings.size(); ++k) {
+    fmt::print("  {:>14}", st.settings[k].text);
+    for (std::size_t q = 0; q < e.names.size(); ++q) {
+      if (!e.has_noise(q)) continue;
+      const auto& obs = st.settings[k].observables;
+      fmt::print(" {:>22}", k == 0 ? (q < obs.size() ? "se " + number(obs[q].standard_error) : "-")
+                                   : number(e.noise[k][q]));
+    }
+    fmt::print("\n");
+  }
+  for (std::size_t k = 1; k < st.settings.size(); ++k) {
+    const Setting& s = st.settings[k];
+    if (!s.ok) {
+      fmt::print("  {} = {}: failed\n", st.key, s.text);
+      continue;
+    }
+    const std::vector<std::size_t> beyond = e.beyond_noise(k);
+    if (beyond.empty()) {
+      fmt::print("  {} = {}: within the noise on every figure that has one\n", st.key, s.text);
+      continue;
+    }
+    std::string list;
+    for (const std::size_t q : beyond)
+      list += fmt::format("{}{} ({} > {})", list.empty() ? "" : ", ", e.names[q], number(e.err[k][q]),
+                          number(e.noise[k][q]));
+    fmt::print("  {} = {}: beyond the noise: {}\n", st.key, s.text, list);
+  }
 }
 
 // The table on stdout, convergence.csv and convergence.json in `out`; the JSON's path.
@@ -315,8 +374,9 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
   const Study& st = e.st;
   fs::create_directories(out);
   std::string csv = "setting,wall_seconds";
-  for (const auto& n : e.names) csv += "," + n + "," + n + "_error," + n + "_order";
-  csv += ",pressure_drop_mean_standard_error,pressure_drop_mean_noise\n";
+  for (const auto& n : e.names)
+    csv += "," + n + "," + n + "_error," + n + "_order," + n + "_standard_error," + n + "_noise";
+  csv += "\n";
   Json json;
   json["case"] = case_path;
   json["key"] = st.key;
@@ -326,7 +386,6 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
              st.key, st.settings.front().text);
   fmt::print("  {:>14} {:>10}", st.key, "wall (s)");
   for (const auto& n : e.names) fmt::print(" {:>26}", n + " err (order)");
-  if (e.has_pressure_drop()) fmt::print(" {:>22}", "pressure_drop noise");
   fmt::print("\n");
   for (std::size_t k = 0; k < st.settings.size(); ++k) json["runs"].push_back(table_row(e, k, csv));
   json["fitted_order"] = Json::object();
@@ -338,18 +397,19 @@ std::string write_table(const std::string& case_path, const Errors& e, const std
     json["fitted_order"][e.names[q]] = json_number(p);
   }
   fmt::print("\n");
+  if (e.any_noise()) print_noise(e);
   std::string json_path = (fs::path(out) / "convergence.json").string();
   write_text_file((fs::path(out) / "convergence.csv").string(), csv);
   write_text_file(json_path, json_text(json));
   fmt::print(
       "  order on a row: from its error and the next coarser row's, "
       "log(e_coarse/e_fine)/log(h_coarse/h_fine)\n");
-  if (e.has_pressure_drop())
+  if (e.any_noise())
     fmt::print(
-        "  ~: below the noise, twice the standard error of the difference of two independent windowed "
-        "means (autocorrelation-corrected): no systematic effect of the setting is resolved, and the "
-        "order means nothing; an error far below it says the runs have not yet decorrelated from "
-        "their common start, not that they converged\n");
+        "  ~: below the noise: no systematic effect of the setting is resolved, and the order means "
+        "nothing; an error far below it says the runs have not yet decorrelated from their common "
+        "start, not that they converged. Figures without a standard error (the mixing time, the "
+        "profiles) have no noise here: judge them against the spread of their errors\n");
   if (std::any_of(st.settings.begin(), st.settings.end(), [](const Setting& s) { return s.earlier; }))
     fmt::print(
         "  *: completed by an earlier study with the same resolved case, reused (its wall time as "

@@ -868,6 +868,21 @@ class Convergence(unittest.TestCase):
                 2 * np.hypot(ref["pressure_drop_mean_standard_error"],
                              mid["pressure_drop_mean_standard_error"]), delta=1e-6)
             self.assertIn("pressure_drop_mean", t["fitted_order"])
+            # Every windowed figure with a standard error has a noise, and the verdict lists
+            # exactly the figures whose difference exceeds theirs.
+            for name in ("pressure_drop_std", "bed_height_mean", "dominant_frequency", "mixing_final"):
+                self.assertAlmostEqual(
+                    coarse[name + "_noise"],
+                    2 * np.hypot(ref[name + "_standard_error"], coarse[name + "_standard_error"]),
+                    delta=1e-9 * coarse[name + "_noise"])
+            for r in (mid, coarse):
+                beyond = [k[:-6] for k in r if k.endswith("_noise") and k not in ("within_noise", "beyond_noise")
+                          and r[k] is not None and r[k[:-6] + "_error"] > r[k]]
+                self.assertEqual(sorted(r["beyond_noise"]), sorted(beyond))
+                self.assertEqual(r["within_noise"], not beyond)
+            self.assertNotIn("within_noise", ref)
+            self.assertIn("within the noise on every figure" if mid["within_noise"] else "beyond the noise",
+                          first.stdout)
             self.assertFalse(any(r["done_earlier"] for r in t["runs"]))
             second = run(args)
             self.assertEqual(second.returncode, 0, second.stderr)
