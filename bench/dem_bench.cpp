@@ -35,9 +35,10 @@ Bed bed_of(const benchmark::State& state) { return state.range(1) ? Bed::Wet : B
 
 // Contact (and, wet, bridge) forces of every listed pair (springs advanced by dt); the
 // contact law as vector code, or (vector = false) the scalar reference.
-void run_pair_pass(benchmark::State& state, bool vector) {
+void run_pair_pass(benchmark::State& state, bool vector, bool bridge_lanes = true) {
   auto sim = settled_muller(bed_of(state), static_cast<int>(state.range(0)));
   sim->set_vector_pair_pass(vector);
+  sim->set_bridge_lanes(bridge_lanes);
   set_bridges(state, *sim);
   const double dt = sim->scene().dt;
   sim->in_arena([&] {
@@ -91,6 +92,9 @@ void BM_Step(benchmark::State& state) { run_step(state, true); }
 // The pair pass and the step with the scalar contact law pair by pair, the reference the
 // vector pass (the default) matches to the bit: the speed-up measured in one run.
 void BM_PairPassScalar(benchmark::State& state) { run_pair_pass(state, false); }
+// The vector pass with the bridges pair by pair in its epilogue (Simulation::set_bridge_lanes),
+// against BM_PairPass's bridge lanes in one run.
+void BM_PairPassPerPairBridges(benchmark::State& state) { run_pair_pass(state, true, false); }
 void BM_StepScalar(benchmark::State& state) { run_step(state, false); }
 
 // One pair bridge's law above H_min (capillary force and both lubrication coefficients,
@@ -133,6 +137,11 @@ BENCHMARK(BM_Rebuild) WETBED_THREADS;
 BENCHMARK(BM_Step) WETBED_THREADS;
 BENCHMARK(BM_PairPassScalar)
     ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "wet"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PairPassPerPairBridges)
+    ->ArgsProduct({{1, 2}, {1}})
     ->ArgNames({"threads", "wet"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);

@@ -118,6 +118,10 @@ class Simulation {
   // this is off; off, it is the scalar law pair by pair, which the vector code matches to
   // the bit (a reference for tests and for A/B benchmarks in one binary).
   void set_vector_pair_pass(bool on) { vector_pair_pass_ = on; }
+  // The vector pass takes the bridges of equal spheres chunk by chunk as vector code
+  // (engine/liquid/bridge_lanes.hpp) unless this is off; off, pair by pair in its epilogue.
+  // The same bits either way (for tests and A/B benchmarks in one binary).
+  void set_bridge_lanes(bool on) { bridge_lanes_ = on; }
   // How the gather reads the pair forces. A particle the pair pass found without a live
   // pair (touching or bridged) skips its pair loops in every mode but the reference; the
   // others read only their live pairs (sparse), every listed pair (dense), or sparse when
@@ -207,6 +211,7 @@ class Simulation {
   EqualSpheres equal_;  // of the particles at the last rebuild
   // How the passes run (the same bits in every setting).
   bool vector_pair_pass_ = true;
+  bool bridge_lanes_ = true;
   GatherMode gather_mode_ = GatherMode::automatic;
   bool last_gather_sparse_ = false;
   FetchAhead fetch_ahead_ = FetchAhead::automatic;

@@ -14,6 +14,7 @@
 #include "engine/dem/contact_lanes.hpp"
 #include "engine/dem/wall_contact.hpp"
 #include "engine/dispatch.hpp"
+#include "engine/liquid/bridge_lanes.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/bridge.hpp"
@@ -47,9 +48,66 @@ bool Simulation::fetch_ahead_active() const {
   return p_.size() >= fetch_ahead_min_particles;
 }
 
+namespace {
+
+// What the vector pass writes for the pairs of one block: the pair table's flags and springs,
+// the force records, the block's tallies and the live marks.
+template <class Bridge, class Mark>
+struct PairStores {
+  const Bridge& bridge;
+  PairTable& table;
+  std::uint8_t* flags;  // table.flags'
+  PairForce* force;
+  bool forces_current;
+  PairBlockTally& counts;
+  Mark mark;
+
+  // A pair beyond reach. One neither touching nor bridged has zero state already, and
+  // since the last pass a zero force too (most of a loose bed's list: the stores are its
+  // traffic).
+  __attribute__((always_inline)) void apart(std::size_t k) {
+    std::uint8_t& fl = flags[k];
+    if (fl == 0) {
+      if (!forces_current) force[k] = PairForce{0, 0, 0, 0, 0, 0};
+      return;
+    }
+    force[k] = PairForce{0, 0, 0, 0, 0, 0};
+    if constexpr (Bridge::wet) bridge.out_of_reach((fl & pair_flag::bridge) != 0, counts.bridges);
+    fl = 0;
+    table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
+  }
+  // Lane c's contact tallied (clamps; the overlap guard keeps the first pair of the largest
+  // overlap / smaller radius); whether it touches.
+  __attribute__((always_inline)) bool contact(std::size_t k, const ContactLanes& L, std::size_t c) {
+    counts.clamps += L.clamped[c] != 0.0;
+    const bool touch = L.touch[c] != 0.0;
+    if (touch) {
+      const double r_small = std::min(L.r_i[c], L.r_j[c]);
+      if (-L.gap[c] > counts.worst.fraction * r_small)
+        counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
+    }
+    return touch;
+  }
+  // The pair's flags and force once its bridge (if any) is known; both members marked live
+  // where it touches or is bridged.
+  __attribute__((always_inline)) void store(std::size_t k, const ContactLanes& L, std::size_t c,
+                                            std::uint8_t fl, const PairForce& f) {
+    flags[k] = fl;
+    force[k] = f;
+    counts.live += fl != 0;
+    if (fl != 0) {
+      mark(L.i[c]);
+      mark(L.j[c]);
+    }
+  }
+};
+
+}  // namespace
+
 // The contact law as vector code (engine/dem/contact_lanes.hpp); the per-pair epilogue stores
-// it, and a wet scene's bridge law adds the liquid bridge in the scalar pass's order of
-// operations.
+// it. A wet scene's bridges join it: those of equal spheres chunk by chunk as vector code
+// (engine/liquid/bridge_lanes.hpp), others pair by pair in the epilogue, both in the scalar
+// pass's order of operations.
 template <class Bridge>
 void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   constexpr bool Wet = Bridge::wet;
@@ -65,37 +123,45 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
       bridge.reach(), equal_.radius, equal_.mass, fetch_ahead_active()};
   // clang-format on
   if constexpr (Wet) bridge.start(lubrication_, nb_.pairs.size());
-  std::uint8_t* const flags = table.flags.data();
+  const std::uint8_t* const flags = table.flags.data();
   PairForce* const force = pair_out_.force.data();
   const bool forces_current = pair_out_.current;
   const auto mark = start_marking_live_particles();
+  bool lanes_bridges = false;
+  if constexpr (Wet) lanes_bridges = bridge_lanes_ && bridge_lanes_apply(bridge, equal_.radius);
   owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     PairBlockTally counts;
+    PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
     ContactLanes lanes;
-    const auto apart = [&](std::size_t k) __attribute__((always_inline)) {
-      // A pair neither touching nor bridged has zero state already, and since the last
-      // pass a zero force too (most of a loose bed's list: the stores are its traffic).
-      if (flags[k] == 0) {
-        if (!forces_current) force[k] = PairForce{0, 0, 0, 0, 0, 0};
+    FirstMembers first(nb_.pairs, begin);
+    const auto apart = [&](std::size_t k) __attribute__((always_inline)) { out.apart(k); };
+    if constexpr (Wet) {
+      if (lanes_bridges) {
+        // The bridges tallied here in pair order.
+        BridgeLanes B;
+        contact_lanes<Wet>(
+            args, begin, end, first, lanes, apart,
+            [&](const ContactLanes& L, std::size_t n) { bridge_lanes(bridge, L, n, flags, B); },
+            [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
+              const bool touch = out.contact(k, L, c);
+              const bool now = B.now[c] != 0;
+              counts.bridges.count(B.before[c] != 0, now);
+              if (now) {
+                counts.bridges.add(B.capillary_power[c], B.viscous_power[c], spring_dt, L.gap[c],
+                                   bridge.c.h_min);
+                if (bridge.implicit) lubrication_.set(k, B.c_n[c], B.c_t[c]);
+              }
+              const std::uint8_t fl = (touch ? pair_flag::contact : 0) | (now ? pair_flag::bridge : 0);
+              out.store(k, L, c, fl, PairForce{B.fx[c], B.fy[c], B.fz[c], B.tx[c], B.ty[c], B.tz[c]});
+            });
+        pair_out_.store(b, counts, Wet);
         return;
       }
-      force[k] = PairForce{0, 0, 0, 0, 0, 0};
-      if constexpr (Wet) bridge.out_of_reach((flags[k] & pair_flag::bridge) != 0, counts.bridges);
-      flags[k] = 0;
-      table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
-    };
-    FirstMembers first(nb_.pairs, begin);
+    }
     contact_lanes<Wet>(
         args, begin, end, first, lanes,
         apart, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
-          counts.clamps += L.clamped[c] != 0.0;
-          const bool touch = L.touch[c] != 0.0;
-          if (touch) {
-            // The overlap guard keeps the first pair of the largest overlap / smaller radius.
-            const double r_small = std::min(L.r_i[c], L.r_j[c]);
-            if (-L.gap[c] > counts.worst.fraction * r_small)
-              counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
-          }
+          const bool touch = out.contact(k, L, c);
           PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
           std::uint8_t fl = touch ? pair_flag::contact : 0;
           if constexpr (Wet) {
@@ -115,13 +181,7 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
               f = PairForce{fv.x(), fv.y(), fv.z(), t.x(), t.y(), t.z()};
             }
           }
-          flags[k] = fl;
-          force[k] = f;
-          counts.live += fl != 0;
-          if (fl != 0) {
-            mark(L.i[c]);
-            mark(L.j[c]);
-          }
+          out.store(k, L, c, fl, f);
         });
     pair_out_.store(b, counts, Wet);
   });

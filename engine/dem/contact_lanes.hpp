@@ -290,10 +290,11 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
 // one within it, lane c, after its new spring is stored; each in increasing k. A chunk's
 // apart() calls come after its screen (or in batches of ContactLanes::A during it) and
 // before its epilogues; apart(k) may touch only pair k's own state (not what the screen
-// reads: positions, radii, the list). Without Bridges v_rn is not stored.
-template <bool Bridges, class Apart, class Epilogue>
+// reads: positions, radii, the list). Without Bridges v_rn is not stored. chunk(lanes, n),
+// when given, sees each chunk's n lanes once, after the law and before their epilogues.
+template <bool Bridges, class Apart, class Chunk, class Epilogue>
 void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
+                   ContactLanes& L, Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -363,8 +364,16 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       sy[L.k[c]] = L.s_y[c];
       sz[L.k[c]] = L.s_z[c];
     }
+    chunk(static_cast<const ContactLanes&>(L), n);
     for (std::size_t c = 0; c < n; ++c) epilogue(L.k[c], static_cast<const ContactLanes&>(L), c);
   }
+}
+
+template <bool Bridges, class Apart, class Epilogue>
+void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
+                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
+  contact_lanes<Bridges>(
+      a, begin, end, first, L, apart, [](const ContactLanes&, std::size_t) {}, epilogue);
 }
 
 }  // namespace wetbed

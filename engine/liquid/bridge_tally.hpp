@@ -25,8 +25,11 @@ struct BridgeTally {
   }
   // One bridge force at gap h acting for dt.
   void add(const BridgeForce& bf, double dt, double h, double h_min) {
-    capillary_work += dt * bf.capillary_power;
-    viscous_work += dt * bf.viscous_power;
+    add(bf.capillary_power, bf.viscous_power, dt, h, h_min);
+  }
+  void add(double capillary_power, double viscous_power, double dt, double h, double h_min) {
+    capillary_work += dt * capillary_power;
+    viscous_work += dt * viscous_power;
     ++evaluations;
     h_min_clamps += h < h_min;
   }

@@ -108,6 +108,8 @@ void expect_vector_pass_bits(const Scene& s) {
   EXPECT_EQ(dv.bridges_ruptured, ds.bridges_ruptured);
   EXPECT_EQ(dv.capillary_work, ds.capillary_work);
   EXPECT_EQ(dv.viscous_work, ds.viscous_work);
+  EXPECT_EQ(dv.h_min_clamps, ds.h_min_clamps);
+  EXPECT_EQ(dv.bridge_evaluations, ds.bridge_evaluations);
   if (s.liquid.wet()) {
     EXPECT_GT(ds.bridges_formed, 500);
     EXPECT_GT(ds.bridges_ruptured, 100);
@@ -124,6 +126,41 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
   expect_vector_pass_bits(s);
   s.liquid.implicit_lubrication = true;
   expect_vector_pass_bits(s);
+}
+
+// The equal spheres' bridges run as vector code (engine/liquid/bridge_lanes.hpp) with the
+// scalar laws for those beyond H_min: under the contact formation rule too, and with those
+// laws from the bridge table.
+TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWetContactFormationAndTable) {
+  Scene s = test::agitated_lattice(7);
+  s.liquid.relative_volume = 1e-3;
+  s.liquid.formation = BridgeFormation::Contact;
+  expect_vector_pass_bits(s);
+  s.liquid.formation = BridgeFormation::Paper;
+  s.liquid.bridge_table = true;
+  expect_vector_pass_bits(s);
+}
+
+// The equal spheres' bridges as vector code or pair by pair in the epilogue (the path of
+// unequal spheres): the same bits.
+TEST(Determinism, BridgeLanesKeepTheBits) {
+  Scene s = test::agitated_lattice(5);
+  s.liquid.relative_volume = 1e-3;
+  Simulation lanes(s, 2), per_pair(s, 2);
+  per_pair.set_bridge_lanes(false);
+  for (int round = 0; round < 2; ++round) {
+    lanes.advance(2000);
+    per_pair.advance(2000);
+    ParticleStore& pa = lanes.mutable_particles();
+    ParticleStore& pb = per_pair.mutable_particles();
+    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+  }
+  const Diagnostics a = lanes.diagnostics(), b = per_pair.diagnostics();
+  EXPECT_GT(b.bridges_formed, 500);
+  EXPECT_EQ(a.bridges_formed, b.bridges_formed);
+  EXPECT_EQ(a.capillary_work, b.capillary_work);
+  EXPECT_EQ(a.viscous_work, b.viscous_work);
+  EXPECT_EQ(a.h_min_clamps, b.h_min_clamps);
 }
 
 // The pair pass may request second members' state ahead of its screen (for beds larger
