@@ -141,6 +141,18 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWetContactFormationAndTabl
   expect_vector_pass_bits(s);
 }
 
+// Two simulations of one scene run in turns, rounds of 2000 steps: every round ends with
+// the same bytes of motion and forces.
+void expect_same_motion(Simulation& a, Simulation& b, int rounds) {
+  for (int round = 0; round < rounds; ++round) {
+    a.advance(2000);
+    b.advance(2000);
+    ParticleStore& pa = a.mutable_particles();
+    ParticleStore& pb = b.mutable_particles();
+    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
+  }
+}
+
 // The equal spheres' bridges as vector code or pair by pair in the epilogue (the path of
 // unequal spheres): the same bits.
 TEST(Determinism, BridgeLanesKeepTheBits) {
@@ -148,13 +160,7 @@ TEST(Determinism, BridgeLanesKeepTheBits) {
   s.liquid.relative_volume = 1e-3;
   Simulation lanes(s, 2), per_pair(s, 2);
   per_pair.set_bridge_lanes(false);
-  for (int round = 0; round < 2; ++round) {
-    lanes.advance(2000);
-    per_pair.advance(2000);
-    ParticleStore& pa = lanes.mutable_particles();
-    ParticleStore& pb = per_pair.mutable_particles();
-    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
-  }
+  expect_same_motion(lanes, per_pair, 2);
   const Diagnostics a = lanes.diagnostics(), b = per_pair.diagnostics();
   EXPECT_GT(b.bridges_formed, 500);
   EXPECT_EQ(a.bridges_formed, b.bridges_formed);
@@ -172,13 +178,7 @@ void expect_fetch_ahead_bits(const Scene& s) {
   on.set_fetch_ahead(Simulation::FetchAhead::on);
   off.set_fetch_ahead(Simulation::FetchAhead::off);
   ASSERT_TRUE(on.fetch_ahead_active());
-  for (int round = 0; round < 3; ++round) {
-    on.advance(2000);
-    off.advance(2000);
-    ParticleStore& pa = on.mutable_particles();
-    ParticleStore& pb = off.mutable_particles();
-    for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
-  }
+  expect_same_motion(on, off, 3);
   const Diagnostics d = off.diagnostics();
   EXPECT_GT(d.normal_force_clamps, 1000);
   EXPECT_GT(d.rebuilds, 5);
