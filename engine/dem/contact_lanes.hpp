@@ -86,6 +86,19 @@ struct ContactLanes {
 
 namespace detail {
 
+// The lanes whose flag is 1, listed in order without a branch (every lane is written to
+// the next slot; only a flagged one moves the count on); their number.
+template <std::size_t C>
+inline __attribute__((always_inline)) std::size_t flagged_lanes(const std::int64_t* flag,
+                                                                std::int32_t* lane) {
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < C; ++c) {
+    lane[n] = static_cast<std::int32_t>(c);
+    n += static_cast<std::size_t>(flag[c]);
+  }
+  return n;
+}
+
 // A lane's spring rotated into the tangent plane of n, its length kept (zero if it lay
 // along n), as kernels::tangential_contact_force does: written without a branch, for
 // trial_lanes' loop.
@@ -191,11 +204,7 @@ inline __attribute__((always_inline)) void coulomb_lanes(const ContactLaneArgs& 
   // the spring reset to match, and the outputs recomputed from the limited force. These
   // are the scalar law's operations in its order, so the same bits.
   alignas(64) std::int32_t sliding_lane[C];
-  std::size_t n_sliding = 0;
-  for (std::size_t c = 0; c < C; ++c) {
-    sliding_lane[n_sliding] = static_cast<std::int32_t>(c);
-    n_sliding += static_cast<std::size_t>(L.slide[c]);
-  }
+  const std::size_t n_sliding = flagged_lanes<C>(L.slide, sliding_lane);
   for (std::size_t q = 0; q < n_sliding; ++q) {
     const auto c = static_cast<std::size_t>(sliding_lane[q]);
     const double nx = L.nx[c], ny = L.ny[c], nz = L.nz[c];

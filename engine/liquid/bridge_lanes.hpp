@@ -28,7 +28,7 @@ struct BridgeLanes {
   // The bridge's force: its normal scalar and tangential force (zero beyond the reach of a
   // bridge), and the power its capillary and viscous parts take (BridgeForce's).
   alignas(64) double f_n[C], ft_x[C], ft_y[C], ft_z[C], capillary_power[C], viscous_power[C];
-  // The viscous coefficients (for implicit lubrication).
+  // The viscous coefficients (set for implicit lubrication only).
   alignas(64) double c_n[C], c_t[C];
   // The pair's force and torque (PairForce's): the contact's plus the bridge's where
   // bridged, the contact's alone elsewhere.
@@ -59,16 +59,17 @@ inline void bridge_lanes(const LiquidBridges& b, const ContactLanes& L, std::siz
   for (std::size_t l = 0; l < C; ++l) {
     const double h = L.gap[l];
     const bool before = B.before[l] != 0;
-    const bool now = ContactFormation ? (h <= 0.0) | (before & (h <= h_cr)) : h < h_cr;  // exists()
+    const bool now = BridgeConstants::exists_rule<ContactFormation>(h, h_cr, before);
     B.now[l] = now ? 1 : 0;
     beyond[l] = now & !(h <= h_min) ? 1 : 0;
     const double v_rn = L.v_rn[l];
     const double vt_x = L.vt_x[l], vt_y = L.vt_y[l], vt_z = L.vt_z[l];
     B.capillary_power[l] = f_cap * v_rn;
-    B.c_n[l] = c_n;
-    B.c_t[l] = c_t;
     if constexpr (Implicit) {
-      // The capillary force only; the tangential force stays +0 (BridgeForce's).
+      // The capillary force only; the tangential force stays +0 (BridgeForce's), and the
+      // viscous coefficients go to the implicit update.
+      B.c_n[l] = c_n;
+      B.c_t[l] = c_t;
       B.f_n[l] = f_cap;
       B.ft_x[l] = B.ft_y[l] = B.ft_z[l] = 0.0;
       B.viscous_power[l] = 0.0;
@@ -82,11 +83,7 @@ inline void bridge_lanes(const LiquidBridges& b, const ContactLanes& L, std::siz
     }
   }
   alignas(64) std::int32_t beyond_lane[C];
-  std::size_t n_beyond = 0;
-  for (std::size_t l = 0; l < C; ++l) {
-    beyond_lane[n_beyond] = static_cast<std::int32_t>(l);
-    n_beyond += static_cast<std::size_t>(beyond[l]);
-  }
+  const std::size_t n_beyond = flagged_lanes<C>(beyond, beyond_lane);
   for (std::size_t q = 0; q < n_beyond; ++q) {
     const auto l = static_cast<std::size_t>(beyond_lane[q]);
     const Vec3 v_rt(L.vt_x[l], L.vt_y[l], L.vt_z[l]);

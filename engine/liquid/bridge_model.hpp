@@ -135,8 +135,13 @@ struct BridgeConstants {
 
   // Whether a bridge joins a pair at gap h, given whether one did before (MODEL.md 2).
   bool exists(double h, double h_cr, bool before) const {
-    if (contact_formation) return h <= 0.0 || (before && h <= h_cr);
-    return h < h_cr;
+    return contact_formation ? exists_rule<true>(h, h_cr, before) : exists_rule<false>(h, h_cr, before);
+  }
+  // The rule with the formation chosen, written without a branch (for vector code).
+  template <bool ContactFormation>
+  static bool exists_rule(double h, double h_cr, bool before) {
+    if constexpr (ContactFormation) return (h <= 0.0) | (before & (h <= h_cr));
+    else return h < h_cr;
   }
 };
 
