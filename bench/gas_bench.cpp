@@ -49,7 +49,7 @@ void BM_GasSolve(benchmark::State& state) {
 BENCHMARK(BM_GasSolve)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmark::kMicrosecond);
 
 // One coupling step: deposition, drag coefficients, the solve and the particle forces
-// (threads: 1 and 2; the deposition is serial for a fixed summation order).
+// (threads: 1 and 2; the deposits run one z layer per task, summed in particle order).
 void BM_CouplingStep(benchmark::State& state) {
   const Scene scene = fluidised_scene(Bed::Dry, 1);
   auto sim = settled_muller(Bed::Dry, static_cast<int>(state.range(0)), &scene);

@@ -45,12 +45,14 @@ inline GasCoupling::Stencil GasCoupling::stencil(double x, double y, double z) c
 // The faces of component a around the point: its own axis on the free faces, the other
 // two at cell centres. The weights sum to 1.
 template <class F>
-void GasCoupling::for_faces(const Stencil& s, int a, F&& f) const {
+void GasCoupling::for_faces(const Stencil& s, int a, F&& f, int layer) const {
   const kernels::AxisWeights* w[3];
   for (int b = 0; b < 3; ++b) w[b] = b == a ? &s.face[b] : &s.cell[b];
   const std::array<int, 3>& st = face_stride_[a];
   for (int k = 0; k < 2; ++k) {
-    const int fk = (k ? w[2]->m1 : w[2]->m0) * st[2];
+    const int mk = k ? w[2]->m1 : w[2]->m0;
+    if (layer >= 0 && mk != layer) continue;
+    const int fk = mk * st[2];
     const double wk = k ? w[2]->w1 : w[2]->w0;
     for (int j = 0; j < 2; ++j) {
       const int fj = fk + (j ? w[1]->m1 : w[1]->m0) * st[1];
@@ -62,10 +64,12 @@ void GasCoupling::for_faces(const Stencil& s, int a, F&& f) const {
 }
 
 template <class F>
-void GasCoupling::for_cells(const Stencil& s, F&& f) const {
+void GasCoupling::for_cells(const Stencil& s, F&& f, int layer) const {
   const int nx = grid_.n[0], nxy = grid_.n[0] * grid_.n[1];
   for (int k = 0; k < 2; ++k) {
-    const int ck = (k ? s.eps[2].m1 : s.eps[2].m0) * nxy;
+    const int mk = k ? s.eps[2].m1 : s.eps[2].m0;
+    if (layer >= 0 && mk != layer) continue;
+    const int ck = mk * nxy;
     const double wk = k ? s.eps[2].w1 : s.eps[2].w0;
     for (int j = 0; j < 2; ++j) {
       const int cj = ck + (j ? s.eps[1].m1 : s.eps[1].m0) * nx;
@@ -76,13 +80,54 @@ void GasCoupling::for_cells(const Stencil& s, F&& f) const {
   }
 }
 
-void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
-  std::fill(solid_volume_.begin(), solid_volume_.end(), 0.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double v = sphere_volume(p.radius[i]);
-    for_cells(stencil(p.x[i], p.y[i], p.z[i]),
-              [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; });
+void GasCoupling::sort_by_layers() {
+  const std::size_t n = stencils_.size();
+  struct Sort {
+    LayerLists* lists;
+    int layers;
+    kernels::AxisWeights (Stencil::*axes)[3];  // whose z weights (index 2) sort
+  };
+  const Sort sorts[3] = {{&eps_layers_, grid_.n[2], &Stencil::eps},
+                         {&cell_layers_, grid_.n[2], &Stencil::cell},
+                         {&face_layers_, grid_.face_dims(2)[2], &Stencil::face}};
+  for (const Sort& so : sorts) {
+    LayerLists& l = *so.lists;
+    l.start.assign(static_cast<std::size_t>(so.layers) + 1, 0);
+    for (const Stencil& st : stencils_) ++l.start[static_cast<std::size_t>((st.*so.axes)[2].m0) + 1];
+    for (std::size_t k = 1; k < l.start.size(); ++k) l.start[k] += l.start[k - 1];
+    l.index.resize(n);
+    cursor_.assign(l.start.begin(), l.start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      l.index[cursor_[static_cast<std::size_t>((stencils_[i].*so.axes)[2].m0)]++] =
+          static_cast<std::uint32_t>(i);
   }
+}
+
+// A particle reaches layer k from its lower corner's layer, k or k - 1.
+template <class F>
+void GasCoupling::for_layer_particles(const LayerLists& l, int layer, F&& f) {
+  const auto k = static_cast<std::size_t>(layer);
+  const std::uint32_t* a = l.index.data() + (k > 0 ? l.start[k - 1] : l.start[k]);
+  const std::uint32_t* const a_end = l.index.data() + l.start[k];
+  const std::uint32_t* b = a_end;
+  const std::uint32_t* const b_end = l.index.data() + l.start[k + 1];
+  while (a != a_end && b != b_end) f(*a < *b ? *a++ : *b++);
+  while (a != a_end) f(*a++);
+  while (b != b_end) f(*b++);
+}
+
+void GasCoupling::deposit_void_fraction() {
+  const int nz = grid_.n[2];
+  const auto layer_cells = static_cast<std::size_t>(grid_.n[0]) * static_cast<std::size_t>(grid_.n[1]);
+  for_each_block(static_cast<std::size_t>(nz), 1, [&](std::size_t k, std::size_t, std::size_t) {
+    std::fill_n(solid_volume_.begin() + static_cast<std::ptrdiff_t>(k * layer_cells), layer_cells, 0.0);
+    const int layer = static_cast<int>(k);
+    for_layer_particles(eps_layers_, layer, [&](std::uint32_t i) {
+      const double v = volume_[i];
+      for_cells(
+          stencils_[i], [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; }, layer);
+    });
+  });
   const double vc = grid_.cell_volume();
   std::vector<double>& eps = solver_.eps;
   report_.min_eps = 1.0;
@@ -101,7 +146,17 @@ void GasCoupling::deposit_void_fraction(const ParticleStore& p) {
 void GasCoupling::step(ParticleStore& p, double t, double dt) {
   const double u_in = scene_.gas.superficial_velocity(t);
   solver_.eps_old = solver_.eps;
-  deposit_void_fraction(p);
+  const std::size_t n = p.size();
+  stencils_.resize(n);
+  volume_.resize(n);
+  for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
+      stencils_[i] = stencil(p.x[i], p.y[i], p.z[i]);
+      volume_[i] = sphere_volume(p.radius[i]);
+    }
+  });
+  sort_by_layers();
+  deposit_void_fraction();
   if (!started_) {
     solver_.start(u_in);  // eps_old = eps: the particles were not moving before t = 0
     started_ = true;
@@ -129,7 +184,7 @@ void GasCoupling::drag_coefficients(const ParticleStore& p) {
   const bool blend = gas.drag == DragLaw::Blend;
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
-      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+      const Stencil& st = stencils_[i];
       double e = 0.0;
       for_cells(st, [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
       e = std::clamp(e, gas.eps_min, 1.0 - 1e-12);
@@ -141,32 +196,36 @@ void GasCoupling::drag_coefficients(const ParticleStore& p) {
       const double beta = blend ? kernels::beta_blend(gas.density, gas.viscosity, e, d, slip)
                                 : kernels::beta_paper(gas.density, gas.viscosity, e, d, slip);
       eps_p_[i] = e;
-      c_p_[i] = sphere_volume(p.radius[i]) * beta / (1.0 - e);
+      c_p_[i] = volume_[i] * beta / (1.0 - e);
     }
   });
 }
 
 void GasCoupling::assemble_drag(const ParticleStore& p) {
-  const std::size_t n = p.size();
-  // 3. The drag as A u - B on the faces (serial: a fixed summation order).
-  for (int a = 0; a < 3; ++a) {
-    std::fill(solver_.drag_a[a].begin(), solver_.drag_a[a].end(), 0.0);
-    std::fill(solver_.drag_b[a].begin(), solver_.drag_b[a].end(), 0.0);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
-    const double c = c_p_[i];
-    const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
-    for (int a = 0; a < 3; ++a) {
-      double* da = solver_.drag_a[a].data();
-      double* db = solver_.drag_b[a].data();
-      const double cv = c * v[a];
-      for_faces(st, a, [&](int f, double w) {
-        da[f] += w * c;
-        db[f] += w * cv;
-      });
-    }
-  }
+  // 3. The drag as A u - B on the faces: one task per z layer of each component's faces.
+  std::array<std::size_t, 4> first{};  // the tasks of component a: first[a] .. first[a + 1]
+  for (int a = 0; a < 3; ++a) first[a + 1] = first[a] + static_cast<std::size_t>(grid_.face_dims(a)[2]);
+  for_each_block(first[3], 1, [&](std::size_t task, std::size_t, std::size_t) {
+    const int a = task < first[1] ? 0 : task < first[2] ? 1 : 2;
+    const int layer = static_cast<int>(task - first[static_cast<std::size_t>(a)]);
+    const auto layer_faces = static_cast<std::size_t>(face_stride_[a][2]);
+    double* da = solver_.drag_a[a].data();
+    double* db = solver_.drag_b[a].data();
+    std::fill_n(da + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
+    std::fill_n(db + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
+    const ParticleStore::Reals& v = a == 0 ? p.vx : a == 1 ? p.vy : p.vz;
+    for_layer_particles(a == 2 ? face_layers_ : cell_layers_, layer, [&](std::uint32_t i) {
+      const double c = c_p_[i];
+      const double cv = c * v[i];
+      for_faces(
+          stencils_[i], a,
+          [&](int f, double w) {
+            da[f] += w * c;
+            db[f] += w * cv;
+          },
+          layer);
+    });
+  });
   for (int a = 0; a < 3; ++a) {
     std::vector<double>& da = solver_.drag_a[a];
     std::vector<double>& db = solver_.drag_b[a];
@@ -185,7 +244,7 @@ void GasCoupling::particle_forces(ParticleStore& p, const FaceFields& ufelt, con
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     Vec3 drag_sum = Vec3::Zero();
     for (std::size_t i = begin; i < end; ++i) {
-      const Stencil st = stencil(p.x[i], p.y[i], p.z[i]);
+      const Stencil& st = stencils_[i];
       Vec3 ug = Vec3::Zero(), grad = Vec3::Zero();
       for (int a = 0; a < 3; ++a)
         for_faces(st, a, [&](int f, double w) {
@@ -193,7 +252,7 @@ void GasCoupling::particle_forces(ParticleStore& p, const FaceFields& ufelt, con
           grad[a] += w * gp[a][static_cast<std::size_t>(f)];
         });
       const Vec3 drag = c_p_[i] * (ug - p.velocity(i));
-      const Vec3 force = drag - sphere_volume(p.radius[i]) * grad;
+      const Vec3 force = drag - volume_[i] * grad;
       drag_sum += drag;
       p.gas_fx[i] = force.x();
       p.gas_fy[i] = force.y();

@@ -76,17 +76,32 @@ class GasCoupling {
     kernels::AxisWeights eps[3], cell[3], face[3];
   };
   Stencil stencil(double x, double y, double z) const;
+  // f(face, weight) over the 8 corners of component a's faces, or (layer >= 0) over those
+  // of them in z layer `layer` of the faces, in the same order.
   template <class F>
-  void for_faces(const Stencil& s, int a, F&& f) const;  // f(face, weight), 8 corners
+  void for_faces(const Stencil& s, int a, F&& f, int layer = -1) const;
+  // f(cell, weight) over the 8 cells of the void fraction, or those in z layer `layer`.
   template <class F>
-  void for_cells(const Stencil& s, F&& f) const;  // f(cell, weight), void fraction
-  void deposit_void_fraction(const ParticleStore& p);
+  void for_cells(const Stencil& s, F&& f, int layer = -1) const;
+  // The deposits (steps 1 and 3) in parallel with the serial sums' bits: each task owns one
+  // z layer of cells or faces and adds into it the contributions of the particles whose
+  // stencil reaches it, in particle order. Those are the particles whose lower corner is
+  // in that layer or the one below: the particles sorted stably by that corner's layer,
+  // two adjacent lists merged back into index order.
+  struct LayerLists {
+    std::vector<std::uint32_t> start;  // layer k's particles: index[start[k] .. start[k + 1])
+    std::vector<std::uint32_t> index;
+  };
+  void sort_by_layers();
+  template <class F>
+  static void for_layer_particles(const LayerLists& l, int layer, F&& f);  // f(i), index order
+  void deposit_void_fraction();
   // Step 4: the gas solve(s) of a step; returns the fields the particles feel.
   using FaceFields = std::array<std::vector<double>, 3>;
   void solve(double t, double dt, const FaceFields*& u, const FaceFields*& grad_p);
   // The steps of step() around the solve: 2. each particle's void fraction and drag
-  // coefficient c_i in the current gas; 3. the drag as A u - B on the faces (serial: a
-  // fixed summation order); 5. the gas force on each particle, fixed until the next
+  // coefficient c_i in the current gas; 3. the drag as A u - B on the faces (summed in
+  // particle order, by layers); 5. the gas force on each particle, fixed until the next
   // gas step, and the drag sums of both phases.
   void drag_coefficients(const ParticleStore& p);
   void assemble_drag(const ParticleStore& p);
@@ -95,8 +110,14 @@ class GasCoupling {
   Scene scene_;
   GasGrid grid_;
   GasSolver solver_;
-  std::vector<double> c_p_, eps_p_;   // per particle: drag coefficient c_i, eps_i
-  std::vector<double> solid_volume_;  // per cell, m^3
+  std::vector<double> c_p_, eps_p_;  // per particle: drag coefficient c_i, eps_i
+  std::vector<Stencil> stencils_;    // per particle, this gas step's weights
+  std::vector<double> volume_;       // per particle, m^3
+  // The particles by the z layer of the lower corner: of the void fraction's cells, of
+  // the cell-centred rows (x and y faces), of the z faces.
+  LayerLists eps_layers_, cell_layers_, face_layers_;
+  std::vector<std::uint32_t> cursor_;  // sort_by_layers' scratch
+  std::vector<double> solid_volume_;   // per cell, m^3
   std::vector<Vec3> block_drag_;
   std::vector<double> eps_start_, eps_end_;  // sub-stepping buffers
   FaceFields u_mean_, grad_p_mean_;

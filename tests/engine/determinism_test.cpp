@@ -238,8 +238,8 @@ TEST(Determinism, GatherModesGiveTheReferenceBits) {
 }
 
 // The same with gas (U = 0.9 m/s through the agitated lattice, 4 x 3 x 8 cells): the
-// serial deposition, the single-threaded Eigen solves and per-particle forces keep the
-// bytes of particles and gas fields equal for any thread count.
+// deposits summed in particle order layer by layer, the single-threaded Eigen solves and
+// per-particle forces keep the bytes of particles and gas fields equal for any thread count.
 TEST(Determinism, IdenticalBytesWithGas) {
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
   const Scene s = test::with_gas(test::agitated_lattice(99));

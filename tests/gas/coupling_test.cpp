@@ -8,8 +8,12 @@
 #include <random>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
 #include "engine/dem/packing.hpp"
+#include "engine/gas/gas_coupling.hpp"
 #include "engine/simulation.hpp"
+#include "kernels/cic.hpp"
 #include "kernels/drag.hpp"
 #include "test_support.hpp"
 
@@ -61,6 +65,48 @@ TEST(GasCoupling, VoidFractionHoldsTheSolidVolume) {
     EXPECT_NEAR(solid, expected, 1e-12 * expected);
     EXPECT_EQ(sim.diagnostics().void_fraction_clamps, 0);
   }
+}
+
+// The deposit runs in parallel, one z layer of cells per task, and must still add every
+// cell's volumes in particle order: its eps is the serial trilinear fold's to the bit, on
+// 4 threads, for a box whose particles reach every layer and both walls of each axis.
+TEST(GasCoupling, ParallelDepositIsTheSerialSumToTheBit) {
+  Scene s = gas_scene(Vec3(0.012, 0.010, 0.030), {4, 3, 10}, 0.3);
+  s.particle_count = 600;
+  s.packing.region_min = Vec3::Constant(0.0006);
+  s.packing.region_max = Vec3(0.0114, 0.0094, 0.0294);
+  Simulation sim(s, 1);
+  ParticleStore p = sim.particles();
+  GasCoupling gc(s, p.size());
+  tbb::task_arena(4).execute([&] { gc.step(p, 0.0, s.gas.dt); });
+  const GasGrid& grid = gc.grid();
+  std::vector<double> solid(static_cast<std::size_t>(grid.cell_count()), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double q[3] = {p.x[i], p.y[i], p.z[i]};
+    kernels::AxisWeights w[3];
+    for (int b = 0; b < 3; ++b) w[b] = kernels::axis_weights(q[b] * (1.0 / grid.h[b]), 0.5, 0, grid.n[b] - 1);
+    const double v = sphere_volume(p.radius[i]);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l) {
+          const double wk = k ? w[2].w1 : w[2].w0;
+          const double wj = wk * (j ? w[1].w1 : w[1].w0);
+          const int c = grid.cell(l ? w[0].m1 : w[0].m0, j ? w[1].m1 : w[1].m0, k ? w[2].m1 : w[2].m0);
+          solid[static_cast<std::size_t>(c)] += wj * (l ? w[0].w1 : w[0].w0) * v;
+        }
+  }
+  const std::vector<double>& eps = gc.solver().eps;
+  int layers_with_solid = 0;
+  for (int k = 0; k < grid.n[2]; ++k) {
+    bool any = false;
+    for (int c = grid.cell(0, 0, k); c < grid.cell(0, 0, k + 1); ++c) {
+      const auto cs = static_cast<std::size_t>(c);
+      EXPECT_EQ(eps[cs], std::max(1.0 - solid[cs] / grid.cell_volume(), s.gas.eps_min)) << "cell " << c;
+      any = any || solid[cs] > 0.0;
+    }
+    layers_with_solid += any;
+  }
+  EXPECT_EQ(layers_with_solid, grid.n[2]);
 }
 
 // Moving particles change eps every step; the corrected gas satisfies
