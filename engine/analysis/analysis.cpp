@@ -425,6 +425,11 @@ Estimate mean_estimate(const std::vector<double>& v) {
 
 }  // namespace
 
+bool pressure_is_still(const WindowFigures& f) {
+  const double mean = std::abs(f.pressure_drop_mean.value), std = f.pressure_drop_std.value;
+  return std::isfinite(std) && mean > 0.0 && std <= still_pressure_fraction * mean;
+}
+
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
   constexpr std::size_t std_blocks = 5;
   WindowFigures f;
@@ -461,6 +466,10 @@ WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {
   };
   f.dominant_frequency = frequency(w.segment, f.spectrum);
   f.dominant_frequency_long = frequency(w.long_segment, f.spectrum_long);
+  if (pressure_is_still(f)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    f.dominant_frequency = f.dominant_frequency_long = {nan, nan};
+  }
   return f;
 }
 

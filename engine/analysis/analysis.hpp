@@ -137,7 +137,8 @@ struct Estimate {
 // (mean_standard_error), a standard deviation with the standard error of the mean of its
 // values over five consecutive blocks of the window (batch means), a dominant frequency
 // with that of its two halves, |a - b|/2, at least half a bin of its spectrum (a block
-// shorter than the spectrum's segment would coarsen its bins). Series may be empty (figures NaN); NaN samples
+// shorter than the spectrum's segment would coarsen its bins; none for a pressure drop that
+// does not fluctuate, pressure_is_still). Series may be empty (figures NaN); NaN samples
 // (a series that a resumed run began late) are left out.
 struct WindowSeries {
   std::span<const double> time, pressure_drop, face_pressure_drop, bed_height, mixing, mixing_paper;
@@ -158,6 +159,13 @@ struct WindowFigures {
   Spectrum spectrum, spectrum_long;                          // of the pressure drop
 };
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w);
+
+// A pressure drop whose std over the window is at most this fraction of its mean does not
+// fluctuate: its spectrum is round-off, and window_figures gives it no dominant frequency
+// (NaN). A bed at rest reads about 1e-11 (the study's 0.1 % bed, a plug held at the lid:
+// 5e-9 Pa of 606 Pa), a bubbling bed 0.1-0.3.
+inline constexpr double still_pressure_fraction = 1e-9;
+bool pressure_is_still(const WindowFigures& f);
 
 // What the time-averaged profiles across x (MODEL.md 7.5, 7.6: [height][x] bins of a box
 // of width W, centres `x`) say in three numbers, for the paper's statements about them

@@ -126,10 +126,15 @@ void print_analysis(const BedResults& r, double weight_per_area) {
   fmt::print("    bed height      {:.2f} +- {:.2f} mm; std {:.2f} +- {:.2f} mm\n",
              1e3 * f.bed_height_mean.value, 1e3 * f.bed_height_mean.error, 1e3 * f.bed_height_std.value,
              1e3 * f.bed_height_std.error);
-  fmt::print(
-      "    pressure peak   {:.3g} +- {:.2g} Hz (Welch, {:.3g} s segments); {:.3g} +- {:.2g} Hz ({:.3g} s)\n",
-      f.dominant_frequency.value, f.dominant_frequency.error, r.spectrum_segment,
-      f.dominant_frequency_long.value, f.dominant_frequency_long.error, r.spectrum_segment_long);
+  if (pressure_is_still(f))
+    fmt::print("    pressure peak   none: the pressure drop does not fluctuate (std {:.2g} of its mean)\n",
+               f.pressure_drop_std.value / std::abs(f.pressure_drop_mean.value));
+  else
+    fmt::print(
+        "    pressure peak   {:.3g} +- {:.2g} Hz (Welch, {:.3g} s segments); {:.3g} +- {:.2g} Hz ({:.3g} "
+        "s)\n",
+        f.dominant_frequency.value, f.dominant_frequency.error, r.spectrum_segment,
+        f.dominant_frequency_long.value, f.dominant_frequency_long.error, r.spectrum_segment_long);
   fmt::print(
       "    mixing          Lacey index {:.3f} at the start, {:.3f} +- {:.3f} over the window "
       "(paper's sigma_r: {:.3f}); {}\n",

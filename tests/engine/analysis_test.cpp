@@ -163,6 +163,29 @@ TEST(Spectrum, LongSegmentsResolveTwoTonesOneAndAHalfHertzApart) {
   EXPECT_TRUE(std::isnan(f.face_pressure_drop_mean.value));  // an absent series
 }
 
+// A pressure drop at rest (a plug held by the gas: 606 Pa with round-off of 1e-11 of it)
+// has no dominant frequency, where the same signal with a 0.1 Pa tone keeps its 3.24 Hz:
+// the rule is the std against still_pressure_fraction of the mean, not the spectrum's
+// shape (the round-off's peak reads some 260 Hz).
+TEST(Spectrum, APressureDropAtRestHasNoDominantFrequency) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> roundoff(0.0, 606.0 * 1e-11);
+  std::vector<double> t, still, tone;
+  for (int k = 0; k < 5000; ++k) {
+    t.push_back(k * 1e-3);
+    still.push_back(606.0 + roundoff(rng));
+    tone.push_back(still.back() + 0.1 * std::sin(2.0 * std::numbers::pi * 3.24 * t.back()));
+  }
+  const WindowFigures f = window_figures({t, still, {}, {}, {}, {}}, {0.0, 5.0, 1e-3, 2.0, 5.0});
+  EXPECT_TRUE(pressure_is_still(f));
+  EXPECT_TRUE(std::isnan(f.dominant_frequency.value));
+  EXPECT_TRUE(std::isnan(f.dominant_frequency_long.value));
+  EXPECT_GT(welch_spectrum(still, 1e-3, 2000).dominant, 20.0);  // what the spectrum alone says
+  const WindowFigures g = window_figures({t, tone, {}, {}, {}, {}}, {0.0, 5.0, 1e-3, 2.0, 5.0});
+  EXPECT_FALSE(pressure_is_still(g));
+  EXPECT_NEAR(g.dominant_frequency_long.value, 3.24, 0.2);
+}
+
 // window_figures' uncertainties on series with known answers: the mean of an AR(1) series
 // carries mean_standard_error's error; a standard deviation's error is the batch-means
 // standard error over five blocks: for white noise its mean over 100 replicates lies within
