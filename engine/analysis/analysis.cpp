@@ -427,7 +427,7 @@ Estimate mean_estimate(const std::vector<double>& v) {
 
 bool pressure_is_still(const WindowFigures& f) {
   const double mean = std::abs(f.pressure_drop_mean.value), std = f.pressure_drop_std.value;
-  return std::isfinite(std) && mean > 0.0 && std <= still_pressure_fraction * mean;
+  return std::isfinite(std) && (std == 0.0 || (mean > 0.0 && std <= still_pressure_fraction * mean));
 }
 
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w) {

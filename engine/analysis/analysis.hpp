@@ -160,8 +160,8 @@ struct WindowFigures {
 };
 WindowFigures window_figures(const WindowSeries& s, const WindowSettings& w);
 
-// A pressure drop whose std over the window is at most this fraction of its mean does not
-// fluctuate: its spectrum is round-off, and window_figures gives it no dominant frequency
+// A pressure drop whose std over the window is zero or at most this fraction of its mean
+// does not fluctuate: its spectrum is round-off, and window_figures gives it no dominant frequency
 // (NaN). A bed at rest reads about 1e-11 (the study's 0.1 % bed, a plug held at the lid:
 // 5e-9 Pa of 606 Pa), a bubbling bed 0.1-0.3.
 inline constexpr double still_pressure_fraction = 1e-9;

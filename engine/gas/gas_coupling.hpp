@@ -88,7 +88,7 @@ class GasCoupling {
   // stencil reaches it, in particle order. Those are the particles whose lower corner is
   // in that layer or the one below: the particles sorted stably by that corner's layer,
   // two adjacent lists merged back into index order.
-  struct LayerLists {
+  struct LayerLists {                  // particle indices as 32 bits: up to 2^32 particles
     std::vector<std::uint32_t> start;  // layer k's particles: index[start[k] .. start[k + 1])
     std::vector<std::uint32_t> index;
   };

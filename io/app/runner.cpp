@@ -127,8 +127,8 @@ void print_analysis(const BedResults& r, double weight_per_area) {
              1e3 * f.bed_height_mean.value, 1e3 * f.bed_height_mean.error, 1e3 * f.bed_height_std.value,
              1e3 * f.bed_height_std.error);
   if (pressure_is_still(f))
-    fmt::print("    pressure peak   none: the pressure drop does not fluctuate (std {:.2g} of its mean)\n",
-               f.pressure_drop_std.value / std::abs(f.pressure_drop_mean.value));
+    fmt::print("    pressure peak   none: the pressure drop does not fluctuate (std {:.2g} Pa)\n",
+               f.pressure_drop_std.value);
   else
     fmt::print(
         "    pressure peak   {:.3g} +- {:.2g} Hz (Welch, {:.3g} s segments); {:.3g} +- {:.2g} Hz ({:.3g} "

@@ -184,6 +184,11 @@ TEST(Spectrum, APressureDropAtRestHasNoDominantFrequency) {
   const WindowFigures g = window_figures({t, tone, {}, {}, {}, {}}, {0.0, 5.0, 1e-3, 2.0, 5.0});
   EXPECT_FALSE(pressure_is_still(g));
   EXPECT_NEAR(g.dominant_frequency_long.value, 3.24, 0.2);
+  // No flow at all: a pressure drop of exactly zero is still too.
+  const std::vector<double> zero(t.size(), 0.0);
+  const WindowFigures z = window_figures({t, zero, {}, {}, {}, {}}, {0.0, 5.0, 1e-3, 2.0, 5.0});
+  EXPECT_TRUE(pressure_is_still(z));
+  EXPECT_TRUE(std::isnan(z.dominant_frequency.value));
 }
 
 // window_figures' uncertainties on series with known answers: the mean of an AR(1) series

@@ -69,7 +69,8 @@ TEST(GasCoupling, VoidFractionHoldsTheSolidVolume) {
 
 // The deposit runs in parallel, one z layer of cells per task, and must still add every
 // cell's volumes in particle order: its eps is the serial trilinear fold's to the bit, on
-// 4 threads, for a box whose particles reach every layer and both walls of each axis.
+// 4 threads, for a box packed from wall to wall whose particles reach every layer (the
+// drag deposit's twin is checked against the serial build by scripts/same_bits.py).
 TEST(GasCoupling, ParallelDepositIsTheSerialSumToTheBit) {
   Scene s = gas_scene(Vec3(0.012, 0.010, 0.030), {4, 3, 10}, 0.3);
   s.particle_count = 600;
