@@ -18,6 +18,7 @@ run. Writes into DIR:
 Needs Debian's python3-h5py and python3-matplotlib (scripts/deps.sh installs both).
 """
 import argparse
+import math
 import os
 import tomllib
 
@@ -117,7 +118,11 @@ def main():
 
     fig, ax = plt.subplots(figsize=(7, 4))
     for r in runs:
-        ax.semilogy(r.freq[1:], r.power[1:], label=f"{r.label}: peak {r.attrs['dominant_frequency']:.2g} Hz")
+        f_dom = float(r.attrs["dominant_frequency"])
+        # No dominant frequency: the pressure drop does not fluctuate (a bed at rest; the
+        # spectrum is round-off).
+        peak = f"peak {f_dom:.2g} Hz" if math.isfinite(f_dom) else "no fluctuation (round-off)"
+        ax.semilogy(r.freq[1:], r.power[1:], label=f"{r.label}: {peak}")
     ax.set_xlim(0, 20)
     top = max(r.power[1:].max() for r in runs if len(r.power) > 1)
     ax.set_ylim(top * 1e-4, top * 3)
