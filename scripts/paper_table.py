@@ -13,8 +13,9 @@ errors. Where --seeds has the same case the seed spread (|a - b| / sqrt 2, the s
 is the error of a figure the report gives without one (the mixing time, the profile
 figures), and is added in quadrature to the error of one that has it; without either
 the figure is compared by its difference alone. The orderings with V* compare the values
-alone. The runs are matched to the paper's cases by their report names (the case files'
-names: wet_1e-4, dry_u0.9, ...). The paper's numbers carry no error of
+alone. A run whose pressure drop does not fluctuate (a bed at rest) differs in its std
+and profile shape as such, not by a count of errors. The runs are matched to the paper's
+cases by their report names (the case files' names: wet_1e-4, dry_u0.9, ...). The paper's numbers carry no error of
 their own. A case missing from the report leaves its rows as "not run".
 """
 import argparse
@@ -57,6 +58,17 @@ def number(r, key):
     return v if isinstance(v, (int, float)) and math.isfinite(v) else None
 
 
+def at_rest(r):
+    """Whether the run's pressure drop does not fluctuate over the window (its std within
+    1e-9 of its mean, the report's rule for a dominant frequency: a bed at rest, such as a
+    plug held at the lid). Its std, frequency and profiles are round-off then."""
+    std, mean = number(r, "pressure_drop_std"), number(r, "pressure_drop_mean")
+    return std is not None and mean is not None and (std == 0.0 or std <= 1e-9 * abs(mean))
+
+
+REST = "differs: the bed is at rest over the window"
+
+
 def error_of(case, key, runs, seeds):
     """The figure's error: its own (the report's), the seed spread, or both in quadrature
     (a window's error does not hold the spread between beds)."""
@@ -96,6 +108,9 @@ def table(runs, seeds):
         if v is None:
             out.append(f"| {label} | {case} | {paper} ({where}) | none | the run gives none |")
             continue
+        if key == "pressure_drop_std" and at_rest(r):
+            out.append(f"| {label} | {case} | {paper} ({where}) | {v:.2g} (round-off) | {REST} |")
+            continue
         e, kind = error_of(case, key, runs, seeds)
         shown = f"{v:.{digits}f}" + (f" +- {e:.{digits}f}" if e is not None else "") + (f" ({kind})" if kind else "")
         out.append(f"| {label} | {case} | {paper} ({where}) | {shown} | {verdict(v, e, paper, digits)} |")
@@ -110,6 +125,9 @@ def table(runs, seeds):
     for case, shape in SHAPES:
         r = runs.get(case)
         s, core = number(r, "profile_symmetry"), number(r, "vz_centre_minus_wall")
+        if r is not None and at_rest(r):
+            out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | no motion | {REST} |")
+            continue
         if s is None or core is None:
             out.append(f"| v_z profile shape | {case} | {shape} (Fig. 7, 17) | not run | - |")
             continue

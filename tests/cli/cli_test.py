@@ -460,6 +460,26 @@ class PaperTable(unittest.TestCase):
         self.assertIn("| agrees |", rows[("pressure-drop std rises with V*", "wet")])
         self.assertIn("| differs |", rows[("U_mf falls with V*", "wet")])  # 0.64, 0.66, 0.50
 
+    def test_a_bed_at_rest(self):
+        """A run whose pressure drop does not fluctuate (a plug at the lid: 606 Pa, std
+        5e-9 Pa) differs as a bed at rest, not by 1e12 errors; a bubbling one is judged."""
+        runs = [{"name": "wet_1e-3", "pressure_drop_mean": 606.3, "pressure_drop_std": 5.3e-9,
+                 "pressure_drop_std_err": 4.7e-11, "profile_symmetry": 0.3, "vz_centre_minus_wall": 1e-9},
+                {"name": "wet_1e-4", "pressure_drop_mean": 180.2, "pressure_drop_std": 49.0,
+                 "pressure_drop_std_err": 5.1}]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "paper.json")
+            with open(path, "w") as f:
+                json.dump(runs, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), path],
+                                  capture_output=True, text=True, timeout=60)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        std = "pressure-drop std (Pa)"
+        self.assertIn("5.3e-09 (round-off) | differs: the bed is at rest", rows[(std, "wet_1e-3")])
+        self.assertIn("no motion | differs: the bed is at rest", rows[("v_z profile shape", "wet_1e-3")])
+        self.assertIn("differs by +10.6 (+28 %, 2.1 errors)", rows[(std, "wet_1e-4")])
+
 
 class Film(unittest.TestCase):
     """scripts/animate.py renders a run's snapshots as a film: three frames of a
