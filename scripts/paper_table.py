@@ -13,7 +13,8 @@ errors. Where --seeds has the same case the seed spread (|a - b| / sqrt 2, the s
 is the error of a figure the report gives without one (the mixing time, the profile
 figures), and is added in quadrature to the error of one that has it; without either
 the figure is compared by its difference alone. The orderings with V* compare the values
-alone. A run whose pressure drop does not fluctuate (a bed at rest) differs in its std
+alone, over the runs that have the figure (a bed at rest has no fluctuation to order), and
+name the runs left out. A run whose pressure drop does not fluctuate (a bed at rest) differs in its std
 and profile shape as such, not by a count of errors. The runs are matched to the paper's
 cases by their report names (the case files' names: wet_1e-4, dry_u0.9, ...). The paper's numbers carry no error of
 their own. A case missing from the report leaves its rows as "not run".
@@ -142,13 +143,26 @@ def table(runs, seeds):
     # Orderings the paper states: the pressure std rises and U_mf falls with the liquid.
     for label, key, rising in (("pressure-drop std rises with V*", "pressure_drop_std", True),
                                ("U_mf falls with V*", "u_mf", False)):
-        vals = [number(runs.get(c), key) for c in ("wet_1e-5", "wet_1e-4", "wet_1e-3")]
-        if None in vals:
+        cases = ("wet_1e-5", "wet_1e-4", "wet_1e-3")
+        if any(c not in runs for c in cases):
             out.append(f"| {label} | wet | yes (3.3) | not all run | - |")
             continue
-        ok = all((b > a) == rising for a, b in zip(vals, vals[1:]))
-        shown = " / ".join(f"{v:.3g}" for v in vals)
-        out.append(f"| {label} | wet | yes (3.3) | {shown} | {'agrees' if ok else 'differs'} |")
+        # A bed at rest has no fluctuation to order, a run without the figure nothing: the
+        # order is judged over the others, and the row says which were left out.
+        still = [at_rest(runs[c]) and key == "pressure_drop_std" for c in cases]
+        vals = [None if r else number(runs[c], key) for c, r in zip(cases, still)]
+        shown = " / ".join("at rest" if r else "none" if v is None else f"{v:.3g}" for v, r in zip(vals, still))
+        known = [v for v in vals if v is not None]
+        left = [f"{c.replace('wet_', '')} {'at rest' if r else 'gives none'}"
+                for c, v, r in zip(cases, vals, still) if v is None]
+        if len(known) < 2:
+            out.append(f"| {label} | wet | yes (3.3) | {shown} | - ({', '.join(left)}) |")
+            continue
+        ok = all((b > a) == rising for a, b in zip(known, known[1:]))
+        word = "agrees" if ok else "differs"
+        if left:
+            word += f" over the others ({', '.join(left)})"
+        out.append(f"| {label} | wet | yes (3.3) | {shown} | {word} |")
     return "\n".join(out)
 
 

@@ -188,7 +188,8 @@ def main():
         plt.close(fig)
         written.append(name)
 
-    ramp_runs = [r for r in runs if r.attrs.get("ramp", 0) and r.attrs.get("ramp_frames", 0) > 0]
+    # Runs with frames on their ramp (a run that stops where its ramp begins has one).
+    ramp_runs = [r for r in runs if r.attrs.get("ramp", 0) and r.attrs.get("ramp_frames", 0) > 1]
     if ramp_runs:
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for r in ramp_runs:

@@ -480,6 +480,26 @@ class PaperTable(unittest.TestCase):
         self.assertIn("no motion | differs: the bed is at rest", rows[("v_z profile shape", "wet_1e-3")])
         self.assertIn("differs by +10.6 (+28 %, 2.1 errors)", rows[(std, "wet_1e-4")])
 
+    def test_orderings_over_the_beds_that_move(self):
+        """The paper's orderings with V* are judged over the runs that have the figure: a
+        bed at rest has no fluctuation to order and a run without U_mf none, and the row
+        names what it left out (the study's 0.1 % plug: 32.8 < 49.0, U_mf 0.400 < 0.472)."""
+        runs = [{"name": "wet_1e-5", "pressure_drop_mean": 184.0, "pressure_drop_std": 32.8, "u_mf": 0.400},
+                {"name": "wet_1e-4", "pressure_drop_mean": 180.2, "pressure_drop_std": 49.0, "u_mf": 0.472},
+                {"name": "wet_1e-3", "pressure_drop_mean": 606.3, "pressure_drop_std": 5.3e-9, "u_mf": None}]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "paper.json")
+            with open(path, "w") as f:
+                json.dump(runs, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), path],
+                                  capture_output=True, text=True, timeout=60)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        self.assertIn("| 32.8 / 49 / at rest | agrees over the others (1e-3 at rest) |",
+                      rows[("pressure-drop std rises with V*", "wet")])
+        self.assertIn("| 0.4 / 0.472 / none | differs over the others (1e-3 gives none) |",
+                      rows[("U_mf falls with V*", "wet")])
+
 
 class Film(unittest.TestCase):
     """scripts/animate.py renders a run's snapshots as a film: three frames of a
