@@ -5,6 +5,7 @@
     bench/compare.py --suite protocol     one suite (dem, gas, protocol)
     bench/compare.py --filter 'Pair'      only benchmarks matching a regex
     bench/compare.py --update             make this run the new baseline
+    bench/compare.py --suite gas --filter BM_Fluidised --update   replace only those entries
     bench/compare.py --new a.json --suite dem   compare an existing result file
 
 Each suite runs with --benchmark_repetitions (default 5) and its aggregates; the median
@@ -85,6 +86,26 @@ def compare(baseline, new, threshold):
     return regressions
 
 
+def merge_baseline(baseline, new):
+    """The baseline with the benchmarks of `new` (a filtered run) in place of its entries
+    of the same names, the rest kept; each entry carries its own run's date
+    (`baseline_date`), since the file's context is the older run's. Returns how many names."""
+    with open(baseline) as f:
+        base = json.load(f)
+    with open(new) as f:
+        cur = json.load(f)
+    date = cur.get("context", {}).get("date", "?")
+    names = {b.get("run_name", b["name"]) for b in cur["benchmarks"]}
+    kept = [b for b in base["benchmarks"] if b.get("run_name", b["name"]) not in names]
+    for b in cur["benchmarks"]:
+        b["baseline_date"] = date
+    base["benchmarks"] = kept + cur["benchmarks"]
+    with open(baseline, "w") as g:
+        json.dump(base, g, indent=2)
+        g.write("\n")
+    return len(names)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--suite", choices=sorted(SUITES), action="append", help="suite(s) to run (default all)")
@@ -94,7 +115,7 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.15, help="slower by more than this fraction flags")
     ap.add_argument("--baseline-dir", default=os.path.join(ROOT, "bench", "baseline"))
     ap.add_argument("--new", help="an existing result file to compare (with one --suite) instead of running")
-    ap.add_argument("--update", action="store_true", help="store this run as the baseline")
+    ap.add_argument("--update", action="store_true", help="store this run as the baseline (with --filter: only the entries it ran)")
     args = ap.parse_args()
     suites = args.suite or sorted(SUITES)
     if args.new and len(suites) != 1:
@@ -112,9 +133,13 @@ def main():
         baseline = os.path.join(args.baseline_dir, suite + ".json")
         if args.update:
             os.makedirs(args.baseline_dir, exist_ok=True)
-            with open(new) as f, open(baseline, "w") as g:
-                g.write(f.read())
-            print(f"baseline {baseline} updated")
+            if args.filter and os.path.exists(baseline):
+                merged = merge_baseline(baseline, new)
+                print(f"baseline {baseline}: {merged} benchmark(s) matching {args.filter!r} replaced or added")
+            else:
+                with open(new) as f, open(baseline, "w") as g:
+                    g.write(f.read())
+                print(f"baseline {baseline} updated")
             continue
         if not os.path.exists(baseline):
             print(f"{suite}: no baseline {baseline} yet (--update makes one)")

@@ -1,5 +1,6 @@
 #include "fluidised_bed.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -91,9 +92,26 @@ double fluidised_time() {
 
 Scene fluidised_bed_scene(FluidBed bed) { return fluidised_case(bed).scene; }
 
+double fluidised_skin(const Scene& scene) {
+  const char* v = std::getenv("WETBED_BENCH_SKIN");
+  if (!v) return scene.skin;
+  char* end = nullptr;
+  const double skin = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(skin > 0.0)) {
+    std::fprintf(stderr, "WETBED_BENCH_SKIN: expected a skin in m, > 0 (got %s)\n", v);
+    std::exit(2);
+  }
+  // The case's own skin written out (0.12e-3 for 0.1 d = 1.2000000000000002e-4) is the
+  // case's: no re-listing, the cached run's own trajectory.
+  return std::abs(skin - scene.skin) <= 1e-9 * scene.skin ? scene.skin : skin;
+}
+
 std::unique_ptr<Simulation> fluidised_muller(FluidBed bed, int threads) {
   const io::ResolvedCase rc = fluidised_case(bed);
-  auto sim = std::make_unique<Simulation>(rc.scene, fluidised_state(bed, rc), threads);
+  Scene scene = rc.scene;  // the cache holds the case's own skin; another one re-lists it
+  scene.skin = fluidised_skin(rc.scene);
+  auto sim = std::make_unique<Simulation>(scene, fluidised_state(bed, rc), threads);
+  if (scene.skin != rc.scene.skin) sim->refresh_forces();
   apply_bench_options(*sim);
   return sim;
 }

@@ -28,8 +28,13 @@ double fluidised_time();
 // from the bench's settled bed instead of runs/settle.
 Scene fluidised_bed_scene(FluidBed bed);
 
+// The neighbour skin the measured steps use: the case's, or $WETBED_BENCH_SKIN (m), for
+// the skin measurement of docs/performance.md on a bubbling bed (the cached state, made
+// with the case's skin, is then re-listed).
+double fluidised_skin(const Scene& scene);
+
 // A fresh simulation of the bubbling bed with `threads` threads (0 = all), from the cache
-// (made first when missing or stale).
+// (made first when missing or stale), with fluidised_skin().
 std::unique_ptr<Simulation> fluidised_muller(FluidBed bed, int threads);
 
 }  // namespace wetbed::bench

@@ -9,6 +9,8 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 
@@ -84,7 +86,8 @@ BENCHMARK(BM_CoupledStep)
 
 // 0.05 s of the bubbling bed (13500 particle steps, 500 gas steps), or one gas step for the
 // smoke test; {threads}. Counters: particle steps and bed seconds per wall second, the time
-// of a step by part (us_*), the contacts and bridges at the end.
+// of a step by part (us_*), the contacts and bridges at the end, the steps per rebuild and
+// the skin (WETBED_BENCH_SKIN).
 void BM_Fluidised(benchmark::State& state, FluidBed bed) {
   const int threads = static_cast<int>(state.range(0));
   auto sim = fluidised_muller(bed, threads);
@@ -94,14 +97,17 @@ void BM_Fluidised(benchmark::State& state, FluidBed bed) {
   const std::int64_t steps = gas_steps * sub;
   PhaseSeconds phases;
   Diagnostics d;
+  std::int64_t rebuilds = 0;
   for (auto _ : state) {
     state.PauseTiming();
     sim = fluidised_muller(bed, threads);
+    const std::int64_t rebuilds_before = sim->diagnostics().rebuilds;
     state.ResumeTiming();
     sim->advance(steps);
     state.PauseTiming();
     phases = sim->phase_seconds();
     d = sim->diagnostics();
+    rebuilds = d.rebuilds - rebuilds_before;
     state.ResumeTiming();
   }
   part_counters(state, phases.parts(), steps);
@@ -113,6 +119,9 @@ void BM_Fluidised(benchmark::State& state, FluidBed bed) {
   state.counters["threads"] = threads;
   state.counters["contacts"] = static_cast<double>(d.pair_contacts + d.wall_contacts);
   state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
+  state.counters["steps_per_rebuild"] =
+      static_cast<double>(steps) / static_cast<double>(std::max<std::int64_t>(rebuilds, 1));
+  state.counters["skin_mm"] = sim->scene().skin * 1e3;
 }
 #define WETBED_FLUIDISED(name, bed)          \
   BENCHMARK_CAPTURE(BM_Fluidised, name, bed) \

@@ -832,6 +832,34 @@ class Sweep(unittest.TestCase):
                 self.assertEqual(x.tobytes(), y.tobytes(), field)
 
 
+class CompareBaseline(unittest.TestCase):
+    """bench/compare.py --update with --filter replaces only the benchmarks the filtered run
+    has in the suite's baseline and keeps the others (a whole-suite baseline is hours of
+    the machine; one benchmark's is minutes)."""
+
+    def test_a_filtered_update_keeps_the_rest(self):
+        def bench(name, t):
+            return {"name": name + "_median", "run_name": name, "aggregate_name": "median", "real_time": t,
+                    "time_unit": "ms", "run_type": "aggregate"}
+        with tempfile.TemporaryDirectory() as tmp:
+            base = {"context": {"date": "old"}, "benchmarks": [bench("BM_A", 1.0), bench("BM_Fluidised/dry", 9.0)]}
+            new = {"context": {"date": "new"}, "benchmarks": [bench("BM_Fluidised/dry", 5.0),
+                                                               bench("BM_Fluidised/wet_1e4", 7.0)]}
+            with open(os.path.join(tmp, "gas.json"), "w") as f:
+                json.dump(base, f)
+            with open(os.path.join(tmp, "new.json"), "w") as f:
+                json.dump(new, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "compare.py"), "--suite", "gas",
+                                   "--new", os.path.join(tmp, "new.json"), "--filter", "BM_Fluidised", "--update",
+                                   "--baseline-dir", tmp], capture_output=True, text=True, timeout=60)
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            with open(os.path.join(tmp, "gas.json")) as f:
+                merged = json.load(f)
+        times = {b["run_name"]: (b["real_time"], b.get("baseline_date")) for b in merged["benchmarks"]}
+        self.assertEqual(times, {"BM_A": (1.0, None), "BM_Fluidised/dry": (5.0, "new"),
+                                 "BM_Fluidised/wet_1e4": (7.0, "new")})
+
+
 class StudyEstimate(unittest.TestCase):
     """bench/study_estimate.py: the study's wall time from made-up bed rates whose answer is
     known by hand."""
