@@ -37,10 +37,10 @@ void print_summary(const ResolvedCase& rc, const RunSummary& s, const std::strin
   fmt::print("wetbed run {}: {}\n", rc.name, s.status);
   if (!s.message.empty()) fmt::print("  error             {}\n", s.message);
   fmt::print("  simulated         {:.4f} s in {} steps of {:.4g} s\n", d.time, s.steps, sc.dt);
-  fmt::print("  wall time         {:.1f} s on {} threads: {:.3g} particle-steps/s\n", s.wall_seconds,
+  fmt::print("  wall time         {:.1f} s on {} {}: {:.3g} particle-steps/s\n", s.wall_seconds,
              s.threads == s.threads_start ? fmt::format("{}", s.threads)
                                           : fmt::format("{} then {}", s.threads_start, s.threads),
-             s.particle_steps_per_second);
+             s.threads == 1 && s.threads_start == 1 ? "thread" : "threads", s.particle_steps_per_second);
   fmt::print(
       "  memory            {:.1f} MB for the particles, pairs and cells ({:.0f} B per particle; "
       "the gas and the output not counted)\n",
