@@ -418,6 +418,17 @@ class PaperTable(unittest.TestCase):
     whose numbers are chosen against the paper's, each verdict is the one the rule gives
     (within two errors agrees; the seed spread stands in for a missing error)."""
 
+    def table(self, runs):
+        """paper_table.py's rows for these report objects, by (figure, case)."""
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "paper.json")
+            with open(path, "w") as f:
+                json.dump(runs, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), path],
+                                  capture_output=True, text=True, timeout=60)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        return {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+
     def test_verdicts_of_a_made_up_study(self):
         nan = float("nan")
         wet = {"wet_1e-5": (31.0, 1.0, 0.64, 0.91, -0.2), "wet_1e-4": (45.0, 1.0, 0.66, 0.93, 0.02),
@@ -467,14 +478,7 @@ class PaperTable(unittest.TestCase):
                  "pressure_drop_std_err": 4.7e-11, "profile_symmetry": 0.3, "vz_centre_minus_wall": 1e-9},
                 {"name": "wet_1e-4", "pressure_drop_mean": 180.2, "pressure_drop_std": 49.0,
                  "pressure_drop_std_err": 5.1}]
-        with tempfile.TemporaryDirectory() as tmp:
-            path = os.path.join(tmp, "paper.json")
-            with open(path, "w") as f:
-                json.dump(runs, f)
-            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), path],
-                                  capture_output=True, text=True, timeout=60)
-        self.assertEqual(proc.returncode, 0, proc.stderr)
-        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        rows = self.table(runs)
         std = "pressure-drop std (Pa)"
         self.assertIn("5.3e-09 (round-off) | differs: the bed is at rest", rows[(std, "wet_1e-3")])
         self.assertIn("no motion | differs: the bed is at rest", rows[("v_z profile shape", "wet_1e-3")])
@@ -487,14 +491,7 @@ class PaperTable(unittest.TestCase):
         runs = [{"name": "wet_1e-5", "pressure_drop_mean": 184.0, "pressure_drop_std": 32.8, "u_mf": 0.400},
                 {"name": "wet_1e-4", "pressure_drop_mean": 180.2, "pressure_drop_std": 49.0, "u_mf": 0.472},
                 {"name": "wet_1e-3", "pressure_drop_mean": 606.3, "pressure_drop_std": 5.3e-9, "u_mf": None}]
-        with tempfile.TemporaryDirectory() as tmp:
-            path = os.path.join(tmp, "paper.json")
-            with open(path, "w") as f:
-                json.dump(runs, f)
-            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), path],
-                                  capture_output=True, text=True, timeout=60)
-        self.assertEqual(proc.returncode, 0, proc.stderr)
-        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        rows = self.table(runs)
         self.assertIn("| 32.8 / 49 / at rest | agrees over the others (1e-3 at rest) |",
                       rows[("pressure-drop std rises with V*", "wet")])
         self.assertIn("| 0.4 / 0.472 / none | differs over the others (1e-3 gives none) |",
