@@ -25,17 +25,22 @@ STUDY = [("wet_1e-4", "wet_1e4", 25.0), ("dry_u0.9", "dry", 15.0), ("wet_1e-5", 
 
 
 def rates(path):
-    """{(bed, threads): median bed seconds per wall second}."""
+    """{(bed, threads): median bed seconds per wall second}: of the repetitions, or where a
+    file holds aggregates only (bench/compare.py's runs, the baselines), their median."""
     with open(path) as f:
         runs = json.load(f)["benchmarks"]
-    seen = {}
+    seen, medians = {}, {}
     for b in runs:
-        if b.get("run_type") == "aggregate":
+        m = re.match(r"BM_Fluidised/(\w+)/threads:(\d+)", b.get("run_name", b["name"]))
+        if not m or "bed_s_per_s" not in b:
             continue
-        m = re.match(r"BM_Fluidised/(\w+)/threads:(\d+)", b["name"])
-        if m and "bed_s_per_s" in b:
-            seen.setdefault((m.group(1), int(m.group(2))), []).append(b["bed_s_per_s"])
-    return {k: statistics.median(v) for k, v in seen.items()}
+        key = (m.group(1), int(m.group(2)))
+        if b.get("run_type") != "aggregate":
+            seen.setdefault(key, []).append(b["bed_s_per_s"])
+        elif b.get("aggregate_name") == "median":
+            medians[key] = b["bed_s_per_s"]
+    out = {k: statistics.median(v) for k, v in seen.items()}
+    return {**{k: v for k, v in medians.items() if k not in out}, **out}
 
 
 def two_at_once(cases):

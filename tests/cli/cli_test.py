@@ -861,12 +861,18 @@ class StudyEstimate(unittest.TestCase):
     """bench/study_estimate.py: the study's wall time from made-up bed rates whose answer is
     known by hand."""
 
-    def estimate(self, rates):
+    def estimate(self, rates, aggregates=False):
+        def entries(name, r):
+            if not aggregates:
+                return [{"name": name, "bed_s_per_s": r}]
+            # compare.py's form: aggregates only, the median the one to read.
+            return [{"name": f"{name}_{a}", "run_name": name, "run_type": "aggregate", "aggregate_name": a,
+                     "bed_s_per_s": v} for a, v in (("mean", 9.0), ("median", r), ("stddev", 1.0))]
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "fluid.json")
             with open(path, "w") as f:
-                json.dump({"benchmarks": [{"name": f"BM_Fluidised/{bed}/threads:{t}", "bed_s_per_s": r}
-                                          for bed, pair in rates.items() for t, r in zip((1, 2), pair)]}, f)
+                json.dump({"benchmarks": [e for bed, pair in rates.items() for t, r in zip((1, 2), pair)
+                                          for e in entries(f"BM_Fluidised/{bed}/threads:{t}", r)]}, f)
             proc = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "study_estimate.py"), path],
                                   capture_output=True, text=True)
         self.assertEqual(proc.returncode, 0, proc.stderr)
@@ -888,6 +894,11 @@ class StudyEstimate(unittest.TestCase):
                                   "wet_1e3": (1e-3, 1e-3)})
         self.assertAlmostEqual(one, 105.0 / 1e-3 / 3600, places=1)
         self.assertAlmostEqual(two, 65.0 / 1e-3 / 3600, places=1)
+
+    def test_a_baseline_of_aggregates(self):
+        # bench/compare.py keeps aggregates only: their medians are the rates.
+        rates = {b: (1e-3, 2e-3) for b in ("dry", "wet_1e5", "wet_1e4", "wet_1e3")}
+        self.assertEqual(self.estimate(rates, aggregates=True), self.estimate(rates))
 
 class Convergence(unittest.TestCase):
     """`wetbed convergence` over the time step of the wet sphere-wall impact."""
