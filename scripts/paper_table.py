@@ -14,8 +14,8 @@ is the error of a figure the report gives without one (the mixing time, the prof
 figures), and is added in quadrature to the error of one that has it; without either
 the figure is compared by its difference alone. The orderings with V* compare the values
 alone, over the runs that have the figure (a bed at rest has no fluctuation to order), and
-name the runs left out. A run whose pressure drop does not fluctuate (a bed at rest) differs in its std
-and profile shape as such, not by a count of errors. The runs are matched to the paper's
+name the runs left out. A run whose pressure drop does not fluctuate (a bed at rest)
+differs in its std and profile shape as such, not by a count of errors. The runs are matched to the paper's
 cases by their report names (the case files' names: wet_1e-4, dry_u0.9, ...). The paper's numbers carry no error of
 their own. A case missing from the report leaves its rows as "not run".
 """
