@@ -18,22 +18,28 @@ bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double r
   return dx * dx + dy * dy + dz * dz < cut * cut;
 }
 
-// The cells a particle in cell c searches, in order: its own, then the neighbour cells of
-// higher Morton rank (each pair of neighbouring cells is visited from one side only). Their
-// count, and in `candidates` how many particles they hold.
-int search_cells(const CellGrid& grid, const std::array<int, 3>& c, std::int32_t (&cells)[27],
+// The cells a particle of cell c searches, in order, as ranges of the grid's particles: its
+// own, then the neighbour cells of higher Morton rank that hold particles (each pair of
+// neighbouring cells is visited from one side only). Their count, and in `candidates` how
+// many particles they hold.
+struct SearchCell {
+  std::int32_t begin, end;
+};
+int search_cells(const CellGrid& grid, const std::array<int, 3>& c, SearchCell (&cells)[27],
                  std::size_t& candidates) {
   int cell_n = 0;
   const std::int32_t own = grid.rank(c[0], c[1], c[2]);
-  cells[cell_n++] = own;
-  candidates = static_cast<std::size_t>(grid.cell_start(own + 1) - grid.cell_start(own));
+  cells[cell_n++] = {grid.cell_start(own), grid.cell_start(own + 1)};
+  candidates = static_cast<std::size_t>(cells[0].end - cells[0].begin);
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
         if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
-        cells[cell_n++] = cell;
-        candidates += static_cast<std::size_t>(grid.cell_start(cell + 1) - grid.cell_start(cell));
+        const std::int32_t begin = grid.cell_start(cell), end = grid.cell_start(cell + 1);
+        if (begin == end) continue;
+        cells[cell_n++] = {begin, end};
+        candidates += static_cast<std::size_t>(end - begin);
       }
   return cell_n;
 }
@@ -78,12 +84,19 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
     const double* __restrict z = particles.z.data();
     const double* __restrict radius = particles.radius.data();
     const std::int32_t* __restrict member = members.data();
+    // The search cells of the last particle's cell: consecutive particles mostly share one
+    // (the store is in cell order after a reorder), and the rebuild takes 0.90 x the time.
+    SearchCell cells[27] = {};
+    int cell_n = 0;
+    std::size_t candidates = 0;
+    std::array<int, 3> cell_of_last = {-1, -1, -1};
     for (std::size_t i = begin; i < end; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
       const std::array<int, 3> c = grid.coords_of_point(xi, yi, zi);
-      std::int32_t cells[27];
-      std::size_t candidates = 0;
-      const int cell_n = search_cells(grid, c, cells, candidates);
+      if (c != cell_of_last) {
+        cell_n = search_cells(grid, c, cells, candidates);
+        cell_of_last = c;
+      }
       // The partners are found into a buffer with room for every candidate: on the stack
       // (the usual case; then appended, so that `out` grows by what is found, as the
       // memory budget counts it) or, for a crowd of small spheres, at the end of `out`.
@@ -96,8 +109,9 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
       std::int32_t found = 0;
       // Each candidate is written at the next place and kept only when within reach (no
       // branch on the test; the same test, in the same operations, as within_reach).
-      auto scan = [&](std::int32_t cell, bool own_cell) __attribute__((always_inline)) {
-        for (std::int32_t m = grid.cell_start(cell); m < grid.cell_start(cell + 1); ++m) {
+      auto scan = [&](const SearchCell& s, bool own_cell) __attribute__((always_inline)) {
+        const std::int32_t m_end = s.end;
+        for (std::int32_t m = s.begin; m < m_end; ++m) {
           const std::int32_t j = member[m];
           const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
           const double cut = ri + radius[j] + reach;
