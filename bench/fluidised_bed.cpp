@@ -106,10 +106,28 @@ double fluidised_skin(const Scene& scene) {
   return std::abs(skin - scene.skin) <= 1e-9 * scene.skin ? scene.skin : skin;
 }
 
+double fluidised_dt(const Scene& scene) {
+  const char* v = std::getenv("WETBED_BENCH_DT");
+  if (!v) return scene.dt;
+  char* end = nullptr;
+  const double dt = std::strtod(v, &end);
+  const double ratio = scene.gas.dt / dt;
+  if (end == v || *end != '\0' || !(dt > 0.0) || !(ratio >= 1.0) ||
+      std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    std::fprintf(stderr, "WETBED_BENCH_DT: expected a particle step in s dividing gas.dt = %g s (got %s)\n",
+                 scene.gas.dt, v);
+    std::exit(2);
+  }
+  // The case's own step written out is the case's.
+  return std::abs(dt - scene.dt) <= 1e-9 * scene.dt ? scene.dt : scene.gas.dt / std::round(ratio);
+}
+
 std::unique_ptr<Simulation> fluidised_muller(FluidBed bed, int threads) {
   const io::ResolvedCase rc = fluidised_case(bed);
   Scene scene = rc.scene;  // the cache holds the case's own skin; another one re-lists it
   scene.skin = fluidised_skin(rc.scene);
+  scene.dt = fluidised_dt(rc.scene);
+  scene.gas.substeps = static_cast<int>(std::round(scene.gas.dt / scene.dt));
   auto sim = std::make_unique<Simulation>(scene, fluidised_state(bed, rc), threads);
   if (scene.skin != rc.scene.skin) sim->refresh_forces();
   apply_bench_options(*sim);

@@ -33,8 +33,14 @@ Scene fluidised_bed_scene(FluidBed bed);
 // with the case's skin, is then re-listed).
 double fluidised_skin(const Scene& scene);
 
+// The particle step the measured steps use: the case's, or $WETBED_BENCH_DT (s, dividing
+// gas.dt into a whole number of steps), for the time-step study of docs/accuracy.md: the
+// cached state, made with the case's step, carries on with this one (its clock, steps x
+// dt, then reads another time, all within the case's full inflow).
+double fluidised_dt(const Scene& scene);
+
 // A fresh simulation of the bubbling bed with `threads` threads (0 = all), from the cache
-// (made first when missing or stale), with fluidised_skin().
+// (made first when missing or stale), with fluidised_skin() and fluidised_dt().
 std::unique_ptr<Simulation> fluidised_muller(FluidBed bed, int threads);
 
 }  // namespace wetbed::bench
