@@ -85,7 +85,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
     const double* __restrict radius = particles.radius.data();
     const std::int32_t* __restrict member = members.data();
     // The search cells of the last particle's cell: consecutive particles mostly share one
-    // (the store is in cell order after a reorder), and the rebuild takes 0.90 x the time.
+    // (the store is in cell order after a reorder).
     SearchCell cells[27] = {};
     int cell_n = 0;
     std::size_t candidates = 0;
