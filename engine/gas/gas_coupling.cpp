@@ -1,5 +1,7 @@
 #include "engine/gas/gas_coupling.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -90,17 +92,21 @@ void GasCoupling::sort_by_layers() {
   const Sort sorts[3] = {{&eps_layers_, grid_.n[2], &Stencil::eps},
                          {&cell_layers_, grid_.n[2], &Stencil::cell},
                          {&face_layers_, grid_.face_dims(2)[2], &Stencil::face}};
-  for (const Sort& so : sorts) {
+  // The three sorts write apart: one task each.
+  auto sort_one = [&](std::size_t s) {
+    const Sort& so = sorts[s];
     LayerLists& l = *so.lists;
+    std::vector<std::uint32_t>& cursor = cursor_[s];
     l.start.assign(static_cast<std::size_t>(so.layers) + 1, 0);
     for (const Stencil& st : stencils_) ++l.start[static_cast<std::size_t>((st.*so.axes)[2].m0) + 1];
     for (std::size_t k = 1; k < l.start.size(); ++k) l.start[k] += l.start[k - 1];
     l.index.resize(n);
-    cursor_.assign(l.start.begin(), l.start.end() - 1);
+    cursor.assign(l.start.begin(), l.start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      l.index[cursor_[static_cast<std::size_t>((stencils_[i].*so.axes)[2].m0)]++] =
+      l.index[cursor[static_cast<std::size_t>((stencils_[i].*so.axes)[2].m0)]++] =
           static_cast<std::uint32_t>(i);
-  }
+  };
+  tbb::parallel_invoke([&] { sort_one(0); }, [&] { sort_one(1); }, [&] { sort_one(2); });
 }
 
 // A particle reaches layer k from its lower corner's layer, k or k - 1.

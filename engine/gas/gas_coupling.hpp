@@ -116,8 +116,8 @@ class GasCoupling {
   // The particles by the z layer of the lower corner: of the void fraction's cells, of
   // the cell-centred rows (x and y faces), of the z faces.
   LayerLists eps_layers_, cell_layers_, face_layers_;
-  std::vector<std::uint32_t> cursor_;  // sort_by_layers' scratch
-  std::vector<double> solid_volume_;   // per cell, m^3
+  std::array<std::vector<std::uint32_t>, 3> cursor_;  // sort_by_layers' scratch, one per sort
+  std::vector<double> solid_volume_;                  // per cell, m^3
   std::vector<Vec3> block_drag_;
   std::vector<double> eps_start_, eps_end_;  // sub-stepping buffers
   FaceFields u_mean_, grad_p_mean_;

@@ -1,5 +1,7 @@
 #include "engine/gas/gas_solver.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -105,6 +107,20 @@ double GasSolver::face_value(int a, std::array<int, 3> idx, int b, int s, double
   return no_slip ? -self : self;
 }
 
+// D = rho eps/dt + A on the free faces: the part of each momentum row that is diagonal by
+// nature (time and drag). The pressure correction uses it; with the viscous diagonal in it
+// the correction overshoots (SIMPLE without relaxation) once dt exceeds the viscous time of
+// a cell.
+void GasSolver::time_and_drag_diagonal(double dt) {
+  const double rho = gas_.density;
+  for (int a = 0; a < 3; ++a)
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      if (row_of_face_[a][static_cast<std::size_t>(f)] < 0) return;
+      const std::size_t fs = static_cast<std::size_t>(f);
+      momentum_diag_[a][fs] = rho * face_eps(eps, a, idx) / dt + drag_a[a][fs];
+    });
+}
+
 void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   const double rho = gas_.density, mu = gas_.viscosity;
   const auto& n = grid_.n;
@@ -113,8 +129,10 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   std::vector<double>& diag = m.diag();
   std::vector<double>& coef = m.coef();
   const std::size_t rows = face_of_row_[a].size();
-  rhs_.resize(static_cast<Eigen::Index>(rows));
-  x_.resize(static_cast<Eigen::Index>(rows));
+  SparseSpd::Vector& rhs_a = rhs_[a];
+  SparseSpd::Vector& x_a = x_[a];
+  rhs_a.resize(static_cast<Eigen::Index>(rows));
+  x_a.resize(static_cast<Eigen::Index>(rows));
   std::size_t e = 0;
   grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
     const int r = row_of_face_[a][static_cast<std::size_t>(f)];
@@ -122,10 +140,6 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
     const std::size_t fs = static_cast<std::size_t>(f);
     const double ef = face_eps(eps, a, idx);
     const double uf = u[a][fs];
-    // The pressure correction uses the part of the row that is diagonal by nature (time
-    // and drag); with the viscous diagonal in it the correction overshoots (SIMPLE
-    // without relaxation) once dt exceeds the viscous time of a cell.
-    momentum_diag_[a][fs] = rho * ef / dt + drag_a[a][fs];
     double d = momentum_diag_[a][fs];
     double rhs = rho * ef * uf / dt + drag_b[a][fs] + ef * rho * gravity_[a] - ef * grad_p[a][fs];
 
@@ -176,13 +190,13 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
         }
       }
     diag[static_cast<std::size_t>(r)] = d;
-    rhs_[r] = rhs;
-    x_[r] = uf;
+    rhs_a[r] = rhs;
+    x_a[r] = uf;
   });
-  ok = m.solve(rhs_, x_, gas_.tolerance, gas_.max_iterations, stats) && ok;
+  ok = m.solve(rhs_a, x_a, gas_.tolerance, gas_.max_iterations, stats) && ok;
   u_star_[a] = u[a];  // fixed faces keep their values
   for (std::size_t r = 0; r < rows; ++r)
-    u_star_[a][static_cast<std::size_t>(face_of_row_[a][r])] = x_[static_cast<Eigen::Index>(r)];
+    u_star_[a][static_cast<std::size_t>(face_of_row_[a][r])] = x_a[static_cast<Eigen::Index>(r)];
 }
 
 std::vector<double> GasSolver::continuity_residual(double dt, double superficial_velocity) const {
@@ -205,15 +219,14 @@ std::vector<double> GasSolver::continuity_residual(double dt, double superficial
   return res;
 }
 
-void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats& stats, bool& ok) {
+// The variable-coefficient Poisson matrix, K = eps^2/D on a free face (how much the face
+// flux eps u answers to grad phi), factorised.
+void GasSolver::factorise_pressure() {
   const auto& n = grid_.n;
   const auto& h = grid_.h;
-  const std::vector<double> div = continuity_residual(dt, superficial_velocity);
   std::vector<double>& diag = pressure_.diag();
   std::vector<double>& coef = pressure_.coef();
-  SparseSpd::Vector rhs(grid_.cell_count());
   std::size_t e = 0;
-  // K = eps^2/D on a free face: how much the face flux eps u answers to grad phi.
   auto conductance = [&](int a, const std::array<int, 3>& q) {
     const std::size_t f = static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]));
     const double ef = face_eps(eps, a, q);
@@ -236,10 +249,18 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
       if (grid_.free_face(a, idx[a])) d += conductance(a, idx) / (h[a] * h[a]);
     }
     diag[static_cast<std::size_t>(c)] = d;
-    rhs[c] = -div[static_cast<std::size_t>(c)];
   });
+  pressure_.factorise();  // a failure shows in project()'s solve
+}
+
+void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats& stats, bool& ok) {
+  const auto& n = grid_.n;
+  const auto& h = grid_.h;
+  const std::vector<double> div = continuity_residual(dt, superficial_velocity);
+  SparseSpd::Vector rhs(grid_.cell_count());
+  for (std::size_t c = 0; c < div.size(); ++c) rhs[static_cast<Eigen::Index>(c)] = -div[c];
   phi_.setZero();
-  ok = pressure_.solve(rhs, phi_, gas_.tolerance, gas_.max_iterations, stats) && ok;
+  ok = pressure_.solve_factorised(rhs, phi_, gas_.tolerance, gas_.max_iterations, stats) && ok;
   for (int a = 0; a < 3; ++a)
     grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
       if (!grid_.free_face(a, idx[a])) return;
@@ -274,11 +295,16 @@ GasStepStats GasSolver::step(double dt, double superficial_velocity) {
   set_inflow(superficial_velocity);
   // Every component's convection sees u^n: the predictions go to u_star_ and replace u
   // once all three are solved.
+  time_and_drag_diagonal(dt);
+  std::array<LinearSolveStats, 3> ms;
+  std::array<bool, 3> predicted{true, true, true};
+  tbb::parallel_invoke([&] { predict(0, dt, ms[0], predicted[0]); },
+                       [&] { predict(1, dt, ms[1], predicted[1]); },
+                       [&] { predict(2, dt, ms[2], predicted[2]); }, [&] { factorise_pressure(); });
   for (int a = 0; a < 3; ++a) {
-    LinearSolveStats ls;
-    predict(a, dt, ls, st.converged);
-    st.momentum_iterations += ls.iterations;
-    st.momentum_residual = std::max(st.momentum_residual, ls.residual);
+    st.converged = st.converged && predicted[static_cast<std::size_t>(a)];
+    st.momentum_iterations += ms[static_cast<std::size_t>(a)].iterations;
+    st.momentum_residual = std::max(st.momentum_residual, ms[static_cast<std::size_t>(a)].residual);
   }
   for (int a = 0; a < 3; ++a) u[a].swap(u_star_[a]);
   LinearSolveStats ls;

@@ -74,7 +74,12 @@ class GasSolver {
   void build_patterns();
   void set_inflow(double superficial_velocity);
   double face_value(int a, std::array<int, 3> idx, int b, int s, double self) const;
+  // The step's parts. D of every free face first; then the three predictions and the
+  // pressure matrix (it needs eps and D, not u*) run as four tasks that write apart, so the
+  // bits are those of any order; project() then solves with the factorised matrix.
+  void time_and_drag_diagonal(double dt);
   void predict(int a, double dt, LinearSolveStats& stats, bool& ok);
+  void factorise_pressure();
   void project(double dt, double superficial_velocity, LinearSolveStats& stats, bool& ok);
   void update_pressure_gradient();
 
@@ -89,7 +94,8 @@ class GasSolver {
   std::array<std::vector<double>, 3> momentum_diag_;  // D = rho eps/dt + A per face (0 on fixed faces)
   SparseSpd pressure_;
   std::array<std::vector<double>, 3> u_star_;  // predicted velocities (reused buffers)
-  SparseSpd::Vector rhs_, x_, phi_;
+  std::array<SparseSpd::Vector, 3> rhs_, x_;   // each component's system
+  SparseSpd::Vector phi_;
 };
 
 }  // namespace wetbed

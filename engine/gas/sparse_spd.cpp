@@ -58,28 +58,43 @@ void SparseSpd::refill() {
   }
 }
 
-bool SparseSpd::solve(const Vector& b, Vector& x, double tolerance, int max_iterations,
-                      LinearSolveStats& stats) {
+bool SparseSpd::factorise() {
   refill();
+  if (direct_) {
+    ldlt_->factorize(a_);
+    factorised_ok_ = ldlt_->info() == Eigen::Success;
+  } else {
+    cg_->compute(a_);
+    factorised_ok_ = true;
+  }
+  return factorised_ok_;
+}
+
+bool SparseSpd::solve_factorised(const Vector& b, Vector& x, double tolerance, int max_iterations,
+                                 LinearSolveStats& stats) {
   stats = LinearSolveStats{};
   const double b_norm = b.norm();
   if (b_norm == 0.0) {
     x.setZero();
     return true;
   }
+  if (!factorised_ok_) return false;
   if (direct_) {
-    ldlt_->factorize(a_);
-    if (ldlt_->info() != Eigen::Success) return false;
     x = ldlt_->solve(b);
   } else {
     cg_->setTolerance(tolerance);
     cg_->setMaxIterations(max_iterations);
-    cg_->compute(a_);
     x = cg_->solveWithGuess(b, x);
     stats.iterations = static_cast<int>(cg_->iterations());
   }
   stats.residual = (b - a_ * x).norm() / b_norm;
   return std::isfinite(stats.residual) && (direct_ || stats.residual <= 10.0 * tolerance);
+}
+
+bool SparseSpd::solve(const Vector& b, Vector& x, double tolerance, int max_iterations,
+                      LinearSolveStats& stats) {
+  factorise();
+  return solve_factorised(b, x, tolerance, max_iterations, stats);
 }
 
 }  // namespace wetbed

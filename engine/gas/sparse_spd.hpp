@@ -38,6 +38,13 @@ class SparseSpd {
   // Writes the refilled values into the matrix and solves A x = b (x holds the initial
   // guess for the iterative solvers). Returns false if the solver failed.
   bool solve(const Vector& b, Vector& x, double tolerance, int max_iterations, LinearSolveStats& stats);
+  // The same in two parts, so that the matrix can be prepared while b is still being made:
+  // factorise() refills and factorises (LDL^T) or sets up the preconditioner (CG); returns
+  // false if the factorisation failed. solve_factorised() then solves with it (nothing may
+  // refill the values in between); the two give the bits of solve().
+  bool factorise();
+  bool solve_factorised(const Vector& b, Vector& x, double tolerance, int max_iterations,
+                        LinearSolveStats& stats);
 
   const Matrix& matrix() const { return a_; }
 
@@ -52,6 +59,7 @@ class SparseSpd {
   Matrix a_;
   std::unique_ptr<Eigen::SimplicialLDLT<Matrix>> ldlt_;
   std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper>> cg_;
+  bool factorised_ok_ = false;
 };
 
 }  // namespace wetbed
