@@ -10,18 +10,38 @@ Each case's bed time divided by its bed's rate (bed seconds per wall second): th
 at the dry bed's rate (U = 0.6 m/s is taken at the 0.9 m/s bed's: a quieter bed costs no
 more), each wet case at its V*'s. Two ways to spend two cores: one case at a time on two
 threads, or two cases at once on one thread each (`wetbed sweep --jobs 2 --threads 2`: in
-the sweep's order, the last run left alone on both threads). Medians over repetitions when
-the file has them.
+the sweep's order, the last run left alone on both threads). The cases, their order and
+their run.duration come from the sweep file (--sweep). Medians over repetitions when the
+file has them.
 """
 import argparse
 import json
+import os
 import re
 import statistics
 import sys
+import tomllib
 
-# (case, bed, bed seconds): paper.sweep.toml's cases in its order and their run.duration.
-STUDY = [("wet_1e-4", "wet_1e4", 25.0), ("dry_u0.9", "dry", 15.0), ("wet_1e-5", "wet_1e5", 25.0),
-         ("dry_u0.6", "dry", 15.0), ("wet_1e-3", "wet_1e3", 25.0)]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def study(sweep_path):
+    """[(case, bed, bed seconds)]: the sweep's cases in its order, each with the benchmark
+    bed that stands for it (a dry case: the dry bed; a wet one: its V*'s) and its
+    run.duration."""
+    with open(sweep_path, "rb") as f:
+        sweep = tomllib.load(f)["sweep"]
+    out = []
+    for name in sweep["cases"]:
+        with open(os.path.join(os.path.dirname(sweep_path), name), "rb") as f:
+            case = tomllib.load(f)
+        stem = os.path.splitext(os.path.basename(name))[0]
+        m = re.fullmatch(r"wet_1e-(\d)", stem)
+        bed = f"wet_1e{m.group(1)}" if m else "dry" if stem.startswith("dry") else None
+        if bed is None:
+            sys.exit(f"{sweep_path}: case {name}: no benchmark bed stands for it (dry_* or wet_1e-N)")
+        out.append((stem, bed, float(case["run"]["duration"])))
+    return out
 
 
 def rates(path):
@@ -67,13 +87,15 @@ def two_at_once(cases):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("json", help="wetbed_gas_bench --benchmark_out file with BM_Fluidised")
+    ap.add_argument("--sweep", default=os.path.join(ROOT, "cases", "muller", "paper.sweep.toml"),
+                    help="the study's sweep file (default: cases/muller/paper.sweep.toml)")
     args = ap.parse_args()
     r = rates(args.json)
     if not r:
         sys.exit(f"{args.json}: no BM_Fluidised results with bed_s_per_s")
     total = {1: [], 2: []}
     print(f"{'case':10} {'bed s':>6} {'1T bed s/s':>11} {'2T bed s/s':>11} {'2T h':>6}")
-    for case, bed, seconds in STUDY:
+    for case, bed, seconds in study(args.sweep):
         row = [f"{case:10} {seconds:6.1f}"]
         for t in (1, 2):
             rate = r.get((bed, t))

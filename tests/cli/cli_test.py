@@ -886,14 +886,15 @@ class StudyEstimate(unittest.TestCase):
         one, two = self.estimate({b: (1e-3, 2e-3) for b in ("dry", "wet_1e5", "wet_1e4", "wet_1e3")})
         self.assertAlmostEqual(one, 105.0 / 2e-3 / 3600, places=2)
         self.assertAlmostEqual(two, one, places=2)
-        # No gain from a second thread (a wet case takes 25 ks, a dry one 15 ks on one or two):
-        # worker A takes wet_1e-4 (0-25 ks), then dry_u0.6 (25-40 ks); worker B dry_u0.9
-        # (0-15 ks), wet_1e-5 (15-40 ks); wet_1e-3 starts alone at 40 ks on both threads,
-        # which help nothing: 65 ks, against 105 ks one at a time.
+        # No gain from a second thread (a wet case takes 25 ks, a dry one 15 ks on one or two),
+        # in paper.sweep.toml's order: worker A takes wet_1e-3 (0-25 ks), then wet_1e-5
+        # (25-50 ks); worker B wet_1e-4 (0-25 ks), dry_u0.6 (25-40 ks), then dry_u0.9
+        # (40-55 ks), alone on both threads from 50 ks, which help nothing: 55 ks, against
+        # 105 ks one at a time.
         one, two = self.estimate({"dry": (1e-3, 1e-3), "wet_1e5": (1e-3, 1e-3), "wet_1e4": (1e-3, 1e-3),
                                   "wet_1e3": (1e-3, 1e-3)})
         self.assertAlmostEqual(one, 105.0 / 1e-3 / 3600, places=1)
-        self.assertAlmostEqual(two, 65.0 / 1e-3 / 3600, places=1)
+        self.assertAlmostEqual(two, 55.0 / 1e-3 / 3600, places=1)
 
     def test_a_baseline_of_aggregates(self):
         # bench/compare.py keeps aggregates only: their medians are the rates.
