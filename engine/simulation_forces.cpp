@@ -81,12 +81,14 @@ struct PairStores {
   __attribute__((always_inline)) bool contact(std::size_t k, const ContactLanes& L, std::size_t c) {
     counts.clamps += L.clamped[c] != 0.0;
     const bool touch = L.touch[c] != 0.0;
-    if (touch) {
-      const double r_small = std::min(L.r_i[c], L.r_j[c]);
-      if (-L.gap[c] > counts.worst.fraction * r_small)
-        counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
-    }
+    if (touch) guard(k, L, c);
     return touch;
+  }
+  // The overlap guard's record of touching lane c (pair k), taken in pair order.
+  __attribute__((always_inline)) void guard(std::size_t k, const ContactLanes& L, std::size_t c) {
+    const double r_small = std::min(L.r_i[c], L.r_j[c]);
+    if (-L.gap[c] > counts.worst.fraction * r_small)
+      counts.worst = {-L.gap[c] / r_small, static_cast<std::int64_t>(k)};
   }
   // The pair's flags and force once its bridge (if any) is known; both members marked live
   // where it touches or is bridged.
@@ -96,6 +98,62 @@ struct PairStores {
     force[k] = f;
     counts.live += fl != 0;
     if (fl != 0) {
+      mark(L.i[c]);
+      mark(L.j[c]);
+    }
+  }
+  // What store() and contact() do for each of a chunk's n lanes, with the bridges of B
+  // (bridge_lanes'), in passes over the lanes rather than lane by lane with a branch on
+  // each case: the counts (integers, so in any order) as vector code; then, in lane order,
+  // the touching lanes' guard, the bridged lanes' work (a sum that rounds, so in pair
+  // order, as lane by lane) and implicit lubrication, every lane's flags and force, and
+  // the live lanes' marks.
+  void bridged_chunk(const ContactLanes& L, std::size_t n, const BridgeLanes& B, double dt,
+                     ImplicitLubrication& lubrication) requires(Bridge::wet) {
+    constexpr std::size_t C = ContactLanes::C;
+    alignas(64) std::int64_t touch[C], bridged[C], live[C];
+    alignas(64) std::uint8_t fl[C];
+    const double h_min = bridge.c.h_min;
+    std::int64_t clamps = 0, formed = 0, ruptured = 0, alive = 0, below_h_min = 0, n_live = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::int64_t t = L.touch[c] != 0.0 ? 1 : 0;
+      const std::int64_t now = B.now[c], before = B.before[c];
+      clamps += L.clamped[c] != 0.0 ? 1 : 0;
+      formed += now & (before ^ 1);
+      ruptured += before & (now ^ 1);
+      alive += now;
+      below_h_min += now & (L.gap[c] < h_min ? 1 : 0);
+      touch[c] = t;
+      bridged[c] = now;
+      live[c] = t | now;
+      n_live += t | now;
+      fl[c] =
+          static_cast<std::uint8_t>((t != 0 ? pair_flag::contact : 0) | (now != 0 ? pair_flag::bridge : 0));
+    }
+    for (std::size_t c = n; c < C; ++c) touch[c] = bridged[c] = live[c] = 0;
+    counts.clamps += clamps;
+    counts.live += n_live;
+    counts.bridges.add_counts(formed, ruptured, alive, below_h_min);
+    alignas(64) std::int32_t lane[C];
+    const std::size_t n_touch = detail::flagged_lanes<C>(touch, lane);
+    for (std::size_t q = 0; q < n_touch; ++q) {
+      const auto c = static_cast<std::size_t>(lane[q]);
+      guard(L.k[c], L, c);
+    }
+    const std::size_t n_bridged = detail::flagged_lanes<C>(bridged, lane);
+    for (std::size_t q = 0; q < n_bridged; ++q) {
+      const auto c = static_cast<std::size_t>(lane[q]);
+      counts.bridges.add_work(B.capillary_power[c], B.viscous_power[c], dt);
+      if (bridge.implicit) lubrication.set(L.k[c], B.c_n[c], B.c_t[c]);
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::size_t k = L.k[c];
+      flags[k] = fl[c];
+      force[k] = PairForce{B.fx[c], B.fy[c], B.fz[c], B.tx[c], B.ty[c], B.tz[c]};
+    }
+    const std::size_t n_live_lanes = detail::flagged_lanes<C>(live, lane);
+    for (std::size_t q = 0; q < n_live_lanes; ++q) {
+      const auto c = static_cast<std::size_t>(lane[q]);
       mark(L.i[c]);
       mark(L.j[c]);
     }
@@ -137,23 +195,15 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) { out.apart(k); };
     if constexpr (Wet) {
       if (lanes_bridges) {
-        // The bridges tallied here in pair order.
+        // The bridges tallied here, chunk by chunk, in pair order.
         BridgeLanes B;
         contact_lanes<Wet>(
             args, begin, end, first, lanes, apart,
-            [&](const ContactLanes& L, std::size_t n) { bridge_lanes(bridge, L, n, flags, B); },
-            [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
-              const bool touch = out.contact(k, L, c);
-              const bool now = B.now[c] != 0;
-              counts.bridges.count(B.before[c] != 0, now);
-              if (now) {
-                counts.bridges.add(B.capillary_power[c], B.viscous_power[c], spring_dt, L.gap[c],
-                                   bridge.c.h_min);
-                if (bridge.implicit) lubrication_.set(k, B.c_n[c], B.c_t[c]);
-              }
-              const std::uint8_t fl = (touch ? pair_flag::contact : 0) | (now ? pair_flag::bridge : 0);
-              out.store(k, L, c, fl, PairForce{B.fx[c], B.fy[c], B.fz[c], B.tx[c], B.ty[c], B.tz[c]});
-            });
+            [&](const ContactLanes& L, std::size_t n) {
+              bridge_lanes(bridge, L, n, flags, B);
+              out.bridged_chunk(L, n, B, spring_dt, lubrication_);
+            },
+            [](std::size_t, const ContactLanes&, std::size_t) {});
         pair_out_.store(b, counts, Wet);
         return;
       }

@@ -28,10 +28,24 @@ struct BridgeTally {
     add(bf.capillary_power, bf.viscous_power, dt, h, h_min);
   }
   void add(double capillary_power, double viscous_power, double dt, double h, double h_min) {
-    capillary_work += dt * capillary_power;
-    viscous_work += dt * viscous_power;
+    add_work(capillary_power, viscous_power, dt);
     ++evaluations;
     h_min_clamps += h < h_min;
+  }
+  // The same for many bridges at once: count(before, now) of each and, for the `alive` of
+  // them that exist now (below_h_min of them at a gap below H_min), add()'s counts; their
+  // work goes to add_work one by one.
+  void add_counts(std::int64_t formed_now, std::int64_t ruptured_now, std::int64_t alive_now,
+                  std::int64_t below_h_min) {
+    formed += formed_now;
+    ruptured += ruptured_now;
+    alive += alive_now;
+    evaluations += alive_now;
+    h_min_clamps += below_h_min;
+  }
+  void add_work(double capillary_power, double viscous_power, double dt) {
+    capillary_work += dt * capillary_power;
+    viscous_work += dt * viscous_power;
   }
   // One more step of the same block: events and work add up, `alive` is replaced.
   void add_step(const BridgeTally& t) {
