@@ -21,9 +21,12 @@ The base commit is checked out as a git worktree in build/ab/<commit> and built 
 the release flags (Ninja, -DWETBED_NATIVE=ON: the release preset's), once; "new" is the
 current build (build/release: build it first). Beds are cached in $WETBED_BENCH_CACHE
 (default build/bench_cache) for new and in its ab-<commit>/ for the base (a cached bed
-names its case as resolved from its own tree). Results go to build/ab/<commit>-results/.
+names its case as resolved from its own tree); the protocol's settled bed and the bubbling
+beds (BM_Fluidised) are the new side's, copied there, so that both sides time the same
+beds. Results go to build/ab/<commit>-results/.
 """
 import argparse
+import glob
 import json
 import os
 import re
@@ -88,6 +91,17 @@ def share_protocol_bed(new_binary, new_cache, base_cache, new_env):
             shutil.copyfile(mine, os.path.join(base_cache, name))
 
 
+def share_fluidised_beds(new_cache, base_cache):
+    """Both sides time the bubbling beds (BM_Fluidised) from the new side's cached states,
+    as share_protocol_bed() does for the protocol: a base would otherwise make its own,
+    5-15 minutes a bed. A base whose case text differs (or older than the cache key's
+    source-line rule, bench/state_cache.hpp) does not take them and makes its own."""
+    for path in glob.glob(os.path.join(new_cache, "fluidised_*.checkpoint.h5")):
+        target = os.path.join(base_cache, os.path.basename(path))
+        if not os.path.isfile(target):
+            shutil.copyfile(path, target)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--base", required=True, help="the commit to compare against (e.g. HEAD~2, a tag)")
@@ -115,6 +129,8 @@ def main():
     for side, directory in (("base", os.path.join(cache, "ab-" + sha)), ("new", cache)):
         os.makedirs(directory, exist_ok=True)
         envs[side] = dict(os.environ, WETBED_BENCH_CACHE=directory)
+    if "wetbed_gas_bench" in binaries:
+        share_fluidised_beds(cache, os.path.join(cache, "ab-" + sha))
     if "wetbed_protocol_bench" in binaries:
         share_protocol_bed(os.path.join(args.new, "wetbed_protocol_bench"), cache,
                            os.path.join(cache, "ab-" + sha), envs["new"])

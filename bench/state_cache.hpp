@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -16,15 +17,26 @@
 
 namespace wetbed::bench {
 
+// A key without the resolved case's first line, which names the file it was read from:
+// the same case read from another checkout (bench/ab.py's worktree of the base) is the
+// same key.
+inline std::string_view without_source_line(std::string_view key) {
+  constexpr std::string_view head = "# wetbed resolved case:";
+  if (key.substr(0, head.size()) != head) return key;
+  const std::size_t end = key.find('\n');
+  return end == std::string_view::npos ? std::string_view() : key.substr(end + 1);
+}
+
 // The state in the checkpoint at `path` when it was made as `key` says (the checkpoint's
-// case text holds the key); otherwise make() runs the simulation there, and its state is
-// written to `path` and returned. `what` names the work in the message printed before it.
+// case text holds the key, compared without its source line); otherwise make() runs the
+// simulation there, and its state is written to `path` and returned. `what` names the
+// work in the message printed before it.
 template <class Make>
 StateArchive cached_state(const std::string& path, const std::string& key, const char* what, Make&& make) {
   if (std::filesystem::exists(path)) {
     try {
       io::Checkpoint c = io::read_checkpoint(path);
-      if (c.case_toml == key) return std::move(c.state);
+      if (without_source_line(c.case_toml) == without_source_line(key)) return std::move(c.state);
     } catch (const std::exception&) {
     }
   }
