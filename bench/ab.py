@@ -94,12 +94,14 @@ def share_protocol_bed(new_binary, new_cache, base_cache, new_env):
 def share_fluidised_beds(new_cache, base_cache):
     """Both sides time the bubbling beds (BM_Fluidised) from the new side's cached states,
     as share_protocol_bed() does for the protocol: a base would otherwise make its own,
-    5-15 minutes a bed. A base whose case text differs (or older than the cache key's
-    source-line rule, bench/state_cache.hpp) does not take them and makes its own."""
+    5-15 minutes a bed. A bed is copied when the base has none or an older one than the
+    new side's. A base whose case text differs (or older than the cache key's source-line
+    rule, bench/state_cache.hpp) does not take it and makes its own, which is then the
+    newer file and stays."""
     for path in glob.glob(os.path.join(new_cache, "fluidised_*.checkpoint.h5")):
         target = os.path.join(base_cache, os.path.basename(path))
-        if not os.path.isfile(target):
-            shutil.copyfile(path, target)
+        if not os.path.isfile(target) or os.path.getmtime(target) < os.path.getmtime(path):
+            shutil.copy2(path, target)
 
 
 def main():
