@@ -340,44 +340,72 @@ class Failures(unittest.TestCase):
             with h5py.File(os.path.join(d, "settle.h5"), "r") as f:
                 self.assertEqual(f["summary"].attrs["status"].decode().strip(), "failed")
 
+    # The checks of a killed run's file, run in a child process (a time limit can stop it):
+    # after SIGKILL the file still opens (read-only SWMR) and every record written before
+    # the kill is there. The time columns are the indexes: they grow only after the rest of
+    # their record is flushed, so wherever the kill fell (even mid-frame) every other array
+    # holds at least as many rows. argv: the file, the frames seen before the kill.
+    KILLED_FILE_CHECK = """
+import sys
+import h5py
+import numpy as np
+path, frames = sys.argv[1], int(sys.argv[2])
+def need(ok, what):
+    if not ok:
+        sys.exit(what)
+with h5py.File(path, "r", swmr=True) as f:
+    n = f["snapshots/time"].shape[0]
+    need(n >= frames, f"{n} snapshot times, {frames} seen before the kill")
+    for name in ("position", "velocity", "angular_velocity", "step"):
+        need(f["snapshots/" + name].shape[0] >= n, f"snapshots/{name} shorter than the times")
+    pos = f["snapshots/position"][n - 1]
+    need(pos.shape == (2000, 3), f"last snapshot's positions {pos.shape}")
+    need(bool(np.all(np.isfinite(pos))), "last snapshot's positions not finite")
+    records = len(f["timeseries/time"])
+    need(records > 3, f"{records} time-series records")
+    for name, column in f["timeseries"].items():
+        need(column.shape[0] >= records, f"timeseries/{name} shorter than the times")
+    need("summary" not in f, "a summary in a killed run's file")
+"""
+
     def test_killed_run_leaves_a_readable_file(self):
-        with tempfile.TemporaryDirectory() as d:
-            proc = subprocess.Popen([WETBED, "run", CASE, "--out", d, "--quiet",
-                                     "--set", "particles.count=2000",
-                                     "--set", "run.duration=5.0",
-                                     "--set", "output.snapshot_interval=0.002"],
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            path = os.path.join(d, "settle.h5")
-            frames = 0
-            deadline = time.time() + 120
-            while time.time() < deadline and frames < 3:
-                time.sleep(0.5)
-                if os.path.exists(path):
-                    try:
-                        with h5py.File(path, "r", swmr=True) as f:
-                            frames = f["snapshots/time"].shape[0]
-                    except (OSError, KeyError):
-                        pass
-            proc.send_signal(signal.SIGKILL)
-            proc.wait()
-            self.assertGreaterEqual(frames, 3, "the run did not write 3 snapshots in 120 s")
-            # After SIGKILL the file still opens (read-only SWMR) and every record
-            # written before the kill is there. The time columns are the indexes: they grow
-            # only after the rest of their record is flushed, so wherever the kill fell
-            # (even mid-frame) every other array holds at least as many rows.
-            with h5py.File(path, "r", swmr=True) as f:
-                n = f["snapshots/time"].shape[0]
-                self.assertGreaterEqual(n, frames)
-                for name in ("position", "velocity", "angular_velocity", "step"):
-                    self.assertGreaterEqual(f["snapshots/" + name].shape[0], n, name)
-                pos = f["snapshots/position"][n - 1]
-                self.assertEqual(pos.shape, (2000, 3))
-                self.assertTrue(np.all(np.isfinite(pos)))
-                records = len(f["timeseries/time"])
-                self.assertGreater(records, 3)
-                for name, column in f["timeseries"].items():
-                    self.assertGreaterEqual(column.shape[0], records, name)
-                self.assertNotIn("summary", f)
+        # A kill that lands while HDF5 writes a metadata entry can leave that entry torn;
+        # HDF5 1.10's SWMR reader then retries it with doubling sleeps, in effect forever
+        # (seen once in a fresh-clone run: the whole cli test stopped at its time limit).
+        # So the checks run with a time limit, and a file they cannot open within it is
+        # counted and the kill tried again: the test fails on a check that fails, or when
+        # three kills in a row leave such a file.
+        torn = 0
+        for _ in range(3):
+            with tempfile.TemporaryDirectory() as d:
+                proc = subprocess.Popen([WETBED, "run", CASE, "--out", d, "--quiet",
+                                         "--set", "particles.count=2000",
+                                         "--set", "run.duration=5.0",
+                                         "--set", "output.snapshot_interval=0.002"],
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                path = os.path.join(d, "settle.h5")
+                frames = 0
+                deadline = time.time() + 120
+                while time.time() < deadline and frames < 3:
+                    time.sleep(0.5)
+                    if os.path.exists(path):
+                        try:
+                            with h5py.File(path, "r", swmr=True) as f:
+                                frames = f["snapshots/time"].shape[0]
+                        except (OSError, KeyError):
+                            pass
+                proc.send_signal(signal.SIGKILL)
+                proc.wait()
+                self.assertGreaterEqual(frames, 3, "the run did not write 3 snapshots in 120 s")
+                try:
+                    check = subprocess.run([sys.executable, "-c", self.KILLED_FILE_CHECK, path, str(frames)],
+                                           capture_output=True, text=True, timeout=60)
+                except subprocess.TimeoutExpired:
+                    torn += 1
+                    continue
+                self.assertEqual(check.returncode, 0, check.stdout + check.stderr)
+                return
+        self.fail(f"{torn} killed runs in a row left a file HDF5 did not open within 60 s")
 
 
 SMALL_WET_BED = open(os.path.join(ROOT, "cases", "smoke", "small_wet_bed.toml")).read()
