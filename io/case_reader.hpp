@@ -105,6 +105,20 @@ class Reader {
     return v;
   }
 
+  // An optional free text: nullopt when absent (nothing written back); a present value
+  // must be a non-empty string.
+  std::optional<std::string> text(const std::string& key) {
+    known_.insert(key);
+    toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    auto v = n->value_exact<std::string>();
+    if (!v || v->empty()) {
+      fail(key, "must be a non-empty string");
+      return std::nullopt;
+    }
+    return v;
+  }
+
   std::optional<Vec3> vec3(const std::string& key, std::optional<Vec3> fallback, const char* unit) {
     known_.insert(key);
     toml::node* n = node(key);

@@ -121,6 +121,9 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   }
   bool is_auto = false;
   auto dt = r.real_or_auto("run.dt", "s", is_auto);
+  // Where a given step above t_c/10 was shown accurate for this case: it turns the
+  // warning into a note that cites it.
+  const auto evidence = r.text("run.dt_evidence");
   if (!physics_ok) return;
   if (is_auto) {
     s.dt = t_c / s.dt_factor;
@@ -144,10 +147,16 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   } else {
     out.notes.push_back(fmt::format("dt = {} s (given), t_c/{} of the fastest contact ({})",
                                     format_number(*dt), format_number(t_c / *dt), which));
-    if (*dt > t_c / 10.0)
+    if (*dt > t_c / 10.0 && evidence)
+      out.notes.push_back(
+          fmt::format("run.dt = {} s is above t_c/10 = {} s; its accuracy for this "
+                      "case (run.dt_evidence): {}",
+                      format_number(*dt), format_number(t_c / 10.0), *evidence));
+    else if (*dt > t_c / 10.0)
       out.warnings.push_back(
           fmt::format("run.dt = {} s is above t_c/10 = {} s: stable but inaccurate "
-                      "contacts; t_c/20 is recommended",
+                      "contacts; t_c/20 is recommended, or show this step accurate for the "
+                      "case (wetbed convergence) and cite it in run.dt_evidence",
                       format_number(*dt), format_number(t_c / 10.0)));
   }
 }

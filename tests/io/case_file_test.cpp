@@ -4,6 +4,7 @@
 
 #include "engine/liquid/bridge_model.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -141,6 +142,15 @@ TEST(CaseFile, RefusesATimeStepAboveTheStabilityBound) {
   const ResolvedCase rc = load_case_text(valid_case, "ok.toml", {"run.dt=1e-5"});
   ASSERT_EQ(rc.warnings.size(), 1u);
   EXPECT_NE(rc.warnings[0].find("above t_c/10"), std::string::npos);
+  // A case that cites where its step was shown accurate gets a note instead.
+  const ResolvedCase cited =
+      load_case_text(valid_case, "ok.toml", {"run.dt=1e-5", "run.dt_evidence=\"docs/accuracy.md\""});
+  EXPECT_TRUE(cited.warnings.empty());
+  EXPECT_TRUE(std::any_of(cited.notes.begin(), cited.notes.end(), [](const std::string& n) {
+    return n.find("above t_c/10") != std::string::npos && n.find("docs/accuracy.md") != std::string::npos;
+  }));
+  expect_refused({"run.dt_evidence=\"\""}, "run.dt_evidence", "must be a non-empty string");
+  expect_refused({"run.dt_evidence=3"}, "run.dt_evidence", "must be a non-empty string");
 }
 
 TEST(CaseFile, RefusesABoxTooSmallForTheParticles) {
