@@ -526,6 +526,42 @@ class PaperTable(unittest.TestCase):
                       rows[("U_mf falls with V*", "wet")])
 
 
+class CompareSteps(unittest.TestCase):
+    """scripts/compare_steps.py sets one study beside others: on made-up reports each
+    difference is over the two errors in quadrature, beyond 2 marked, and a bed at rest is
+    compared by its differences."""
+
+    def test_sigmas_and_a_bed_at_rest(self):
+        a = [{"name": "dry", "pressure_drop_std": 13.2, "pressure_drop_std_err": 0.1,
+              "bed_height_mean": 38.0, "bed_height_mean_err": 0.3, "mixing_time": 4.3},
+             {"name": "plug", "pressure_drop_mean": 606.3, "pressure_drop_mean_err": 1e-9,
+              "pressure_drop_std": 0.0, "bed_height_mean": 118.23}]
+        b = [{"name": "dry", "pressure_drop_std": 13.5, "pressure_drop_std_err": 0.1,
+              "bed_height_mean": 38.1, "bed_height_mean_err": 0.4, "mixing_time": 4.6},
+             {"name": "plug", "pressure_drop_mean": 604.4, "pressure_drop_mean_err": 1e-9,
+              "pressure_drop_std": 0.0, "bed_height_mean": 118.22}]
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, body in (("a.json", a), ("b.json", b)):
+                paths.append(os.path.join(tmp, name))
+                with open(paths[-1], "w") as f:
+                    json.dump(body, f)
+            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_steps.py"),
+                                   "A=" + paths[0], "B=" + paths[1]], capture_output=True, text=True, timeout=60)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
+        # (13.5 - 13.2) / hypot(0.1, 0.1) = 2.1: beyond 2; (38.1 - 38.0) / 0.5 = 0.2.
+        self.assertIn("| +2.1 **>** |", rows[("dry", "pressure drop std (Pa)")])
+        self.assertIn("| +0.2 |", rows[("dry", "bed height (mm)")])
+        self.assertIn("| 4.30 | 4.60 | - |", rows[("dry", "mixing time (s)")])  # no error: values only
+        self.assertIn("difference -1.90", rows[("plug (at rest)", "pressure drop (Pa)")])
+        self.assertNotIn(("plug (at rest)", "pressure drop std (Pa)"), rows)
+        self.assertIn("1 of 2 differences with an error beyond 2 sigma.", proc.stdout)
+        bad = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_steps.py"), "A=" + paths[0]],
+                             capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(bad.returncode, 0)
+
+
 class Film(unittest.TestCase):
     """scripts/animate.py renders a run's snapshots as a film: three frames of a
     small wet gas run, as MP4 where ffmpeg is installed and as GIF always."""
