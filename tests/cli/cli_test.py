@@ -441,6 +441,20 @@ class ReportJson(unittest.TestCase):
         self.assertIn("pressure_drop_std_err", after)  # and the new figures beside them
 
 
+def script_on_reports(script, reports):
+    """Runs scripts/SCRIPT on made-up report files: each (prefix, objects) becomes a JSON file,
+    passed as the argument PREFIX + path (a prefix ending in a letter is an option before it)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        args = []
+        for k, (prefix, body) in enumerate(reports):
+            path = os.path.join(tmp, f"report{k}.json")
+            with open(path, "w") as f:
+                json.dump(body, f)
+            args += [prefix, path] if prefix[-1:].isalpha() else [prefix + path]
+        return subprocess.run([sys.executable, os.path.join(ROOT, "scripts", script)] + args,
+                              capture_output=True, text=True, timeout=60)
+
+
 class PaperTable(unittest.TestCase):
     """scripts/paper_table.py sets report figures beside the paper's: on a made-up report
     whose numbers are chosen against the paper's, each verdict is the one the rule gives
@@ -468,14 +482,7 @@ class PaperTable(unittest.TestCase):
                   "dominant_frequency_long_err": 0.5},
                  {"name": "dry_u0.6", "theta_zz_mean": 0.01}]
         seeds = [{"name": "wet_1e-4", "mixing_time": 3.2, "pressure_drop_std": 49.0}]
-        with tempfile.TemporaryDirectory() as tmp:
-            paths = []
-            for name, body in (("paper.json", runs), ("seeds.json", seeds)):
-                paths.append(os.path.join(tmp, name))
-                with open(paths[-1], "w") as f:
-                    json.dump(body, f)
-            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "paper_table.py"), paths[0],
-                                   "--seeds", paths[1]], capture_output=True, text=True, timeout=60)
+        proc = script_on_reports("paper_table.py", [("", runs), ("--seeds", seeds)])
         self.assertEqual(proc.returncode, 0, proc.stderr)
         rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
         std = "pressure-drop std (Pa)"
@@ -540,14 +547,7 @@ class CompareSteps(unittest.TestCase):
               "bed_height_mean": 38.1, "bed_height_mean_err": 0.4, "mixing_time": 4.6},
              {"name": "plug", "pressure_drop_mean": 604.4, "pressure_drop_mean_err": 1e-9,
               "pressure_drop_std": 0.0, "bed_height_mean": 118.22}]
-        with tempfile.TemporaryDirectory() as tmp:
-            paths = []
-            for name, body in (("a.json", a), ("b.json", b)):
-                paths.append(os.path.join(tmp, name))
-                with open(paths[-1], "w") as f:
-                    json.dump(body, f)
-            proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_steps.py"),
-                                   "A=" + paths[0], "B=" + paths[1]], capture_output=True, text=True, timeout=60)
+        proc = script_on_reports("compare_steps.py", [("A=", a), ("B=", b)])
         self.assertEqual(proc.returncode, 0, proc.stderr)
         rows = {tuple(c.strip() for c in line.split("|")[1:3]): line for line in proc.stdout.splitlines()}
         # (13.5 - 13.2) / hypot(0.1, 0.1) = 2.1: beyond 2; (38.1 - 38.0) / 0.5 = 0.2.
@@ -557,9 +557,7 @@ class CompareSteps(unittest.TestCase):
         self.assertIn("difference -1.90", rows[("plug (at rest)", "pressure drop (Pa)")])
         self.assertNotIn(("plug (at rest)", "pressure drop std (Pa)"), rows)
         self.assertIn("1 of 2 differences with an error beyond 2 sigma.", proc.stdout)
-        bad = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_steps.py"), "A=" + paths[0]],
-                             capture_output=True, text=True, timeout=60)
-        self.assertNotEqual(bad.returncode, 0)
+        self.assertNotEqual(script_on_reports("compare_steps.py", [("A=", a)]).returncode, 0)  # one study
 
 
 class Film(unittest.TestCase):
