@@ -147,17 +147,17 @@ void read_time_step(Reader& r, Scene& s, ResolvedCase& out, bool physics_ok) {
   } else {
     out.notes.push_back(fmt::format("dt = {} s (given), t_c/{} of the fastest contact ({})",
                                     format_number(*dt), format_number(t_c / *dt), which));
-    if (*dt > t_c / 10.0 && evidence)
-      out.notes.push_back(
-          fmt::format("run.dt = {} s is above t_c/10 = {} s; its accuracy for this "
-                      "case (run.dt_evidence): {}",
-                      format_number(*dt), format_number(t_c / 10.0), *evidence));
-    else if (*dt > t_c / 10.0)
-      out.warnings.push_back(
-          fmt::format("run.dt = {} s is above t_c/10 = {} s: stable but inaccurate "
-                      "contacts; t_c/20 is recommended, or show this step accurate for the "
-                      "case (wetbed convergence) and cite it in run.dt_evidence",
-                      format_number(*dt), format_number(t_c / 10.0)));
+    if (*dt > t_c / 10.0) {
+      const std::string above =
+          fmt::format("run.dt = {} s is above t_c/10 = {} s", format_number(*dt), format_number(t_c / 10.0));
+      if (evidence)
+        out.notes.push_back(above + "; its accuracy for this case (run.dt_evidence): " + *evidence);
+      else
+        out.warnings.push_back(above +
+                               ": stable but inaccurate contacts; t_c/20 is recommended, or show this "
+                               "step accurate for the case (wetbed convergence) and cite it in "
+                               "run.dt_evidence");
+    }
   }
 }
 

@@ -19,6 +19,8 @@ import json
 import math
 import sys
 
+from paper_table import at_rest, number  # the same reading of a report and the same rest rule
+
 # (label, report key, digits)
 FIGURES = [
     ("pressure drop (Pa)", "pressure_drop_mean", 1),
@@ -35,16 +37,6 @@ FIGURES = [
     ("defluidised at (s)", "defluidisation_time", 2),
 ]
 AT_REST = {"pressure_drop_mean", "bed_height_mean", "mixing_final_paper"}
-
-
-def number(r, key):
-    v = r.get(key) if r else None
-    return v if isinstance(v, (int, float)) and math.isfinite(v) else None
-
-
-def at_rest(r):
-    std, mean = number(r, "pressure_drop_std"), number(r, "pressure_drop_mean")
-    return std is not None and mean is not None and (std == 0.0 or std <= 1e-9 * abs(mean))
 
 
 def sigma(a, b, key):
