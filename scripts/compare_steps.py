@@ -4,7 +4,7 @@ docs/accuracy.md: each case's headline figures (5-15 s) from each study's report
 far the last study lies from each of the others.
 
     python3 scripts/compare_steps.py t_c/20=docs/results/paper_tc20.json \\
-        t_c/10.5=runs/paper_tc10.5.json t_c/9=docs/results/paper.json
+        t_c/10.5=docs/results/paper_tc10.5.json t_c/9=docs/results/paper.json
 
 Each argument is LABEL=REPORT (`wetbed report --json` of one study's runs). A figure with an
 error (`<key>_err`) gets, against each other study, the difference over the two errors in
