@@ -69,7 +69,7 @@ def run(binary, filt, out, env):
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate":
             continue
-        times[b["name"]] = b["real_time"] * UNIT_US[b.get("time_unit", "ns")]
+        times[b["name"]] = (b["real_time"] * UNIT_US[b.get("time_unit", "ns")], b.get("core_rtt_ns"))
     return times
 
 
@@ -150,6 +150,7 @@ def main():
         sys.exit(f"bench/ab.py: no benchmark matches --filter {args.filter!r}")
 
     times = {"base": {}, "new": {}}
+    rtts = {}  # each run's core round trip (bench/core_round_trip.hpp), both sides
     for r in range(args.rounds):
         # The order swaps each round (base first, then new first): a machine that speeds up
         # or slows down over the run then favours neither side.
@@ -159,12 +160,17 @@ def main():
                 out = os.path.join(results, f"{side}.{b}.{q + 1}.{r + 1}.json")
                 print(f"round {r + 1}/{args.rounds}: {side} {name}", flush=True)
                 exact = "^" + re.escape(name) + "$"
-                for got, t in run(os.path.join(directory, b), exact, out, envs[side]).items():
+                for got, (t, rtt) in run(os.path.join(directory, b), exact, out, envs[side]).items():
                     times[side].setdefault(got, []).append(t)
+                    if rtt is not None:
+                        rtts.setdefault(got, []).append(rtt)
 
     print(f"\nbase {sha} against new ({args.new}); medians of {args.rounds} rounds, us;"
-          " per round: the median and range of each round's new/base")
-    print(f"{'benchmark':60s} {'base':>11s} {'new':>11s} {'new/base':>8s} {'per round':>17s}  rounds agree")
+          " per round: the median and range of each round's new/base; on 2 threads the range of the"
+          " runs' core round trip (ns): a 2-thread ratio compares like with like only within one"
+          " phase of the machine (docs/performance.md)")
+    print(f"{'benchmark':60s} {'base':>11s} {'new':>11s} {'new/base':>8s} {'per round':>17s}  rounds agree"
+          "  core rtt")
     for name in times["new"]:
         a, b = times["base"].get(name), times["new"][name]
         if not a:
@@ -176,8 +182,9 @@ def main():
         spread = f"{statistics.median(per_round):.3f} {min(per_round):.2f}-{max(per_round):.2f}"
         faster = sum(n < o for o, n in pairs)
         agree = "yes" if faster in (0, len(pairs)) else f"{faster}/{len(pairs)} faster"
+        rtt = f"  {min(rtts[name]):.0f}-{max(rtts[name]):.0f}" if name in rtts else ""
         print(f"{name:60s} {statistics.median(a):11.1f} {statistics.median(b):11.1f} {ratio:8.3f}"
-              f" {spread:>17s}  {agree}")
+              f" {spread:>17s}  {agree:12s}{rtt}")
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "core_round_trip.hpp"
 #include "engine/gas/gas_coupling.hpp"
 #include "fluidised_bed.hpp"
 #include "settled_bed.hpp"
@@ -60,6 +61,7 @@ void BM_CouplingStep(benchmark::State& state) {
   });
   state.counters["particles_per_s"] = benchmark::Counter(static_cast<double>(sim->particles().size()),
                                                          benchmark::Counter::kIsIterationInvariantRate);
+  core_round_trip_counter(state, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_CouplingStep)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
 
@@ -74,6 +76,7 @@ void BM_CoupledStep(benchmark::State& state) {
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(sim->particles().size()) * sub, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["substeps"] = sub;
+  core_round_trip_counter(state, static_cast<int>(state.range(0)));
 }
 // A fixed count of gas steps: the bed evolves from the settled state (the gas lifts it),
 // so a count chosen by the timer would make faster code run different work.
@@ -122,6 +125,7 @@ void BM_Fluidised(benchmark::State& state, FluidBed bed) {
   state.counters["steps_per_rebuild"] =
       static_cast<double>(steps) / static_cast<double>(std::max<std::int64_t>(rebuilds, 1));
   state.counters["skin_mm"] = sim->scene().skin * 1e3;
+  core_round_trip_counter(state, threads);
 }
 #define WETBED_FLUIDISED(name, bed)          \
   BENCHMARK_CAPTURE(BM_Fluidised, name, bed) \

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "bench_options.hpp"
+#include "core_round_trip.hpp"
 #include "engine/random.hpp"
 #include "engine/simulation.hpp"
 #include "state_cache.hpp"
@@ -166,6 +167,7 @@ void BM_Protocol(benchmark::State& state, Segment seg) {
   state.counters["threads"] = threads;
   state.counters["contacts"] = static_cast<double>(d.pair_contacts + d.wall_contacts);
   if (seg == PackedWet) state.counters["bridges"] = static_cast<double>(d.bridges + d.wall_bridges);
+  core_round_trip_counter(state, threads);
 }
 
 #define WETBED_PROTOCOL(name, seg)          \
@@ -206,6 +208,7 @@ void BM_ProtocolTwin(benchmark::State& state, Segment seg) {
   part_counters(state, mean, steps);
   state.counters["particle_steps_per_s"] = benchmark::Counter(2.0 * static_cast<double>(steps) * 9240.0,
                                                               benchmark::Counter::kIsIterationInvariantRate);
+  core_round_trip_counter(state, 2);
 }
 BENCHMARK_CAPTURE(BM_ProtocolTwin, packed, Packed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ProtocolTwin, kick, Kick)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);

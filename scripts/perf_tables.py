@@ -32,7 +32,8 @@ def main():
         print("|---|---|---|---|")
         for name, b in rows.items():
             rate = b.get("particle_steps_per_s")
-            other = ", ".join(f"{k} {b[k]:.4g}" for k in ("bytes_per_particle", "ns_per_particle_step", "bridges", "contacts")
+            other = ", ".join(f"{k} {b[k]:.4g}" for k in ("bytes_per_particle", "ns_per_particle_step", "bridges",
+                                                          "contacts", "core_rtt_ns")
                               if k in b)
             print(f"| {name} | {b['real_time']:.4g} {b.get('time_unit', '')} | "
                   f"{'' if rate is None else f'{rate:.3g}'} | {other} |")
