@@ -100,7 +100,9 @@ def settled_bed(exe, cache, settle, skin):
 
 def wetbed_rate(binary, segment, threads, workdir, cache):
     """particle_steps_per_s of wetbed's BM_Protocol/<segment>/threads:<threads>, its settled
-    bed kept in `cache` (not in the working directory)."""
+    bed kept in `cache` (not in the working directory), and the run's core_rtt_ns (None on
+    1 thread): the machine's phase (bench/core_round_trip.hpp), which the 2-rank LIGGGHTS
+    run beside it shares."""
     out = os.path.join(workdir, "wetbed.json")
     filt = f"^BM_Protocol/{segment}/threads:{threads}/"
     r = subprocess.run([binary, f"--benchmark_filter={filt}", "--benchmark_format=json",
@@ -111,7 +113,7 @@ def wetbed_rate(binary, segment, threads, workdir, cache):
     runs = [b for b in json.load(open(out))["benchmarks"] if b.get("run_type") == "iteration"]
     if len(runs) != 1:
         fail(f"{binary}: {len(runs)} runs match {filt}")
-    return runs[0]["particle_steps_per_s"]
+    return runs[0]["particle_steps_per_s"], runs[0].get("core_rtt_ns")
 
 
 def main():
@@ -155,6 +157,7 @@ def main():
 
     restart, data = settled_bed(exe, a.cache, a.settle, a.skin)
     rates = {}  # (engine, segment, ranks) -> [particle-steps/s per round]
+    rtts = {}  # (segment, ranks) -> [wetbed's core round trip per round, ns]
     with tempfile.TemporaryDirectory() as work:
         for rnd in range(a.rounds):
             for seg in segments:
@@ -168,18 +171,23 @@ def main():
                         rates.setdefault(("liggghts", seg, n), []).append(PARTICLES * steps / secs)
 
                     def run_wetbed():
-                        rates.setdefault(("wetbed", seg, n), []).append(wetbed_rate(a.wetbed, seg, n, work, a.cache))
+                        rate, rtt = wetbed_rate(a.wetbed, seg, n, work, a.cache)
+                        rates.setdefault(("wetbed", seg, n), []).append(rate)
+                        if rtt is not None:
+                            rtts.setdefault((seg, n), []).append(rtt)
 
                     order = [run_liggghts] + ([run_wetbed] if a.wetbed else [])
                     for f in (order if rnd % 2 == 0 else order[::-1]):
                         f()
                     done = ", ".join(f"{e} {v[-1]:.3g}" for (e, s, r), v in rates.items() if s == seg and r == n)
+                    if (seg, n) in rtts:
+                        done += f", core rtt {rtts[(seg, n)][-1]:.0f} ns"
                     print(f"round {rnd + 1}/{a.rounds} {seg} {n}: {done}", file=sys.stderr, flush=True)
 
     print(f"\nparticle-steps/s, medians of {a.rounds} rounds ({a.steps} steps per segment, LIGGGHTS skin {a.skin:g} m)")
     head = f"{'segment':10} {'ranks':>5} {'LIGGGHTS':>10}"
     if a.wetbed:
-        head += f" {'wetbed':>10} {'wetbed/LIGGGHTS':>16} {'rounds: median [range]':>26}"
+        head += f" {'wetbed':>10} {'wetbed/LIGGGHTS':>16} {'rounds: median [range]':>26} {'core rtt ns':>12}"
     print(head)
     for seg in segments:
         for n in ranks:
@@ -190,6 +198,8 @@ def main():
                 own = [w / l for w, l in zip(wet, lig)]
                 line += (f" {statistics.median(wet):10.3g} {statistics.median(wet) / statistics.median(lig):16.2f}"
                          f" {statistics.median(own):13.2f} [{min(own):.2f}, {max(own):.2f}]")
+                if (seg, n) in rtts:
+                    line += f" {min(rtts[(seg, n)]):7.0f}-{max(rtts[(seg, n)]):.0f}"
             print(line)
     if a.json:
         with open(a.json, "w") as f:
