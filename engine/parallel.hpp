@@ -39,9 +39,13 @@ class OwnedBlocks {
  public:
   template <class F>
   void run(std::size_t n, std::size_t block, F&& f) {
-    const std::size_t nb = block_count(n, block);
+    run_blocks(block_count(n, block), [&](std::size_t b) { f(b * block, std::min(n, (b + 1) * block), b); });
+  }
+
+  // body(b) for each block b of [0, nb).
+  template <class F>
+  void run_blocks(std::size_t nb, F&& body) {
     const auto parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-    auto body = [&](std::size_t b) { f(b * block, std::min(n, (b + 1) * block), b); };
     if (parts == 1 || nb < 2) {
       for (std::size_t b = 0; b < nb; ++b) body(b);
       return;
@@ -92,6 +96,14 @@ class OwnedBlocks {
   std::vector<Claims> claims_;
   std::vector<std::size_t> stolen_;
 };
+
+// body(b) for each b of [0, nb).
+template <class F>
+void for_each_index(std::size_t nb, F&& body) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) body(b);
+  });
+}
 
 // Sum per-block partials in block order.
 template <class T>

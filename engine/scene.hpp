@@ -180,7 +180,7 @@ struct Scene {
   double max_overlap = 0.05;
 
   double skin = 0.0;       // neighbour-list skin, m
-  int reorder_every = 10;  // Morton-reorder particles every this many rebuilds
+  int reorder_every = 10;  // reorder particles by cell every this many rebuilds
 
   double timeseries_interval = 1e-3;  // s
   double snapshot_interval = 0.0;     // s, 0 = first and last only

@@ -329,8 +329,9 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   // Pair k of the new list gets the collected state of its pair of ids, or zero state.
   const std::size_t n_pairs = nb_.pairs.size();
   nb_.carry.sort(p_.index_of_ids(), n_pairs);
-  nb_.carried.assign(block_count(n_pairs, pair_block), 0);
-  for_each_block(n_pairs, pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+  nb_.carried.assign(pair_blocks(), 0);
+  for_each_index(pair_blocks(), [&](std::size_t b) {
+    const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     std::int64_t carried = 0;
     FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
@@ -345,13 +346,13 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   pair_out_.force.resize(nb_.pairs.size());
   pair_out_.current = false;
   pair_out_.clamps_total += sum_in_order(pair_out_.clamps);
-  pair_out_.clamps.assign(block_count(nb_.pairs.size(), pair_block), 0);
-  pair_out_.live.assign(block_count(nb_.pairs.size(), pair_block), 0);
-  pair_out_.overlap.assign(block_count(nb_.pairs.size(), pair_block), WorstOverlap{});
+  pair_out_.clamps.assign(pair_blocks(), 0);
+  pair_out_.live.assign(pair_blocks(), 0);
+  pair_out_.overlap.assign(pair_blocks(), WorstOverlap{});
   if (features_.wet) {
     for (const BridgeTally& t : pair_out_.tally) pair_out_.tally_total += t;
     pair_out_.tally_total.alive = 0;  // a count at one instant, not a total
-    pair_out_.tally.assign(block_count(nb_.pairs.size(), pair_block), BridgeTally{});
+    pair_out_.tally.assign(pair_blocks(), BridgeTally{});
   }
   std::copy(p_.x.begin(), p_.x.end(), p_.x_ref.begin());
   std::copy(p_.y.begin(), p_.y.end(), p_.y_ref.begin());

@@ -196,7 +196,16 @@ class Simulation {
   void check_gas_fields() const;
 
   static constexpr std::size_t particle_block = 512;  // particles per parallel block
-  static constexpr std::size_t pair_block = 2048;     // pairs per parallel block
+  // Pair blocks follow the particle blocks: pair block b holds the listed pairs whose
+  // first member is in particle block b, so that a core running a particle block's pairs,
+  // gather and kick-drift writes and reads the same particles' data.
+  std::size_t pair_blocks() const {
+    return nb_.pairs.offset.empty() ? 0 : block_count(nb_.pairs.offset.size() - 1, particle_block);
+  }
+  std::size_t pair_block_begin(std::size_t b) const {
+    return static_cast<std::size_t>(
+        nb_.pairs.offset[std::min(nb_.pairs.offset.size() - 1, b * particle_block)]);
+  }
 
   Scene scene_;
   std::unique_ptr<tbb::task_arena> arena_;

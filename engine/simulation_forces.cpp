@@ -187,7 +187,8 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   const auto mark = start_marking_live_particles();
   bool lanes_bridges = false;
   if constexpr (Wet) lanes_bridges = bridge_lanes_ && bridge_lanes_apply(bridge, equal_.radius);
-  owned_->pairs.run(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+  owned_->pairs.run_blocks(pair_blocks(), [&](std::size_t b) {
+    const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     PairBlockTally counts;
     PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
     ContactLanes lanes;
@@ -244,8 +245,7 @@ void Simulation::gather(bool kick) {
   // unpredictable and every force is read. The two give the same bits: a skipped force
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
-  const bool counted =
-      pair_out_.current && pair_out_.live.size() == block_count(nb_.pairs.size(), pair_block);
+  const bool counted = pair_out_.current && pair_out_.live.size() == pair_blocks();
   // The pair pass marks the particles with a live pair; but for the reference mode the
   // gather skips the others' pair loops (all their terms are +0), and the sparse form
   // needs the marks.
@@ -318,7 +318,8 @@ void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
     table.flags[k] = 0;
     table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
   };
-  for_each_block(nb_.pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+  for_each_index(pair_blocks(), [&](std::size_t b) {
+    const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     PairBlockTally counts;
     FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {

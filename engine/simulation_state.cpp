@@ -269,11 +269,31 @@ void Simulation::restore_partials(const StateArchive& a) {
   a.get_reals("lubrication.cn", lubrication_.normal());
   a.get_reals("lubrication.ct", lubrication_.tangential());
   // Per-block partials and per-pair coefficients are indexed without checks in the passes.
-  const std::size_t pair_blocks = block_count(nb_.pairs.size(), pair_block);
+  const std::size_t n_pair_blocks = pair_blocks();
+  // A checkpoint whose pair blocks were cut otherwise (by 2048 pairs, before the pair
+  // blocks followed the particle blocks) gives its blocks' sums to block 0: every total
+  // stays the same, and each block's own part starts again at the next pair pass.
+  const std::size_t saved_pair_blocks = pair_out_.clamps.size();
+  if (saved_pair_blocks != n_pair_blocks && pair_out_.overlap.size() == saved_pair_blocks &&
+      (!features_.wet || pair_out_.tally.size() == saved_pair_blocks) && n_pair_blocks > 0) {
+    const std::int64_t clamps = sum_in_order(pair_out_.clamps);
+    WorstOverlap worst;
+    for (const WorstOverlap& w : pair_out_.overlap)
+      if (w.fraction > worst.fraction) worst = w;
+    pair_out_.clamps.assign(n_pair_blocks, 0);
+    pair_out_.clamps[0] = clamps;
+    pair_out_.overlap.assign(n_pair_blocks, WorstOverlap{});
+    pair_out_.overlap[0] = worst;
+    if (features_.wet) {
+      const BridgeTally tally = sum_in_order(pair_out_.tally);
+      pair_out_.tally.assign(n_pair_blocks, BridgeTally{});
+      pair_out_.tally[0] = tally;
+    }
+  }
   const std::size_t particle_blocks = block_count(p_.size(), particle_block);
   const bool blocks_ok =
-      pair_out_.clamps.size() == pair_blocks && pair_out_.overlap.size() == pair_blocks &&
-      (!features_.wet || pair_out_.tally.size() == pair_blocks) &&
+      pair_out_.clamps.size() == n_pair_blocks && pair_out_.overlap.size() == n_pair_blocks &&
+      (!features_.wet || pair_out_.tally.size() == n_pair_blocks) &&
       drift_.max_disp2.size() == particle_blocks && drift_.outside.size() == particle_blocks &&
       walls_.clamps.size() == particle_blocks && walls_.floor_force.size() == particle_blocks &&
       walls_.force.size() == particle_blocks && walls_.contacts.size() == particle_blocks &&

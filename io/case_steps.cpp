@@ -212,7 +212,7 @@ void check_resources(Reader& r, const Scene& s) {
     double bytes = 0.0;
     if (in >> bytes && bytes > 0.0) have = std::min(have, bytes);
   }
-  // The Morton-ordered grid indexes cells by int and by 21 bits per axis.
+  // The grid indexes cells by int and by 21 bits per axis (engine/dem/cell_grid.hpp).
   bool grid_too_fine = grid_cells > static_cast<double>(std::numeric_limits<int>::max());
   for (int a = 0; a < 3; ++a) grid_too_fine |= s.box[a] / (s.diameter + s.skin) > 2097152.0;
   if (need > have || grid_too_fine) {

@@ -17,12 +17,18 @@ void CellGrid::configure(const Vec3& box, double min_width) {
   const int total = n_[0] * n_[1] * n_[2];
   std::vector<std::uint64_t> code(total);
   std::vector<std::int32_t> by_code(total);
+  // Slabs one cell thick across the axis with the most cells, in order along it; within
+  // a slab, the Morton order of the other two coordinates (21 bits each).
+  const int slab = static_cast<int>(std::max_element(n_, n_ + 3) - n_);
+  const int u = (slab + 1) % 3, v = (slab + 2) % 3;
   for (int iz = 0; iz < n_[2]; ++iz)
     for (int iy = 0; iy < n_[1]; ++iy)
       for (int ix = 0; ix < n_[0]; ++ix) {
         const int lin = (iz * n_[1] + iy) * n_[0] + ix;
-        code[lin] = kernels::morton_code(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy),
-                                         static_cast<std::uint32_t>(iz));
+        const int c[3] = {ix, iy, iz};
+        code[lin] =
+            (static_cast<std::uint64_t>(c[slab]) << 42) |
+            kernels::morton_code(static_cast<std::uint32_t>(c[u]), static_cast<std::uint32_t>(c[v]), 0);
       }
   std::iota(by_code.begin(), by_code.end(), 0);
   std::sort(by_code.begin(), by_code.end(),

@@ -1,8 +1,15 @@
 #pragma once
-// Uniform cells over the box, numbered in Morton order, with particles binned by a
-// counting sort (count -> scan -> place). Per cell it keeps only its rank by linear index
-// and its first particle (8 bytes; a bed's box has more cells than particles). Cells are at least as wide as the largest
-// interaction distance, so every partner of a particle lies in the 27 cells around it.
+// Uniform cells over the box, numbered slab by slab: slabs one cell thick across the axis
+// with the most cells, in order along it, and within a slab the Morton order of the other
+// two coordinates. Particles are binned by a counting sort (count -> scan -> place).
+// Stored in this order (at each reorder), the particles of any index range fill a stack
+// of slabs: the passes' threads, which own consecutive blocks of particles, then meet
+// only across one plane, where the particles on either side are consecutive in memory
+// (few cache lines cross between the cores, docs/performance.md), and each particle's
+// partners lie within about a slab of it in memory. Per cell the grid keeps only its rank
+// by linear index and its first particle (8 bytes; a bed's box has more cells than
+// particles). Cells are at least as wide as the largest interaction distance, so every
+// partner of a particle lies in the 27 cells around it.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -19,7 +26,7 @@ class CellGrid {
   // Bin every particle (stable: within a cell, particles keep their index order).
   void bin(const ParticleStore& particles);
 
-  // The cell (Morton rank) of a point, clamped into the box, and its coordinates (the
+  // The cell (rank) of a point, clamped into the box, and its coordinates (the
   // cell's place along each axis).
   std::int32_t cell_of_point(double px, double py, double pz) const {
     const std::array<int, 3> c = coords_of_point(px, py, pz);
@@ -30,7 +37,7 @@ class CellGrid {
   std::int32_t cell_count() const { return static_cast<std::int32_t>(cell_start_.size()) - 1; }
   std::array<int, 3> dims() const { return {n_[0], n_[1], n_[2]}; }
   Vec3 cell_size() const { return size_; }
-  // Morton rank of cell (ix, iy, iz), or -1 outside the grid.
+  // Rank of cell (ix, iy, iz), or -1 outside the grid.
   std::int32_t rank(int ix, int iy, int iz) const {
     if (ix < 0 || iy < 0 || iz < 0 || ix >= n_[0] || iy >= n_[1] || iz >= n_[2]) return -1;
     return rank_of_linear_[(iz * n_[1] + iy) * n_[0] + ix];
@@ -46,7 +53,7 @@ class CellGrid {
   }
 
   // True when particle indices already run in cell order (cell_particles is 0, 1, 2...),
-  // as after a Morton reordering of the store. Explicit state, never assumed.
+  // as after a reordering of the store by cell. Explicit state, never assumed.
   bool particles_sorted() const { return sorted_; }
 
  private:

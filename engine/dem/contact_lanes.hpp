@@ -49,7 +49,7 @@ struct ContactLaneArgs {
 
 inline constexpr std::size_t contact_lanes_chunk = 64;
 // How far ahead in the list (half a chunk). On a bed of 1e6 particles, where second
-// members miss every cache (the Morton curve's far neighbours, each in up to ten
+// members miss every cache (the neighbours a slab away, each in up to ten
 // arrays), the requests made the pair pass 1.13-1.15 x faster and the step 1.05 x; 64
 // ahead was no better (docs/performance.md).
 inline constexpr std::size_t contact_lanes_fetch_ahead = 32;

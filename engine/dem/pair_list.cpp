@@ -19,7 +19,7 @@ bool within_reach(const ParticleStore& p, std::size_t i, std::size_t j, double r
 }
 
 // The cells a particle of cell c searches, in order, as ranges of the grid's particles: its
-// own, then the neighbour cells of higher Morton rank that hold particles (each pair of
+// own, then the neighbour cells of higher rank that hold particles (each pair of
 // neighbouring cells is visited from one side only). Their count, and in `candidates` how
 // many particles they hold.
 struct SearchCell {
@@ -71,7 +71,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
 
   // Pass 1 (parallel): each block collects its particles' partners, in a fixed order:
   // the later particles of its own cell, then every particle of the neighbour cells of
-  // higher Morton rank (each pair of neighbouring cells is visited from one side only).
+  // higher rank (each pair of neighbouring cells is visited from one side only).
   // Particles are stored in cell order at each reorder, so the first member is mostly the
   // one earlier in memory, as the force passes like it.
   for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {

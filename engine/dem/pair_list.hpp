@@ -1,8 +1,8 @@
 #pragma once
 // The half pair list: every pair of particles whose surfaces are closer than `reach`
 // (contact, plus any bridge rupture distance, plus the skin), once. The first member is
-// the one in the cell of lower Morton rank, or in one cell the lower index; between
-// reorders either member may have the lower index. Pairs of particle i as the first
+// the one in the cell of lower rank (engine/dem/cell_grid.hpp), or in one cell the lower
+// index; between reorders either member may have the lower index. Pairs of particle i as the first
 // member are contiguous and in i's search order, so the list stores only the second
 // members and where each particle's pairs start (the first members are walked, not
 // stored: 4 bytes a pair less); a reverse index lists, per particle, the pairs in which

@@ -5,6 +5,7 @@
 // missed piece of state would show.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include <tbb/global_control.h>
@@ -171,6 +172,66 @@ TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
   refused("block.outside", [](std::vector<std::int64_t>& v) { v.pop_back(); });
   ASSERT_GT(saved.int_array("table.keys").size(), 2u);
   refused("table.keys", [](std::vector<std::int64_t>& v) { std::swap(v[0], v[1]); });
+}
+
+// A checkpoint whose pair partials were cut into other blocks (pair blocks of 2048 pairs,
+// before they followed the particle blocks) loads: the blocks' sums carry on, and the
+// particles move as in the run that wrote it.
+TEST(Checkpoint, LoadsPairPartialsCutIntoOtherBlocks) {
+  const Scene s = agitated(1e-3, false);
+  Simulation run(s, 1);
+  run.advance(500);
+  StateArchive saved;
+  run.save_state(saved);
+  // One block more than the run's: the first holds the first half of the saved blocks'
+  // sums, the second the rest, the third nothing.
+  const std::size_t blocks = saved.int_array("block.pair_clamps").size();
+  ASSERT_GE(blocks, 2u);
+  const std::size_t cut = blocks + 1;
+  const std::size_t half = blocks / 2;
+  StateArchive other = saved;
+  auto sum_ints = [&](const std::string& name, std::size_t width) {
+    const std::vector<std::int64_t>& v = saved.int_array(name);
+    std::vector<std::int64_t> two(cut * width, 0);
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t k = 0; k < width; ++k) two[(b < half ? 0 : width) + k] += v[b * width + k];
+    other.put_ints(name, two);
+  };
+  auto sum_reals = [&](const std::string& name, std::size_t width) {
+    const std::vector<double>& v = saved.real_array(name);
+    std::vector<double> two(cut * width, 0.0);
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t k = 0; k < width; ++k) two[(b < half ? 0 : width) + k] += v[b * width + k];
+    other.put_reals(name, two);
+  };
+  sum_ints("block.pair_clamps", 1);
+  sum_ints("tally.pair.counts", 5);
+  sum_reals("tally.pair.work", 2);
+  other.put_reals("block.pair_overlap.fraction", std::vector<double>(cut, 0.0));
+  other.put_ints("block.pair_overlap.where", std::vector<std::int64_t>(cut, -1));
+
+  Simulation resumed(s, other, 1);
+  const Diagnostics d = run.diagnostics(), r = resumed.diagnostics();
+  ASSERT_GT(d.bridges_formed, 0);
+  EXPECT_EQ(r.normal_force_clamps, d.normal_force_clamps);
+  EXPECT_EQ(r.bridges, d.bridges);
+  EXPECT_EQ(r.bridges_formed, d.bridges_formed);
+  EXPECT_EQ(r.bridges_ruptured, d.bridges_ruptured);
+  EXPECT_EQ(r.bridge_evaluations, d.bridge_evaluations);
+  // Work summed in other groups: equal to round-off.
+  EXPECT_NEAR(r.capillary_work, d.capillary_work, 1e-12 * std::abs(d.capillary_work));
+  run.advance(300);
+  resumed.advance(300);
+  ASSERT_GT(run.diagnostics().rebuilds, d.rebuilds);
+  StateArchive a, b;
+  run.save_state(a);
+  resumed.save_state(b);
+  for (const auto& [name, values] : a.reals) {
+    if (name.rfind("particle.", 0) == 0) {
+      EXPECT_TRUE(same_bytes(values, b.reals.at(name))) << name;
+    }
+  }
+  EXPECT_EQ(resumed.diagnostics().bridges_formed, run.diagnostics().bridges_formed);
 }
 
 // A refused checkpoint leaves the simulation it was restored into as it was (the strong
