@@ -174,6 +174,17 @@ TEST(Checkpoint, RefusesMalformedPairListsIdsAndPartials) {
   refused("table.keys", [](std::vector<std::int64_t>& v) { std::swap(v[0], v[1]); });
 }
 
+// Per-block partials of `width` values each, regrouped into `cut` blocks: the first holds
+// the sums of the first half of the blocks, the second those of the rest, the others zero.
+template <class T>
+std::vector<T> regrouped(const std::vector<T>& v, std::size_t width, std::size_t cut) {
+  const std::size_t blocks = v.size() / width, half = blocks / 2;
+  std::vector<T> out(cut * width, T{0});
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t k = 0; k < width; ++k) out[(b < half ? 0 : width) + k] += v[b * width + k];
+  return out;
+}
+
 // A checkpoint whose pair partials were cut into other blocks (pair blocks of 2048 pairs,
 // before they followed the particle blocks) loads: the blocks' sums carry on, and the
 // particles move as in the run that wrote it.
@@ -183,30 +194,14 @@ TEST(Checkpoint, LoadsPairPartialsCutIntoOtherBlocks) {
   run.advance(500);
   StateArchive saved;
   run.save_state(saved);
-  // One block more than the run's: the first holds the first half of the saved blocks'
-  // sums, the second the rest, the third nothing.
+  // One block more than the run's.
   const std::size_t blocks = saved.int_array("block.pair_clamps").size();
   ASSERT_GE(blocks, 2u);
   const std::size_t cut = blocks + 1;
-  const std::size_t half = blocks / 2;
   StateArchive other = saved;
-  auto sum_ints = [&](const std::string& name, std::size_t width) {
-    const std::vector<std::int64_t>& v = saved.int_array(name);
-    std::vector<std::int64_t> two(cut * width, 0);
-    for (std::size_t b = 0; b < blocks; ++b)
-      for (std::size_t k = 0; k < width; ++k) two[(b < half ? 0 : width) + k] += v[b * width + k];
-    other.put_ints(name, two);
-  };
-  auto sum_reals = [&](const std::string& name, std::size_t width) {
-    const std::vector<double>& v = saved.real_array(name);
-    std::vector<double> two(cut * width, 0.0);
-    for (std::size_t b = 0; b < blocks; ++b)
-      for (std::size_t k = 0; k < width; ++k) two[(b < half ? 0 : width) + k] += v[b * width + k];
-    other.put_reals(name, two);
-  };
-  sum_ints("block.pair_clamps", 1);
-  sum_ints("tally.pair.counts", 5);
-  sum_reals("tally.pair.work", 2);
+  other.put_ints("block.pair_clamps", regrouped(saved.int_array("block.pair_clamps"), 1, cut));
+  other.put_ints("tally.pair.counts", regrouped(saved.int_array("tally.pair.counts"), 5, cut));
+  other.put_reals("tally.pair.work", regrouped(saved.real_array("tally.pair.work"), 2, cut));
   other.put_reals("block.pair_overlap.fraction", std::vector<double>(cut, 0.0));
   other.put_ints("block.pair_overlap.where", std::vector<std::int64_t>(cut, -1));
 
