@@ -18,13 +18,19 @@ namespace wetbed {
 
 inline std::size_t block_count(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
+// body(b) for each b of [0, nb).
+template <class F>
+void for_each_index(std::size_t nb, F&& body) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) body(b);
+  });
+}
+
 // f(begin, end, block_index) for each block of [0, n).
 template <class F>
 void for_each_block(std::size_t n, std::size_t block, F&& f) {
-  const std::size_t nb = block_count(n, block);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * block, std::min(n, (b + 1) * block), b);
-  });
+  for_each_index(block_count(n, block),
+                 [&](std::size_t b) { f(b * block, std::min(n, (b + 1) * block), b); });
 }
 
 // The blocks of a loop run every step, cut into one run of consecutive blocks per thread
@@ -96,14 +102,6 @@ class OwnedBlocks {
   std::vector<Claims> claims_;
   std::vector<std::size_t> stolen_;
 };
-
-// body(b) for each b of [0, nb).
-template <class F>
-void for_each_index(std::size_t nb, F&& body) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b != r.end(); ++b) body(b);
-  });
-}
 
 // Sum per-block partials in block order.
 template <class T>
