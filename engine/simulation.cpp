@@ -11,6 +11,7 @@
 #include "engine/analysis/analysis.hpp"
 #include "engine/dem/packing.hpp"
 #include "engine/dispatch.hpp"
+#include "engine/drift.hpp"
 #include "engine/errors.hpp"
 #include "engine/guards.hpp"
 #include "engine/parallel.hpp"
@@ -134,6 +135,7 @@ void Simulation::advance(std::int64_t steps) {
       part += std::chrono::duration<double>(now - mark).count();
       mark = now;
     };
+    bool drifted = false;  // this step's kick-drift ran in the last step's gather
     for (std::int64_t s = 0; s < steps; ++s) {
       if (gas_ && step_ == next_gas_step_) {
         gas_step();
@@ -146,21 +148,39 @@ void Simulation::advance(std::int64_t steps) {
         relax_lubrication(0.5 * scene_.dt);
         lap(ph.lubrication);
         kick_drift_impl(false, true);
-      } else {
+      } else if (!drifted) {
         kick_drift();
+      } else {
+        ++drift_ahead_steps_;
       }
       lap(ph.kick_drift);
       check_box_and_rebuild_rule();
       lap(ph.rebuild);
       pair_pass(scene_.dt);
       lap(ph.pair_pass);
-      gather(true);
+      // The gather runs the next step's kick-drift too, the same operations a pass fewer,
+      // where nothing comes between them: not on this call's last step (between calls the
+      // state is at a whole step), not before a gas step (it reads the whole step's
+      // velocities), not with implicit lubrication (its relaxation comes between).
+      drifted = drift_ahead_ && s + 1 < steps && !features_.implicit_lubrication &&
+                !(gas_ && step_ + 1 == next_gas_step_);
+      gather_pass(true, drifted);
       lap(ph.gather);
       if (features_.implicit_lubrication) {
         relax_lubrication(0.5 * scene_.dt);
         lap(ph.lubrication);
       }
-      check_overlaps();
+      if (drifted) {
+        try {
+          check_overlaps();
+        } catch (const SimulationError&) {
+          undo_drift_ahead();
+          check_overlaps();  // throws again, its message from the particles at the step
+          throw;
+        }
+      } else {
+        check_overlaps();
+      }
       ++step_;
       lap(ph.checks);
     }
@@ -168,6 +188,30 @@ void Simulation::advance(std::int64_t steps) {
 }
 
 void Simulation::kick_drift() { kick_drift_impl(true, true); }
+
+// A step that fails its overlap guard after its gather ran the next step's kick-drift
+// stops with its particles put back at the step (for the state written at the failure):
+// the drift and the half-kick taken back, exact but for round-off.
+void Simulation::undo_drift_ahead() {
+  ParticleStore& p = p_;
+  const double dt = scene_.dt, h = 0.5 * dt;
+  const bool rotation = features_.rotation;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] -= dt * p.vx[i];
+    p.y[i] -= dt * p.vy[i];
+    p.z[i] -= dt * p.vz[i];
+    const double a = h * p.inverse_mass(i);
+    p.vx[i] -= a * p.fx[i];
+    p.vy[i] -= a * p.fy[i];
+    p.vz[i] -= a * p.fz[i];
+    if (rotation) {
+      const double b = h * ParticleStore::inverse_inertia_of(p.mass[i], p.radius[i]);
+      p.wx[i] -= b * p.tx[i];
+      p.wy[i] -= b * p.ty[i];
+      p.wz[i] -= b * p.tz[i];
+    }
+  }
+}
 
 namespace {
 
@@ -180,7 +224,7 @@ namespace {
 template <bool Kick, bool Drift, bool Rotation>
 void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, double dt, const Vec3& box,
                       double& max_d2, bool& outside) {
-  constexpr std::size_t C = 64;
+  constexpr std::size_t C = DriftLanes::width;
   const double h = 0.5 * dt;
   const double lx = box.x(), ly = box.y(), lz = box.z();
   double* __restrict x = p.x.data();
@@ -203,8 +247,7 @@ void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, doub
   const double* __restrict x_ref = p.x_ref.data();
   const double* __restrict y_ref = p.y_ref.data();
   const double* __restrict z_ref = p.z_ref.data();
-  alignas(64) double lane_d2[C] = {};
-  alignas(64) std::int64_t lane_out[C] = {};  // as wide as a double: one vector shape
+  DriftLanes lanes;
   for (std::size_t s = begin; s < end; s += C) {
     const std::size_t n = std::min(C, end - s);
     // The arrays are distinct (GCC honours restrict on parameters, not on these locals).
@@ -223,29 +266,14 @@ void kick_drift_block(ParticleStore& p, std::size_t begin, std::size_t end, doub
           wz[i] += b * tz[i];
         }
       }
-      if constexpr (Drift) {
-        const double xi = x[i] + dt * vx[i], yi = y[i] + dt * vy[i], zi = z[i] + dt * vz[i];
-        x[i] = xi;
-        y[i] = yi;
-        z[i] = zi;
-        const double dx = xi - x_ref[i], dy = yi - y_ref[i], dz = zi - z_ref[i];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        lane_d2[c] = d2 > lane_d2[c] ? d2 : lane_d2[c];
-        // Written so that NaN counts as outside.
-        const bool inside = (xi >= 0.0) & (xi <= lx) & (yi >= 0.0) & (yi <= ly) & (zi >= 0.0) & (zi <= lz);
-        lane_out[c] |= static_cast<std::int64_t>(!inside);
-      }
+      if constexpr (Drift)
+        drift_particle(x[i], y[i], z[i], vx[i], vy[i], vz[i], x_ref[i], y_ref[i], z_ref[i], dt, lx, ly, lz,
+                       lanes, c);
     }
   }
   if constexpr (Drift) {
-    double m = 0.0;
-    std::int64_t o = 0;
-    for (std::size_t c = 0; c < C; ++c) {
-      m = std::max(m, lane_d2[c]);
-      o |= lane_out[c];
-    }
-    max_d2 = m;
-    outside = o != 0;
+    max_d2 = lanes.max_d2();
+    outside = lanes.outside();
   }
 }
 

@@ -122,6 +122,12 @@ class Simulation {
   // (engine/liquid/bridge_lanes.hpp) unless this is off; off, pair by pair in its epilogue.
   // The same bits either way (for tests and A/B benchmarks in one binary).
   void set_bridge_lanes(bool on) { bridge_lanes_ = on; }
+  // advance() runs a step's kick-drift inside the last step's gather where nothing comes
+  // between them (one pass a step fewer) unless this is off; the same bits either way (for
+  // tests and A/B benchmarks in one binary).
+  void set_drift_ahead(bool on) { drift_ahead_ = on; }
+  // Steps whose kick-drift ran in the last step's gather, since the simulation was made.
+  std::int64_t drift_ahead_steps() const { return drift_ahead_steps_; }
   // How the gather reads the pair forces. A particle the pair pass found without a live
   // pair (touching or bridged) skips its pair loops in every mode but the reference; the
   // others read only their live pairs (sparse), every listed pair (dense), or sparse when
@@ -178,9 +184,12 @@ class Simulation {
   template <class Bridge>
   void vector_pair_pass(double spring_dt, const Bridge& bridge);
   template <bool WallBridges, bool WithGas, bool Sparse>
-  void gather_impl(bool kick, bool marked);
+  void gather_impl(bool kick, bool marked, bool drift_ahead);
+  // gather(kick), and with drift_ahead the next step's kick-drift after each chunk's kick
+  // (advance() only: the state is then a half-kick and a drift past the step).
+  void gather_pass(bool kick, bool drift_ahead);
   struct GatherSetup;
-  GatherSetup gather_setup(bool kick, bool wall_bridges);
+  GatherSetup gather_setup(bool kick, bool wall_bridges, bool drift_ahead);
   struct MarkLive {
     std::uint8_t* live;
     void operator()(std::int32_t i) const {
@@ -193,6 +202,7 @@ class Simulation {
   void restore_partials(const StateArchive& a);
   void check_box_and_rebuild_rule();
   void check_overlaps() const;  // the max_overlap guard, after the force passes
+  void undo_drift_ahead();
   void check_gas_fields() const;
 
   static constexpr std::size_t particle_block = 512;  // particles per parallel block
@@ -221,6 +231,8 @@ class Simulation {
   // How the passes run (the same bits in every setting).
   bool vector_pair_pass_ = true;
   bool bridge_lanes_ = true;
+  bool drift_ahead_ = true;
+  std::int64_t drift_ahead_steps_ = 0;
   GatherMode gather_mode_ = GatherMode::automatic;
   bool last_gather_sparse_ = false;
   FetchAhead fetch_ahead_ = FetchAhead::automatic;

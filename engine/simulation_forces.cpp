@@ -14,6 +14,7 @@
 #include "engine/dem/contact_lanes.hpp"
 #include "engine/dem/wall_contact.hpp"
 #include "engine/dispatch.hpp"
+#include "engine/drift.hpp"
 #include "engine/liquid/bridge_lanes.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
@@ -238,7 +239,9 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   });
 }
 
-void Simulation::gather(bool kick) {
+void Simulation::gather(bool kick) { gather_pass(kick, false); }
+
+void Simulation::gather_pass(bool kick, bool drift_ahead) {
   const bool walls = features_.wall_bridges;
   // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
   // each pair's flags and skips the zero forces; in a dense bed that branch would be
@@ -258,7 +261,7 @@ void Simulation::gather(bool kick) {
   last_gather_sparse_ = sparse;
   dispatch(
       [&]<bool WallBridges, bool WithGas, bool Sparse>() {
-        gather_impl<WallBridges, WithGas, Sparse>(kick, marked);
+        gather_impl<WallBridges, WithGas, Sparse>(kick, marked, kick && drift_ahead);
       },
       walls, features_.gas, sparse);
 }
@@ -465,10 +468,12 @@ void start_chunk(const ParticleStore& p, const GatherChunk& c, ChunkStart w, std
 // The gather's last part: a chunk's forces and torques stored and, when kicking, its
 // half-kick, as vector code (the arrays are distinct; GCC ignores restrict on local
 // pointers, hence the ivdep). Equal spheres use 1/m and 1/I computed once: the same
-// values as the division, so the same bits.
-template <bool Kick, bool Rotation, bool Uniform>
+// values as the division, so the same bits. Drift: then the next step's kick-drift, the
+// same operations as kick_drift_block's (its half-kick by the same a and b, the drift by
+// drift_particle), so the same bits.
+template <bool Kick, bool Rotation, bool Uniform, bool Drift>
 void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double inverse_mass_u,
-                 double inverse_inertia_u) {
+                 double inverse_inertia_u, double dt, const Vec3& box, DriftLanes& lanes) {
   const std::size_t s = c.begin;
   double* const fx = p.fx.data() + s;
   double* const fy = p.fy.data() + s;
@@ -482,8 +487,15 @@ void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double invers
   double* const wx = p.wx.data() + s;
   double* const wy = p.wy.data() + s;
   double* const wz = p.wz.data() + s;
+  [[maybe_unused]] double* const x = p.x.data() + s;
+  [[maybe_unused]] double* const y = p.y.data() + s;
+  [[maybe_unused]] double* const z = p.z.data() + s;
+  [[maybe_unused]] const double* const x_ref = p.x_ref.data() + s;
+  [[maybe_unused]] const double* const y_ref = p.y_ref.data() + s;
+  [[maybe_unused]] const double* const z_ref = p.z_ref.data() + s;
   const double* const mass = p.mass.data() + s;
   const double* const radius = p.radius.data() + s;
+  [[maybe_unused]] const double lx = box.x(), ly = box.y(), lz = box.z();
 #pragma GCC ivdep
   for (std::size_t l = 0; l < c.n; ++l) {
     fx[l] = c.f_x[l];
@@ -494,23 +506,33 @@ void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double invers
     tz[l] = c.t_z[l];
     if constexpr (Kick) {
       const double a = h * (Uniform ? inverse_mass_u : 1.0 / mass[l]);  // ParticleStore::inverse_mass
-      vx[l] += a * c.f_x[l];
-      vy[l] += a * c.f_y[l];
-      vz[l] += a * c.f_z[l];
+      double ux = vx[l] + a * c.f_x[l], uy = vy[l] + a * c.f_y[l], uz = vz[l] + a * c.f_z[l];
+      if constexpr (Drift) {
+        ux += a * c.f_x[l];
+        uy += a * c.f_y[l];
+        uz += a * c.f_z[l];
+      }
+      vx[l] = ux;
+      vy[l] = uy;
+      vz[l] = uz;
       if constexpr (Rotation) {
         const double b =
             h * (Uniform ? inverse_inertia_u : ParticleStore::inverse_inertia_of(mass[l], radius[l]));
-        wx[l] += b * c.t_x[l];
-        wy[l] += b * c.t_y[l];
-        wz[l] += b * c.t_z[l];
+        double ox = wx[l] + b * c.t_x[l], oy = wy[l] + b * c.t_y[l], oz = wz[l] + b * c.t_z[l];
+        if constexpr (Drift) {
+          ox += b * c.t_x[l];
+          oy += b * c.t_y[l];
+          oz += b * c.t_z[l];
+        }
+        wx[l] = ox;
+        wy[l] = oy;
+        wz[l] = oz;
       }
+      if constexpr (Drift)
+        drift_particle(x[l], y[l], z[l], ux, uy, uz, x_ref[l], y_ref[l], z_ref[l], dt, lx, ly, lz, lanes, l);
     }
   }
 }
-
-}  // namespace
-
-namespace {
 
 // A particle's pair sums, in the fixed order (its forward pairs, then its reverse pairs), in
 // four lanes of doubles: a record's floats 0-3 (fx fy fz, and tx unused) add to the force,
@@ -562,12 +584,16 @@ struct ChunkKick {
   double h;  // half the step
   bool kick, rotation, uniform;
   double inverse_mass_u, inverse_inertia_u;  // equal spheres' 1/m and 1/I
-  void operator()(ParticleStore& p, const GatherChunk& c) const {
+  bool drift;                                // the next step's kick-drift too (kick only)
+  double dt;
+  Vec3 box;
+  void operator()(ParticleStore& p, const GatherChunk& c, DriftLanes& lanes) const {
     dispatch(
-        [&]<bool Kick, bool Rotation, bool Uniform>() {
-          store_chunk<Kick, Rotation, Uniform>(p, c, h, inverse_mass_u, inverse_inertia_u);
+        [&]<bool Kick, bool Rotation, bool Uniform, bool Drift>() {
+          store_chunk<Kick, Rotation, Uniform, Drift>(p, c, h, inverse_mass_u, inverse_inertia_u, dt, box,
+                                                      lanes);
         },
-        kick, kick && rotation, kick && uniform);
+        kick, kick && rotation, kick && uniform, kick && drift);
   }
 };
 
@@ -581,7 +607,7 @@ struct Simulation::GatherSetup {
 
 // What every chunk of one gather shares: the walls at this instant, how near a particle
 // must be to visit them, and the kick.
-Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
+Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges, bool drift_ahead) {
   const double spring_dt = kick ? scene_.dt : 0.0;
   // The floor at the time of these positions (after the drift when kicking).
   const double t_walls = time() + (kick ? scene_.dt : 0.0);
@@ -622,21 +648,23 @@ Simulation::GatherSetup Simulation::gather_setup(bool kick, bool wall_bridges) {
       ChunkStart{scene_.gravity + Vec3::Zero(),  // a -0 component made +0 (see gather())
                  scene_.box, floor_z, reach_xy, reach_z},
       ChunkKick{0.5 * scene_.dt, kick, features_.rotation, uniform, uniform ? 1.0 / equal_.mass : 0.0,
-                uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0}};
+                uniform ? ParticleStore::inverse_inertia_of(equal_.mass, equal_.radius) : 0.0, drift_ahead,
+                scene_.dt, scene_.box}};
 }
 
 template <bool WallBridges, bool WithGas, bool Sparse>
-void Simulation::gather_impl(bool kick, bool marked) {
-  const GatherSetup setup = gather_setup(kick, WallBridges);
+void Simulation::gather_impl(bool kick, bool marked, bool drift_ahead) {
+  const GatherSetup setup = gather_setup(kick, WallBridges, drift_ahead);
   const std::uint8_t* const live_particle = pair_out_.live_particle.data();
   ParticleStore& p = p_;
   owned_->gather.run(p.size(), particle_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     WallTally tally;
+    DriftLanes lanes;
     // Chunks of C particles in three parts: the start (gravity, gas, the wall test) and the
     // end (the stores and the kick) as vector code, the pair sums and the near particles'
     // walls between them, scalar. Each particle's sum is taken in the order of one loop:
     // gravity, gas, the pairs, the walls x, y, z.
-    constexpr std::size_t C = 64;
+    constexpr std::size_t C = DriftLanes::width;
     alignas(64) double f_x[C], f_y[C], f_z[C], t_x[C], t_y[C], t_z[C];
     alignas(64) std::int64_t near[C];  // as wide as a double: one vector shape
     const double* const radius = p.radius.data();
@@ -663,9 +691,13 @@ void Simulation::gather_impl(bool kick, bool marked) {
         t_y[l] = t.y();
         t_z[l] = t.z();
       }
-      setup.kick(p, chunk);
+      setup.kick(p, chunk, lanes);
     }
     walls_.store(b, tally, WallBridges);
+    if (drift_ahead) {
+      drift_.max_disp2[b] = lanes.max_d2();
+      drift_.outside[b] = lanes.outside();
+    }
   });
 }
 

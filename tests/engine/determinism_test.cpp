@@ -169,6 +169,56 @@ TEST(Determinism, BridgeLanesKeepTheBits) {
   EXPECT_EQ(a.h_min_clamps, b.h_min_clamps);
 }
 
+// advance() runs a step's kick-drift inside the last step's gather where nothing comes
+// between them: the same operations as the separate pass, so the same bits, dry, wet (its
+// bridges' torques spin the spheres), with gas (no gather drifts ahead of a gas step) and
+// for unequal spheres (1/m and 1/I per particle, not the equal spheres' once).
+void expect_drift_ahead_bits(Simulation& ahead, Simulation& separate, std::int64_t expected_ahead) {
+  separate.set_drift_ahead(false);
+  expect_same_motion(ahead, separate, 2);
+  EXPECT_EQ(separate.drift_ahead_steps(), 0);
+  EXPECT_EQ(ahead.drift_ahead_steps(), expected_ahead);
+  const Diagnostics a = ahead.diagnostics(), b = separate.diagnostics();
+  EXPECT_GT(b.rebuilds, 5);
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.normal_force_clamps, b.normal_force_clamps);
+  EXPECT_EQ(a.bridges_formed, b.bridges_formed);
+}
+
+TEST(Determinism, DriftAheadKeepsTheBits) {
+  // Two calls of 2000 steps: every step but each call's first drifts ahead.
+  Scene s = test::agitated_lattice(99);
+  {
+    Simulation ahead(s, 2), separate(s, 2);
+    expect_drift_ahead_bits(ahead, separate, 2 * 1999);
+  }
+  s.liquid.relative_volume = 1e-3;
+  {
+    Simulation ahead(s, 2), separate(s, 2);
+    expect_drift_ahead_bits(ahead, separate, 2 * 1999);
+    EXPECT_GT(separate.diagnostics().bridges_formed, 500);
+  }
+  {
+    // Radii 0.9-1.0 of the paper's, masses to match.
+    Simulation lattice(s, 1);
+    ParticleStore p = lattice.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double f = 1.0 - 0.05 * static_cast<double>(i % 3);
+      p.radius[i] *= f;
+      p.mass[i] *= f * f * f;
+    }
+    Simulation ahead(s, p, 2), separate(s, p, 2);
+    expect_drift_ahead_bits(ahead, separate, 2 * 1999);
+  }
+  {
+    // A gas step every 27 steps: the step before each does not drift ahead (2000 steps
+    // from step 0 hold gas steps at 0, 27, ..., 1998; from 2000, at 2025, ..., 3996).
+    Simulation ahead(test::with_gas(test::agitated_lattice(99)), 2),
+        separate(test::with_gas(test::agitated_lattice(99)), 2);
+    expect_drift_ahead_bits(ahead, separate, 2 * 1999 - 74 - 74);
+  }
+}
+
 // The pair pass may request second members' state ahead of its screen (for beds larger
 // than the caches; automatic leaves it off for this small lattice). Requests change no
 // value: forced on, the run must give the bits of the run with it off, dry and wet.

@@ -51,6 +51,38 @@ TEST(Guards, WallOverlapNamesTheParticleAndWall) {
   }
 }
 
+// A step that fails its guard after its gather ran the next step's kick-drift stops with
+// the particles put back at the step, as a run without drifting ahead stops: the same
+// message and, for the state written at the failure, the same positions and velocities
+// to round-off (the drift taken back, x - dt v, is exact but for a rounding or two of x:
+// 1e-15 m at x ~ 0.01 m; the velocities' half-kick likewise, 1e-13 m/s at ~3 m/s).
+TEST(Guards, AFailedStepThatDriftedAheadStopsAtTheStep) {
+  Scene s = test::paper_particle_scene();
+  s.particle_count = 1;
+  const ParticleStore start = particles_at(s, {Vec3(0.01, 0.01, 0.002)}, {Vec3(0, 0, -3.0)});
+  std::string msg[2];
+  ParticleStore at_failure[2];
+  std::int64_t step[2] = {-1, -1};
+  for (int ahead = 0; ahead < 2; ++ahead) {
+    Simulation sim(s, start, 1);
+    sim.set_drift_ahead(ahead == 1);
+    try {
+      sim.advance(static_cast<std::int64_t>(0.004 / s.dt));
+    } catch (const SimulationError& e) {
+      msg[ahead] = e.what();
+    }
+    at_failure[ahead] = sim.particles();
+    step[ahead] = sim.step();
+    EXPECT_EQ(sim.drift_ahead_steps() > 100, ahead == 1);
+  }
+  EXPECT_THAT(msg[1], testing::ContainsRegex("particle 0 overlaps the z wall by 5\\.[0-9]+ %"));
+  EXPECT_EQ(msg[0], msg[1]);
+  EXPECT_EQ(step[0], step[1]);
+  EXPECT_NEAR(at_failure[1].z[0], at_failure[0].z[0], 1e-15);
+  EXPECT_NEAR(at_failure[1].vz[0], at_failure[0].vz[0], 1e-13);
+  EXPECT_NEAR(at_failure[1].x[0], at_failure[0].x[0], 1e-15);
+}
+
 TEST(Guards, NonFiniteGasFieldNamesTheCell) {
   Scene s = test::paper_particle_scene(Vec3(0.012, 0.010, 0.030));
   s.gas.enabled = true;
