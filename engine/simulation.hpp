@@ -7,7 +7,8 @@
 //   rebuild      when some particle moved more than skin/2
 //   pair_pass    contact force of every listed pair, one record per pair
 //   gather_kick  per particle, the pair records in a fixed order, walls, gravity;
-//                then v += dt/2 F/m, w += dt/2 T/I
+//                then v += dt/2 F/m, w += dt/2 T/I (and, where nothing comes between
+//                them, the next step's kick-drift, the same operations: advance())
 // Every pass is blocked deterministically (engine/parallel.hpp), so the same scene gives
 // the same bytes for any thread count.
 #include <atomic>
@@ -41,10 +42,11 @@ namespace wetbed {
 // the benchmarks' per-part figures. Timing only; no result depends on it.
 struct PhaseSeconds {
   double gas = 0.0;         // gas steps (solve, drag, deposition)
-  double kick_drift = 0.0;  // first half-kick and drift (both halves with implicit lubrication)
+  double kick_drift = 0.0;  // first half-kick and drift as a pass of their own (both halves
+                            // with implicit lubrication); most steps run them in the gather
   double rebuild = 0.0;     // the box check, the rebuild rule and the rebuilds
   double pair_pass = 0.0;
-  double gather = 0.0;       // gather and second half-kick
+  double gather = 0.0;       // gather and second half-kick (and the next kick-drift, run ahead)
   double lubrication = 0.0;  // implicit lubrication's relaxations
   double checks = 0.0;       // the overlap guard
   double total() const { return gas + kick_drift + rebuild + pair_pass + gather + lubrication + checks; }
