@@ -19,7 +19,10 @@ double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r
 }  // namespace
 
 GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
-    : scene_(scene), grid_(scene.box, scene.gas.cells), solver_(grid_, scene.gas, scene.gravity) {
+    : scene_(scene),
+      grid_(scene.box, scene.gas.cells),
+      solver_(grid_, scene.gas, scene.gravity),
+      centroid_(scene.gas.void_fraction == VoidFraction::Centroid) {
   c_p_.assign(particle_count, 0.0);
   eps_p_.assign(particle_count, 1.0);
   solid_volume_.assign(static_cast<std::size_t>(grid_.cell_count()), 0.0);
@@ -33,15 +36,20 @@ GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
 
 inline GasCoupling::Stencil GasCoupling::stencil(double x, double y, double z) const {
   const double q[3] = {x, y, z};
-  const bool centroid = scene_.gas.void_fraction == VoidFraction::Centroid;
   Stencil s;
   for (int b = 0; b < 3; ++b) {
     const double u = q[b] * inv_h_[b];
     s.cell[b] = kernels::axis_weights(u, 0.5, 0, grid_.n[b] - 1);
     s.face[b] = kernels::axis_weights(u, 0.0, grid_.first_free(b), grid_.last_free(b));
-    s.eps[b] = centroid ? kernels::nearest_weights(u, 0.5, 0, grid_.n[b] - 1) : s.cell[b];
   }
   return s;
+}
+
+inline GasCoupling::Nearest GasCoupling::nearest(double x, double y, double z) const {
+  const double q[3] = {x, y, z};
+  Nearest e;
+  for (int b = 0; b < 3; ++b) e[b] = kernels::nearest_weights(q[b] * inv_h_[b], 0.5, 0, grid_.n[b] - 1);
+  return e;
 }
 
 // The faces of component a around the point: its own axis on the free faces, the other
@@ -66,72 +74,79 @@ void GasCoupling::for_faces(const Stencil& s, int a, F&& f, int layer) const {
 }
 
 template <class F>
-void GasCoupling::for_cells(const Stencil& s, F&& f, int layer) const {
+void GasCoupling::for_cells(const kernels::AxisWeights* e, F&& f, int layer) const {
   const int nx = grid_.n[0], nxy = grid_.n[0] * grid_.n[1];
   for (int k = 0; k < 2; ++k) {
-    const int mk = k ? s.eps[2].m1 : s.eps[2].m0;
+    const int mk = k ? e[2].m1 : e[2].m0;
     if (layer >= 0 && mk != layer) continue;
     const int ck = mk * nxy;
-    const double wk = k ? s.eps[2].w1 : s.eps[2].w0;
+    const double wk = k ? e[2].w1 : e[2].w0;
     for (int j = 0; j < 2; ++j) {
-      const int cj = ck + (j ? s.eps[1].m1 : s.eps[1].m0) * nx;
-      const double wj = wk * (j ? s.eps[1].w1 : s.eps[1].w0);
-      f(cj + s.eps[0].m0, wj * s.eps[0].w0);
-      f(cj + s.eps[0].m1, wj * s.eps[0].w1);
+      const int cj = ck + (j ? e[1].m1 : e[1].m0) * nx;
+      const double wj = wk * (j ? e[1].w1 : e[1].w0);
+      f(cj + e[0].m0, wj * e[0].w0);
+      f(cj + e[0].m1, wj * e[0].w1);
     }
   }
 }
 
 void GasCoupling::sort_by_layers() {
   const std::size_t n = stencils_.size();
-  struct Sort {
-    LayerLists* lists;
-    int layers;
-    kernels::AxisWeights (Stencil::*axes)[3];  // whose z weights (index 2) sort
-  };
-  const Sort sorts[3] = {{&eps_layers_, grid_.n[2], &Stencil::eps},
-                         {&cell_layers_, grid_.n[2], &Stencil::cell},
-                         {&face_layers_, grid_.face_dims(2)[2], &Stencil::face}};
-  // The three sorts write apart: one task each.
-  auto sort_one = [&](std::size_t s) {
-    const Sort& so = sorts[s];
-    LayerLists& l = *so.lists;
-    std::vector<std::uint32_t>& cursor = cursor_[s];
-    l.start.assign(static_cast<std::size_t>(so.layers) + 1, 0);
-    for (const Stencil& st : stencils_) ++l.start[static_cast<std::size_t>((st.*so.axes)[2].m0) + 1];
+  // One stable counting sort, keyed by the z layer of particle i's lower corner, key(i).
+  auto sort_one = [&](LayerLists& l, std::vector<std::uint32_t>& cursor, int layer_count, auto key) {
+    const auto layers = static_cast<std::size_t>(layer_count);
+    l.start.assign(layers + 1, 0);
+    // Each particle into the lists of its lower corner's layer and the next one.
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(key(i));
+      ++l.start[k + 1];
+      l.start[std::min(k + 2, layers)] += static_cast<std::uint32_t>(k + 1 < layers);
+    }
     for (std::size_t k = 1; k < l.start.size(); ++k) l.start[k] += l.start[k - 1];
-    l.index.resize(n);
+    l.index.resize(l.start[layers]);
     cursor.assign(l.start.begin(), l.start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      l.index[cursor[static_cast<std::size_t>((stencils_[i].*so.axes)[2].m0)]++] =
-          static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(key(i));
+      l.index[cursor[k]++] = static_cast<std::uint32_t>(i);
+      if (k + 1 < layers) l.index[cursor[k + 1]++] = static_cast<std::uint32_t>(i);
+    }
   };
-  tbb::parallel_invoke([&] { sort_one(0); }, [&] { sort_one(1); }, [&] { sort_one(2); });
+  const int nz = grid_.n[2];
+  auto cells = [&] {
+    sort_one(cell_layers_, cursor_[1], nz, [&](std::size_t i) { return stencils_[i].cell[2].m0; });
+  };
+  auto faces = [&] {
+    sort_one(face_layers_, cursor_[2], grid_.face_dims(2)[2],
+             [&](std::size_t i) { return stencils_[i].face[2].m0; });
+  };
+  // The sorts write apart: one task each. With trilinear weights the void fraction's
+  // cells are the cell-centred rows', and so are their lists.
+  if (centroid_)
+    tbb::parallel_invoke(
+        [&] { sort_one(eps_layers_, cursor_[0], nz, [&](std::size_t i) { return nearest_[i][2].m0; }); },
+        cells, faces);
+  else tbb::parallel_invoke(cells, faces);
 }
 
-// A particle reaches layer k from its lower corner's layer, k or k - 1.
+// Layer k's list: the particles whose lower corner is in layer k - 1 or k, in index order.
 template <class F>
 void GasCoupling::for_layer_particles(const LayerLists& l, int layer, F&& f) {
   const auto k = static_cast<std::size_t>(layer);
-  const std::uint32_t* a = l.index.data() + (k > 0 ? l.start[k - 1] : l.start[k]);
-  const std::uint32_t* const a_end = l.index.data() + l.start[k];
-  const std::uint32_t* b = a_end;
-  const std::uint32_t* const b_end = l.index.data() + l.start[k + 1];
-  while (a != a_end && b != b_end) f(*a < *b ? *a++ : *b++);
-  while (a != a_end) f(*a++);
-  while (b != b_end) f(*b++);
+  const std::uint32_t* const end = l.index.data() + l.start[k + 1];
+  for (const std::uint32_t* i = l.index.data() + l.start[k]; i != end; ++i) f(*i);
 }
 
 void GasCoupling::deposit_void_fraction() {
   const int nz = grid_.n[2];
+  const LayerLists& eps_lists = centroid_ ? eps_layers_ : cell_layers_;
   const auto layer_cells = static_cast<std::size_t>(grid_.n[0]) * static_cast<std::size_t>(grid_.n[1]);
   for_each_block(static_cast<std::size_t>(nz), 1, [&](std::size_t k, std::size_t, std::size_t) {
     std::fill_n(solid_volume_.begin() + static_cast<std::ptrdiff_t>(k * layer_cells), layer_cells, 0.0);
     const int layer = static_cast<int>(k);
-    for_layer_particles(eps_layers_, layer, [&](std::uint32_t i) {
+    for_layer_particles(eps_lists, layer, [&](std::uint32_t i) {
       const double v = volume_[i];
       for_cells(
-          stencils_[i], [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; }, layer);
+          eps_axes(i), [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; }, layer);
     });
   });
   const double vc = grid_.cell_volume();
@@ -155,9 +170,11 @@ void GasCoupling::step(ParticleStore& p, double t, double dt) {
   const std::size_t n = p.size();
   stencils_.resize(n);
   volume_.resize(n);
+  if (centroid_) nearest_.resize(n);
   for_each_block(n, particle_block, [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t i = begin; i < end; ++i) {
       stencils_[i] = stencil(p.x[i], p.y[i], p.z[i]);
+      if (centroid_) nearest_[i] = nearest(p.x[i], p.y[i], p.z[i]);
       volume_[i] = sphere_volume(p.radius[i]);
     }
   });
@@ -192,7 +209,7 @@ void GasCoupling::drag_coefficients(const ParticleStore& p) {
     for (std::size_t i = begin; i < end; ++i) {
       const Stencil& st = stencils_[i];
       double e = 0.0;
-      for_cells(st, [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
+      for_cells(eps_axes(i), [&](int c, double w) { e += w * eps[static_cast<std::size_t>(c)]; });
       e = std::clamp(e, gas.eps_min, 1.0 - 1e-12);
       Vec3 ug = Vec3::Zero();
       for (int a = 0; a < 3; ++a)
@@ -208,40 +225,79 @@ void GasCoupling::drag_coefficients(const ParticleStore& p) {
 }
 
 void GasCoupling::assemble_drag(const ParticleStore& p) {
-  // 3. The drag as A u - B on the faces: one task per z layer of each component's faces.
-  std::array<std::size_t, 4> first{};  // the tasks of component a: first[a] .. first[a + 1]
-  for (int a = 0; a < 3; ++a) first[a + 1] = first[a] + static_cast<std::size_t>(grid_.face_dims(a)[2]);
-  for_each_block(first[3], 1, [&](std::size_t task, std::size_t, std::size_t) {
-    const int a = task < first[1] ? 0 : task < first[2] ? 1 : 2;
-    const int layer = static_cast<int>(task - first[static_cast<std::size_t>(a)]);
+  // 3. The drag as A u - B on the faces, one task per z layer: of the x and y faces
+  // together (their particles are the same list, the cell-centred rows'), then of the z
+  // faces. A task zeroes its faces, adds the particles' terms in particle order and
+  // divides by the faces' volumes.
+  const std::size_t xy_layers = static_cast<std::size_t>(grid_.n[2]);
+  const std::size_t z_layers = static_cast<std::size_t>(grid_.face_dims(2)[2]);
+  auto start_layer = [&](int a, int layer) {
     const auto layer_faces = static_cast<std::size_t>(face_stride_[a][2]);
+    std::fill_n(solver_.drag_a[a].data() + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
+    std::fill_n(solver_.drag_b[a].data() + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
+  };
+  auto finish_layer = [&](int a, int layer) {
+    const std::array<int, 3> d = grid_.face_dims(a);
     double* da = solver_.drag_a[a].data();
     double* db = solver_.drag_b[a].data();
-    std::fill_n(da + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
-    std::fill_n(db + static_cast<std::size_t>(layer) * layer_faces, layer_faces, 0.0);
-    const ParticleStore::Reals& v = a == 0 ? p.vx : a == 1 ? p.vy : p.vz;
-    for_layer_particles(a == 2 ? face_layers_ : cell_layers_, layer, [&](std::uint32_t i) {
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i) {
+        const int m = a == 0 ? i : a == 1 ? j : layer;
+        const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
+        const auto f = static_cast<std::size_t>(grid_.face(a, i, j, layer));
+        da[f] *= inv_v;
+        db[f] *= inv_v;
+      }
+  };
+  for_each_block(xy_layers + z_layers, 1, [&](std::size_t task, std::size_t, std::size_t) {
+    if (task < xy_layers) {
+      const int layer = static_cast<int>(task);
+      start_layer(0, layer);
+      start_layer(1, layer);
+      double* ax = solver_.drag_a[0].data();
+      double* bx = solver_.drag_b[0].data();
+      double* ay = solver_.drag_a[1].data();
+      double* by = solver_.drag_b[1].data();
+      for_layer_particles(cell_layers_, layer, [&](std::uint32_t i) {
+        const double c = c_p_[i];
+        const double cvx = c * p.vx[i], cvy = c * p.vy[i];
+        const Stencil& st = stencils_[i];
+        for_faces(
+            st, 0,
+            [&](int f, double w) {
+              ax[f] += w * c;
+              bx[f] += w * cvx;
+            },
+            layer);
+        for_faces(
+            st, 1,
+            [&](int f, double w) {
+              ay[f] += w * c;
+              by[f] += w * cvy;
+            },
+            layer);
+      });
+      finish_layer(0, layer);
+      finish_layer(1, layer);
+      return;
+    }
+    const int layer = static_cast<int>(task - xy_layers);
+    start_layer(2, layer);
+    double* az = solver_.drag_a[2].data();
+    double* bz = solver_.drag_b[2].data();
+    for_layer_particles(face_layers_, layer, [&](std::uint32_t i) {
       const double c = c_p_[i];
-      const double cv = c * v[i];
+      const double cv = c * p.vz[i];
       for_faces(
-          stencils_[i], a,
+          stencils_[i], 2,
           [&](int f, double w) {
-            da[f] += w * c;
-            db[f] += w * cv;
+            az[f] += w * c;
+            bz[f] += w * cv;
           },
           layer);
     });
+    finish_layer(2, layer);
   });
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double>& da = solver_.drag_a[a];
-    std::vector<double>& db = solver_.drag_b[a];
-    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
-      const int m = idx[a];
-      const double inv_v = grid_.free_face(a, m) ? 1.0 / grid_.face_volume(a, m) : 0.0;
-      da[static_cast<std::size_t>(f)] *= inv_v;
-      db[static_cast<std::size_t>(f)] *= inv_v;
-    });
-  }
 }
 
 void GasCoupling::particle_forces(ParticleStore& p, const FaceFields& ufelt, const FaceFields& gp) {
@@ -360,8 +416,10 @@ Vec3 GasCoupling::pressure_gradient_at(const Vec3& x) const {
 
 double GasCoupling::void_fraction_at(const Vec3& x) const {
   double e = 0.0;
-  for_cells(stencil(x.x(), x.y(), x.z()),
-            [&](int c, double w) { e += w * solver_.eps[static_cast<std::size_t>(c)]; });
+  const Stencil s = stencil(x.x(), x.y(), x.z());
+  const Nearest c = centroid_ ? nearest(x.x(), x.y(), x.z()) : Nearest{};
+  for_cells(centroid_ ? c.data() : s.cell,
+            [&](int k, double w) { e += w * solver_.eps[static_cast<std::size_t>(k)]; });
   return e;
 }
 

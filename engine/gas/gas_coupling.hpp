@@ -70,25 +70,33 @@ class GasCoupling {
   const std::vector<double>& particle_eps() const { return eps_p_; }
 
  private:
-  // The axis weights of one point: for the void fraction (trilinear or centroid), for
-  // cell-centred positions (the transverse axes of a face) and for the faces of each axis.
+  // The axis weights of one point: for cell-centred positions (the trilinear void
+  // fraction's, and the transverse axes of a face) and for the faces of each axis.
   struct Stencil {
-    kernels::AxisWeights eps[3], cell[3], face[3];
+    kernels::AxisWeights cell[3], face[3];
   };
   Stencil stencil(double x, double y, double z) const;
+  // The centroid method's void-fraction weights (trilinear ones are the cells').
+  using Nearest = std::array<kernels::AxisWeights, 3>;
+  Nearest nearest(double x, double y, double z) const;
+  const kernels::AxisWeights* eps_axes(std::size_t i) const {
+    return centroid_ ? nearest_[i].data() : stencils_[i].cell;
+  }
   // f(face, weight) over the 8 corners of component a's faces, or (layer >= 0) over those
   // of them in z layer `layer` of the faces, in the same order.
   template <class F>
   void for_faces(const Stencil& s, int a, F&& f, int layer = -1) const;
-  // f(cell, weight) over the 8 cells of the void fraction, or those in z layer `layer`.
+  // f(cell, weight) over the 8 cells of the void fraction (axis weights e[3]), or those in z
+  // layer `layer`.
   template <class F>
-  void for_cells(const Stencil& s, F&& f, int layer = -1) const;
+  void for_cells(const kernels::AxisWeights* e, F&& f, int layer = -1) const;
   // The deposits (steps 1 and 3) in parallel with the serial sums' bits: each task owns one
   // z layer of cells or faces and adds into it the contributions of the particles whose
   // stencil reaches it, in particle order. Those are the particles whose lower corner is
-  // in that layer or the one below: the particles sorted stably by that corner's layer,
-  // two adjacent lists merged back into index order.
-  struct LayerLists {                  // particle indices as 32 bits: up to 2^32 particles
+  // in that layer or the one below: layer k's list holds them in index order, each
+  // particle in the lists of its lower corner's layer and the next (a stable counting
+  // sort that places each particle twice), so a task reads one list without a merge.
+  struct LayerLists {                  // particle indices as 32 bits: up to 2^31 particles
     std::vector<std::uint32_t> start;  // layer k's particles: index[start[k] .. start[k + 1])
     std::vector<std::uint32_t> index;
   };
@@ -111,10 +119,13 @@ class GasCoupling {
   GasGrid grid_;
   GasSolver solver_;
   std::vector<double> c_p_, eps_p_;  // per particle: drag coefficient c_i, eps_i
+  bool centroid_;                    // void fraction by the centroid method
   std::vector<Stencil> stencils_;    // per particle, this gas step's weights
+  std::vector<Nearest> nearest_;     // and the centroid method's (else empty)
   std::vector<double> volume_;       // per particle, m^3
-  // The particles by the z layer of the lower corner: of the void fraction's cells, of
-  // the cell-centred rows (x and y faces), of the z faces.
+  // The particles by the z layer of the lower corner: of the void fraction's cells (the
+  // centroid method's; trilinear weights are the rows', and use their lists), of the
+  // cell-centred rows (x and y faces), of the z faces.
   LayerLists eps_layers_, cell_layers_, face_layers_;
   std::array<std::vector<std::uint32_t>, 3> cursor_;  // sort_by_layers' scratch, one per sort
   std::vector<double> solid_volume_;                  // per cell, m^3
