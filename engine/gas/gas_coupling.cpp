@@ -249,6 +249,16 @@ void GasCoupling::assemble_drag(const ParticleStore& p) {
         db[f] *= inv_v;
       }
   };
+  // One particle's terms on the faces of component a in the layer: w c into A, w c v_a into B.
+  auto add_faces = [&](const Stencil& st, int a, int layer, double c, double cv, double* da, double* db) {
+    for_faces(
+        st, a,
+        [&](int f, double w) {
+          da[f] += w * c;
+          db[f] += w * cv;
+        },
+        layer);
+  };
   for_each_block(xy_layers + z_layers, 1, [&](std::size_t task, std::size_t, std::size_t) {
     if (task < xy_layers) {
       const int layer = static_cast<int>(task);
@@ -262,20 +272,8 @@ void GasCoupling::assemble_drag(const ParticleStore& p) {
         const double c = c_p_[i];
         const double cvx = c * p.vx[i], cvy = c * p.vy[i];
         const Stencil& st = stencils_[i];
-        for_faces(
-            st, 0,
-            [&](int f, double w) {
-              ax[f] += w * c;
-              bx[f] += w * cvx;
-            },
-            layer);
-        for_faces(
-            st, 1,
-            [&](int f, double w) {
-              ay[f] += w * c;
-              by[f] += w * cvy;
-            },
-            layer);
+        add_faces(st, 0, layer, c, cvx, ax, bx);
+        add_faces(st, 1, layer, c, cvy, ay, by);
       });
       finish_layer(0, layer);
       finish_layer(1, layer);
@@ -287,14 +285,7 @@ void GasCoupling::assemble_drag(const ParticleStore& p) {
     double* bz = solver_.drag_b[2].data();
     for_layer_particles(face_layers_, layer, [&](std::uint32_t i) {
       const double c = c_p_[i];
-      const double cv = c * p.vz[i];
-      for_faces(
-          stencils_[i], 2,
-          [&](int f, double w) {
-            az[f] += w * c;
-            bz[f] += w * cv;
-          },
-          layer);
+      add_faces(stencils_[i], 2, layer, c, c * p.vz[i], az, bz);
     });
     finish_layer(2, layer);
   });
