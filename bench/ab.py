@@ -94,14 +94,21 @@ def share_protocol_bed(new_binary, new_cache, base_cache, new_env):
 def share_fluidised_beds(new_cache, base_cache):
     """Both sides time the bubbling beds (BM_Fluidised) from the new side's cached states,
     as share_protocol_bed() does for the protocol: a base would otherwise make its own,
-    5-15 minutes a bed. A bed is copied when the base has none or an older one than the
-    new side's. A base whose case text differs (or older than the cache key's source-line
-    rule, bench/state_cache.hpp) does not take it and makes its own, which is then the
-    newer file and stays."""
+    5-15 minutes a bed. A bed is copied when the base has none, or has an earlier copy of
+    the new side's (a marker file beside it holds the copy's time). A base whose case text
+    differs (or older than the cache key's source-line rule, bench/state_cache.hpp) does
+    not take it and makes its own over it; that one (no marker matches it) is never
+    replaced, so the base does not make it again at every run."""
     for path in glob.glob(os.path.join(new_cache, "fluidised_*.checkpoint.h5")):
         target = os.path.join(base_cache, os.path.basename(path))
-        if not os.path.isfile(target) or os.path.getmtime(target) < os.path.getmtime(path):
-            shutil.copy2(path, target)
+        marker = target + ".copied"
+        if os.path.isfile(target):
+            copied = os.path.isfile(marker) and open(marker).read().strip() == repr(os.path.getmtime(target))
+            if not copied or os.path.getmtime(target) == os.path.getmtime(path):
+                continue  # the base's own bed, or already this copy
+        shutil.copy2(path, target)
+        with open(marker, "w") as m:
+            m.write(repr(os.path.getmtime(target)))
 
 
 def main():
