@@ -120,7 +120,7 @@ void GasCoupling::sort_by_layers() {
              [&](std::size_t i) { return stencils_[i].face[2].m0; });
   };
   // The sorts write apart: one task each. With trilinear weights the void fraction's
-  // cells are the cell-centred rows', and so are their lists.
+  // cells are the cell-centred rows', and so are their lists (eps_lists()).
   if (centroid_)
     tbb::parallel_invoke(
         [&] { sort_one(eps_layers_, cursor_[0], nz, [&](std::size_t i) { return nearest_[i][2].m0; }); },
@@ -138,12 +138,11 @@ void GasCoupling::for_layer_particles(const LayerLists& l, int layer, F&& f) {
 
 void GasCoupling::deposit_void_fraction() {
   const int nz = grid_.n[2];
-  const LayerLists& eps_lists = centroid_ ? eps_layers_ : cell_layers_;
   const auto layer_cells = static_cast<std::size_t>(grid_.n[0]) * static_cast<std::size_t>(grid_.n[1]);
   for_each_block(static_cast<std::size_t>(nz), 1, [&](std::size_t k, std::size_t, std::size_t) {
     std::fill_n(solid_volume_.begin() + static_cast<std::ptrdiff_t>(k * layer_cells), layer_cells, 0.0);
     const int layer = static_cast<int>(k);
-    for_layer_particles(eps_lists, layer, [&](std::uint32_t i) {
+    for_layer_particles(eps_lists(), layer, [&](std::uint32_t i) {
       const double v = volume_[i];
       for_cells(
           eps_axes(i), [&](int c, double w) { solid_volume_[static_cast<std::size_t>(c)] += w * v; }, layer);

@@ -100,6 +100,8 @@ class GasCoupling {
     std::vector<std::uint32_t> start;  // layer k's particles: index[start[k] .. start[k + 1])
     std::vector<std::uint32_t> index;
   };
+  // The void fraction's lists: its own for the centroid method, else the cell rows'.
+  const LayerLists& eps_lists() const { return centroid_ ? eps_layers_ : cell_layers_; }
   void sort_by_layers();
   template <class F>
   static void for_layer_particles(const LayerLists& l, int layer, F&& f);  // f(i), index order
