@@ -26,6 +26,7 @@ GasSolver::GasSolver(const GasGrid& grid, const Gas& gas, const Vec3& gravity)
     drag_b[a].assign(faces, 0.0);
     grad_p[a].assign(faces, 0.0);
     momentum_diag_[a].assign(faces, 0.0);
+    eps_face_[a].assign(faces, 1.0);
   }
   direct_ = gas_.solver == GasSolverKind::Cholesky ||
             (gas_.solver == GasSolverKind::Auto && grid_.cell_count() <= direct_solver_max_cells);
@@ -80,16 +81,25 @@ double GasSolver::face_eps(const std::vector<double>& e, int a, const std::array
                 e[static_cast<std::size_t>(grid_.cell(hi[0], hi[1], hi[2]))]);
 }
 
+void GasSolver::update_face_eps() {
+  for (int a = 0; a < 3; ++a)
+    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
+      eps_face_[a][static_cast<std::size_t>(f)] = face_eps(eps, a, idx);
+    });
+}
+
 void GasSolver::set_inflow(double superficial_velocity) {
   const auto dims = grid_.face_dims(2);
   for (int j = 0; j < dims[1]; ++j)
-    for (int i = 0; i < dims[0]; ++i)
-      u[2][static_cast<std::size_t>(grid_.face(2, i, j, 0))] =
-          superficial_velocity / face_eps(eps, 2, {i, j, 0});
+    for (int i = 0; i < dims[0]; ++i) {
+      const std::size_t f = static_cast<std::size_t>(grid_.face(2, i, j, 0));
+      u[2][f] = superficial_velocity / eps_face_[2][f];
+    }
 }
 
 void GasSolver::start(double superficial_velocity) {
   eps_old = eps;
+  update_face_eps();
   set_inflow(superficial_velocity);
   update_pressure_gradient();
 }
@@ -114,11 +124,8 @@ double GasSolver::face_value(int a, std::array<int, 3> idx, int b, int s, double
 void GasSolver::time_and_drag_diagonal(double dt) {
   const double rho = gas_.density;
   for (int a = 0; a < 3; ++a)
-    grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
-      if (row_of_face_[a][static_cast<std::size_t>(f)] < 0) return;
-      const std::size_t fs = static_cast<std::size_t>(f);
-      momentum_diag_[a][fs] = rho * face_eps(eps, a, idx) / dt + drag_a[a][fs];
-    });
+    for (std::size_t f = 0; f < momentum_diag_[a].size(); ++f)
+      if (row_of_face_[a][f] >= 0) momentum_diag_[a][f] = rho * eps_face_[a][f] / dt + drag_a[a][f];
 }
 
 void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
@@ -138,7 +145,7 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
     const int r = row_of_face_[a][static_cast<std::size_t>(f)];
     if (r < 0) return;
     const std::size_t fs = static_cast<std::size_t>(f);
-    const double ef = face_eps(eps, a, idx);
+    const double ef = eps_face_[a][fs];
     const double uf = u[a][fs];
     double d = momentum_diag_[a][fs];
     double rhs = rho * ef * uf / dt + drag_b[a][fs] + ef * rho * gravity_[a] - ef * grad_p[a][fs];
@@ -181,7 +188,8 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
             rhs += k * u[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))];
           }
         } else if (nb[b] >= 0 && nb[b] < n[b]) {
-          const double k = mu * 0.5 * (ef + face_eps(eps, a, nb)) / h2;
+          const double k =
+              mu * 0.5 * (ef + eps_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]) / h2;
           d += k;
           if (s > 0) coef[e++] = k;
         } else {
@@ -200,6 +208,12 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
 }
 
 std::vector<double> GasSolver::continuity_residual(double dt, double superficial_velocity) const {
+  return residual(dt, superficial_velocity,
+                  [&](int a, const std::array<int, 3>& q, std::size_t) { return face_eps(eps, a, q); });
+}
+
+template <class FaceEps>
+std::vector<double> GasSolver::residual(double dt, double superficial_velocity, const FaceEps& ef) const {
   std::vector<double> res(static_cast<std::size_t>(grid_.cell_count()));
   grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
     const std::size_t cs = static_cast<std::size_t>(c);
@@ -209,8 +223,10 @@ std::vector<double> GasSolver::continuity_residual(double dt, double superficial
         std::array<int, 3> q = idx;
         q[a] += side;
         double flux = 0.0;
-        if (grid_.free_face(a, q[a]))
-          flux = face_eps(eps, a, q) * u[a][static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]))];
+        if (grid_.free_face(a, q[a])) {
+          const std::size_t f = static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]));
+          flux = ef(a, q, f) * u[a][f];
+        }
         else if (a == 2 && q[a] == 0) flux = superficial_velocity;
         r += (side ? flux : -flux) / grid_.h[a];
       }
@@ -229,7 +245,7 @@ void GasSolver::factorise_pressure() {
   std::size_t e = 0;
   auto conductance = [&](int a, const std::array<int, 3>& q) {
     const std::size_t f = static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]));
-    const double ef = face_eps(eps, a, q);
+    const double ef = eps_face_[a][f];
     return ef * ef / momentum_diag_[a][f];
   };
   grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
@@ -256,7 +272,7 @@ void GasSolver::factorise_pressure() {
 void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats& stats, bool& ok) {
   const auto& n = grid_.n;
   const auto& h = grid_.h;
-  const std::vector<double> div = continuity_residual(dt, superficial_velocity);
+  const std::vector<double> div = residual(dt, superficial_velocity, cached_face_eps());
   SparseSpd::Vector rhs(grid_.cell_count());
   for (std::size_t c = 0; c < div.size(); ++c) rhs[static_cast<Eigen::Index>(c)] = -div[c];
   phi_.setZero();
@@ -270,7 +286,7 @@ void GasSolver::project(double dt, double superficial_velocity, LinearSolveStats
       const double grad =
           idx[a] < n[a] ? (phi_[grid_.cell(idx[0], idx[1], idx[2])] - phi_lo) / h[a] : -phi_lo / (0.5 * h[a]);
       const std::size_t fs = static_cast<std::size_t>(f);
-      u[a][fs] -= face_eps(eps, a, idx) / momentum_diag_[a][fs] * grad;
+      u[a][fs] -= eps_face_[a][fs] / momentum_diag_[a][fs] * grad;
     });
   for (std::size_t c = 0; c < p.size(); ++c) p[c] += phi_[static_cast<Eigen::Index>(c)];
 }
@@ -292,6 +308,7 @@ void GasSolver::update_pressure_gradient() {
 
 GasStepStats GasSolver::step(double dt, double superficial_velocity) {
   GasStepStats st;
+  update_face_eps();
   set_inflow(superficial_velocity);
   // Every component's convection sees u^n: the predictions go to u_star_ and replace u
   // once all three are solved.
@@ -312,7 +329,7 @@ GasStepStats GasSolver::step(double dt, double superficial_velocity) {
   st.pressure_iterations = ls.iterations;
   st.pressure_residual = ls.residual;
   update_pressure_gradient();
-  const std::vector<double> res = continuity_residual(dt, superficial_velocity);
+  const std::vector<double> res = residual(dt, superficial_velocity, cached_face_eps());
   for (const double r : res) st.mass_residual = std::max(st.mass_residual, std::abs(r) * grid_.h[2]);
   for (int a = 0; a < 3; ++a)
     for (std::size_t f = 0; f < u[a].size(); ++f)

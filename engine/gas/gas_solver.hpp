@@ -72,7 +72,15 @@ class GasSolver {
 
  private:
   void build_patterns();
+  // eps_face_ from eps: once a step, before anything reads a face's void fraction.
+  void update_face_eps();
   void set_inflow(double superficial_velocity);
+  // The continuity residual with the face void fractions ef(a, idx, f).
+  template <class FaceEps>
+  std::vector<double> residual(double dt, double superficial_velocity, const FaceEps& ef) const;
+  auto cached_face_eps() const {
+    return [this](int a, const std::array<int, 3>&, std::size_t f) { return eps_face_[a][f]; };
+  }
   double face_value(int a, std::array<int, 3> idx, int b, int s, double self) const;
   // The step's parts. D of every free face first; then the three predictions and the
   // pressure matrix (it needs eps and D, not u*) run as four tasks that write apart, so the
@@ -92,6 +100,7 @@ class GasSolver {
   std::array<std::vector<int>, 3> face_of_row_;
   std::array<SparseSpd, 3> momentum_;
   std::array<std::vector<double>, 3> momentum_diag_;  // D = rho eps/dt + A per face (0 on fixed faces)
+  std::array<std::vector<double>, 3> eps_face_;       // face_eps(eps, a, .) of every face, this step's
   SparseSpd pressure_;
   std::array<std::vector<double>, 3> u_star_;  // predicted velocities (reused buffers)
   std::array<SparseSpd::Vector, 3> rhs_, x_;   // each component's system
