@@ -188,8 +188,9 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
             rhs += k * u[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))];
           }
         } else if (nb[b] >= 0 && nb[b] < n[b]) {
-          const double k =
-              mu * 0.5 * (ef + eps_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]) / h2;
+          const double k = mu * 0.5 *
+                           (ef + eps_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]) /
+                           h2;
           d += k;
           if (s > 0) coef[e++] = k;
         } else {
@@ -226,8 +227,7 @@ std::vector<double> GasSolver::residual(double dt, double superficial_velocity, 
         if (grid_.free_face(a, q[a])) {
           const std::size_t f = static_cast<std::size_t>(grid_.face(a, q[0], q[1], q[2]));
           flux = ef(a, q, f) * u[a][f];
-        }
-        else if (a == 2 && q[a] == 0) flux = superficial_velocity;
+        } else if (a == 2 && q[a] == 0) flux = superficial_velocity;
         r += (side ? flux : -flux) / grid_.h[a];
       }
     res[cs] = r;
