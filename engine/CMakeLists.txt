@@ -7,6 +7,7 @@ add_library(wetbed_engine STATIC
   dem/pair_list.cpp
   dem/pair_table.cpp
   gas/gas_coupling.cpp
+  gas/band_ldlt.cpp
   gas/gas_solver.cpp
   gas/sparse_spd.cpp
   guards.cpp

@@ -9,7 +9,8 @@ bit; timings, build names and paths aside).
 Cases: the smoke case (wet, gas, 50 ms), the Müller bed settling (dry, 9240 particles),
 the same bed on a vibrating floor, and, given the settled bed, the wet coupled bed at
 V* = 1e-4 with explicit and with implicit lubrication. Every case also compares 1 thread
-with 2. Prints one line per comparison; exits 1 on any difference.
+with 2. Prints one line per comparison (a float dataset that differs, by how much: its
+largest difference over its largest value); exits 1 on any difference.
 Needs Debian's python3 (h5py, numpy): /usr/bin/python3 scripts/same_bits.py ...
 """
 import argparse
@@ -67,7 +68,12 @@ def differences(a, b):
     for n in sorted(set(da) & set(db)):
         x, y = np.asarray(da[n]), np.asarray(db[n])
         if x.shape != y.shape or x.dtype != y.dtype or x.tobytes() != y.tobytes():
-            problems.append(f"{n} differs")
+            size = ""
+            if x.shape == y.shape and np.issubdtype(x.dtype, np.floating) and x.size:
+                scale = np.nanmax(np.abs(x))
+                size = f" by {np.nanmax(np.abs(x - y)) / scale if scale else np.nanmax(np.abs(y)):.1e}" \
+                       " of its largest value"
+            problems.append(f"{n} differs{size}")
     return problems, len(da)
 
 

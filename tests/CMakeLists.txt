@@ -24,7 +24,10 @@ wetbed_test(engine_tests engine/pair_table_test.cpp engine/neighbor_test.cpp
 wetbed_test(physics_tests physics/collision_test.cpp physics/wet_collision_test.cpp
   physics/wet_wall_test.cpp physics/vibrating_floor_test.cpp)
 wetbed_test(bed_tests physics/settled_bed_test.cpp LABEL long)
-wetbed_test(gas_tests gas/poiseuille_test.cpp gas/coupling_test.cpp)
+wetbed_test(gas_tests gas/poiseuille_test.cpp gas/coupling_test.cpp gas/sparse_spd_test.cpp)
+# GCC 12's false -Wmaybe-uninitialized inside its AVX-512 intrinsics, as for
+# engine/gas/sparse_spd.cpp: this test instantiates Eigen's dense and sparse LDL^T.
+set_source_files_properties(gas/sparse_spd_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 wetbed_test(io_tests io/case_file_test.cpp io/progress_test.cpp)
 target_link_libraries(io_tests PRIVATE wetbed_app)
 

@@ -1,6 +1,8 @@
 #include "engine/gas/sparse_spd.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace wetbed {
 
@@ -41,7 +43,19 @@ void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bo
   }
   ldlt_.reset();
   cg_.reset();
-  if (direct_) {
+  int half_band = 0;
+  for (const auto& [r, c] : edges_) half_band = std::max(half_band, std::abs(r - c));
+  banded_ = direct_ && half_band <= max_half_band;
+  band_diag_pos_.clear();
+  band_edge_pos_.clear();
+  if (banded_) {
+    band_.resize(rows, half_band);
+    const std::size_t width = static_cast<std::size_t>(half_band) + 1;
+    for (int r = 0; r < rows; ++r) band_diag_pos_.push_back(static_cast<std::size_t>(r) * width);
+    for (const auto& [r, c] : edges_)
+      band_edge_pos_.push_back(static_cast<std::size_t>(std::min(r, c)) * width +
+                               static_cast<std::size_t>(std::abs(r - c)));
+  } else if (direct_) {
     ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix>>();
     ldlt_->analyzePattern(a_);
   } else {
@@ -60,7 +74,13 @@ void SparseSpd::refill() {
 
 bool SparseSpd::factorise() {
   refill();
-  if (direct_) {
+  if (banded_) {
+    band_.clear();
+    double* v = band_.column(0);
+    for (std::size_t r = 0; r < band_diag_pos_.size(); ++r) v[band_diag_pos_[r]] = diag_[r];
+    for (std::size_t e = 0; e < band_edge_pos_.size(); ++e) v[band_edge_pos_[e]] = -coef_[e];
+    factorised_ok_ = band_.factorise();
+  } else if (direct_) {
     ldlt_->factorize(a_);
     factorised_ok_ = ldlt_->info() == Eigen::Success;
   } else {
@@ -79,7 +99,10 @@ bool SparseSpd::solve_factorised(const Vector& b, Vector& x, double tolerance, i
     return true;
   }
   if (!factorised_ok_) return false;
-  if (direct_) {
+  if (banded_) {
+    x = b;
+    band_.solve(x.data());
+  } else if (direct_) {
     x = ldlt_->solve(b);
   } else {
     cg_->setTolerance(tolerance);

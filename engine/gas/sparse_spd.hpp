@@ -2,8 +2,9 @@
 // A symmetric positive definite sparse system whose pattern is fixed (a stencil on the gas
 // grid) and whose values are refilled every gas step: diagonal entries plus one
 // coefficient per edge (r, c), entering as -coef at (r, c) and (c, r). The pattern is
-// assembled once; refills write the value array in place. Solved with Eigen: a sparse
-// LDL^T factorisation (small grids) or Jacobi-preconditioned conjugate gradients.
+// assembled once; refills write the value array in place. Solved directly by LDL^T (a band
+// factorisation when the pattern's band is narrow, as the gas grid's is; Eigen's sparse
+// one otherwise) or iteratively by Eigen's Jacobi-preconditioned conjugate gradients.
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -12,6 +13,8 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+
+#include "engine/gas/band_ldlt.hpp"
 
 namespace wetbed {
 
@@ -47,6 +50,12 @@ class SparseSpd {
                         LinearSolveStats& stats);
 
   const Matrix& matrix() const { return a_; }
+  // Whether the direct solve is the band factorisation (edges within max_half_band rows).
+  bool banded() const { return banded_; }
+  // The widest band factorised as a band: up to it, the band LDL^T beats Eigen's sparse
+  // one (AMD ordering) on the gas grid's 7-point stencils, e.g. 12 x 3 x 24 cells (half
+  // band 36) 117 against 328 us, 12 x 12 x 20 (144) 6.2 against 13.3 ms.
+  static constexpr int max_half_band = 160;
 
  private:
   void refill();
@@ -57,6 +66,9 @@ class SparseSpd {
   std::vector<double> diag_, coef_;
   std::vector<int> diag_pos_, edge_pos_rc_, edge_pos_cr_;
   Matrix a_;
+  bool banded_ = false;
+  BandLdlt band_;
+  std::vector<std::size_t> band_diag_pos_, band_edge_pos_;  // entries' places in the band
   std::unique_ptr<Eigen::SimplicialLDLT<Matrix>> ldlt_;
   std::unique_ptr<Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper>> cg_;
   bool factorised_ok_ = false;
