@@ -104,14 +104,20 @@ void GasSolver::start(double superficial_velocity) {
   update_pressure_gradient();
 }
 
-// The velocity of component a one face away from idx along b (s = +-1), with the ghost
-// values of the boundaries: no-slip walls and the inlet plane mirror (-self), free-slip
-// walls and the outlet copy (self). Fixed faces hold their fixed values.
-double GasSolver::face_value(int a, std::array<int, 3> idx, int b, int s, double self) const {
-  idx[b] += s;
+// Flat-index steps of one along each axis: of component a's faces, and of the cells.
+std::array<std::size_t, 3> GasSolver::face_strides(int a) const {
+  const auto d = grid_.face_dims(a);
+  return {1, static_cast<std::size_t>(d[0]), static_cast<std::size_t>(d[0]) * static_cast<std::size_t>(d[1])};
+}
+
+// The velocity of component a one face away from face f (index idx) along b (s = +-1),
+// with the ghost values of the boundaries: no-slip walls and the inlet plane mirror
+// (-self), free-slip walls and the outlet copy (self). Fixed faces hold their fixed values.
+double GasSolver::face_value(int a, const std::array<int, 3>& idx, std::size_t f, std::size_t stride, int b,
+                             int s, double self) const {
+  const int m = idx[b] + s;
   const int upper = b == a ? grid_.n[a] : grid_.n[b] - 1;
-  if (idx[b] >= 0 && idx[b] <= upper)
-    return u[a][static_cast<std::size_t>(grid_.face(a, idx[0], idx[1], idx[2]))];
+  if (m >= 0 && m <= upper) return u[a][s > 0 ? f + stride : f - stride];
   if (b == a) return self;  // beyond the outlet face: zero gradient
   const bool no_slip = b == 0 || (b == 1 && !gas_.free_slip_y) || (b == 2 && s < 0);
   return no_slip ? -self : self;
@@ -128,6 +134,36 @@ void GasSolver::time_and_drag_diagonal(double dt) {
       if (row_of_face_[a][f] >= 0) momentum_diag_[a][f] = rho * eps_face_[a][f] / dt + drag_a[a][f];
 }
 
+// Convection, explicit first-order upwind, of component a at its free face f (index idx):
+// the velocity of axis b there is the mean of the four b-faces around it.
+double GasSolver::advection(int a, const std::array<int, 3>& idx, std::size_t f,
+                            const std::array<std::size_t, 3>& stride) const {
+  const auto& n = grid_.n;
+  const double uf = u[a][f];
+  double adv = 0.0;
+  for (int b = 0; b < 3; ++b) {
+    double vel = uf;
+    if (b != a) {
+      // The b-faces at (ca, cb), ca in {idx[a] - 1, min(idx[a], n[a] - 1)} along a and
+      // cb in {idx[b], idx[b] + 1} along b, summed in that order.
+      std::array<int, 3> q = idx;
+      q[a] = std::max(idx[a] - 1, 0);
+      const std::size_t lo = static_cast<std::size_t>(grid_.face(b, q[0], q[1], q[2]));
+      const std::array<std::size_t, 3> sb = face_strides(b);
+      const std::size_t along_a = std::min(idx[a], n[a] - 1) > q[a] ? sb[a] : 0;
+      const double* ub = u[b].data();
+      vel = 0.0;
+      vel += 0.25 * ub[lo];
+      vel += 0.25 * ub[lo + sb[b]];
+      vel += 0.25 * ub[lo + along_a];
+      vel += 0.25 * ub[lo + along_a + sb[b]];
+    }
+    if (vel > 0.0) adv += vel * (uf - face_value(a, idx, f, stride[b], b, -1, uf)) / grid_.h[b];
+    else if (vel < 0.0) adv += vel * (face_value(a, idx, f, stride[b], b, +1, uf) - uf) / grid_.h[b];
+  }
+  return adv;
+}
+
 void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   const double rho = gas_.density, mu = gas_.viscosity;
   const auto& n = grid_.n;
@@ -140,57 +176,45 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   SparseSpd::Vector& x_a = x_[a];
   rhs_a.resize(static_cast<Eigen::Index>(rows));
   x_a.resize(static_cast<Eigen::Index>(rows));
+  const std::array<std::size_t, 3> stride = face_strides(a);
+  const std::size_t cell_stride_a = a == 0 ? 1
+                                    : a == 1
+                                        ? static_cast<std::size_t>(n[0])
+                                        : static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]);
+  const double* ua = u[a].data();
+  const double* efa = eps_face_[a].data();
   std::size_t e = 0;
-  grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int f) {
-    const int r = row_of_face_[a][static_cast<std::size_t>(f)];
+  grid_.for_each_face(a, [&](const std::array<int, 3>& idx, int fi) {
+    const int r = row_of_face_[a][static_cast<std::size_t>(fi)];
     if (r < 0) return;
-    const std::size_t fs = static_cast<std::size_t>(f);
-    const double ef = eps_face_[a][fs];
-    const double uf = u[a][fs];
-    double d = momentum_diag_[a][fs];
-    double rhs = rho * ef * uf / dt + drag_b[a][fs] + ef * rho * gravity_[a] - ef * grad_p[a][fs];
+    const std::size_t f = static_cast<std::size_t>(fi);
+    const double ef = efa[f];
+    const double uf = ua[f];
+    double d = momentum_diag_[a][f];
+    double rhs = rho * ef * uf / dt + drag_b[a][f] + ef * rho * gravity_[a] - ef * grad_p[a][f];
+    rhs -= rho * ef * advection(a, idx, f, stride);
 
-    // Convection, explicit first-order upwind: the velocity of axis b at this face is the
-    // mean of the four b-faces around it.
-    double adv = 0.0;
-    for (int b = 0; b < 3; ++b) {
-      double vel = uf;
-      if (b != a) {
-        vel = 0.0;
-        for (int ca : {std::max(idx[a] - 1, 0), std::min(idx[a], n[a] - 1)})
-          for (int cb : {idx[b], idx[b] + 1}) {
-            std::array<int, 3> q = idx;
-            q[a] = ca;
-            q[b] = cb;
-            vel += 0.25 * u[b][static_cast<std::size_t>(grid_.face(b, q[0], q[1], q[2]))];
-          }
-      }
-      if (vel > 0.0) adv += vel * (uf - face_value(a, idx, b, -1, uf)) / h[b];
-      else if (vel < 0.0) adv += vel * (face_value(a, idx, b, +1, uf) - uf) / h[b];
-    }
-    rhs -= rho * ef * adv;
-
-    // Viscous term mu div(eps grad u), implicit.
+    // Viscous term mu div(eps grad u), implicit. The cells on either side of the face
+    // along a: below (idx[a] - 1) and above (idx[a]; none above the outlet face).
+    const std::size_t cell_below =
+        static_cast<std::size_t>(idx[0] + n[0] * (idx[1] + n[1] * idx[2])) - cell_stride_a;
     for (int s : {+1, -1})
       for (int b = 0; b < 3; ++b) {
-        std::array<int, 3> nb = idx;
-        nb[b] += s;
+        const int nb = idx[b] + s;
+        const std::size_t f_nb = s > 0 ? f + stride[b] : f - stride[b];
         const double h2 = h[b] * h[b];
         if (b == a) {
-          if (nb[a] > n[a]) continue;  // beyond the outlet: zero gradient
-          std::array<int, 3> c = idx;
-          c[a] = s > 0 ? idx[a] : idx[a] - 1;
-          const double k = mu * eps[static_cast<std::size_t>(grid_.cell(c[0], c[1], c[2]))] / h2;
+          if (nb > n[a]) continue;  // beyond the outlet: zero gradient
+          const std::size_t c = s > 0 ? cell_below + cell_stride_a : cell_below;
+          const double k = mu * eps[c] / h2;
           d += k;
-          if (grid_.free_face(a, nb[a])) {
+          if (grid_.free_face(a, nb)) {
             if (s > 0) coef[e++] = k;
           } else {
-            rhs += k * u[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))];
+            rhs += k * ua[f_nb];
           }
-        } else if (nb[b] >= 0 && nb[b] < n[b]) {
-          const double k = mu * 0.5 *
-                           (ef + eps_face_[a][static_cast<std::size_t>(grid_.face(a, nb[0], nb[1], nb[2]))]) /
-                           h2;
+        } else if (nb >= 0 && nb < n[b]) {
+          const double k = mu * 0.5 * (ef + efa[f_nb]) / h2;
           d += k;
           if (s > 0) coef[e++] = k;
         } else {

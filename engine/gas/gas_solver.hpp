@@ -81,7 +81,11 @@ class GasSolver {
   auto cached_face_eps() const {
     return [this](int a, const std::array<int, 3>&, std::size_t f) { return eps_face_[a][f]; };
   }
-  double face_value(int a, std::array<int, 3> idx, int b, int s, double self) const;
+  std::array<std::size_t, 3> face_strides(int a) const;
+  double face_value(int a, const std::array<int, 3>& idx, std::size_t f, std::size_t stride, int b, int s,
+                    double self) const;
+  double advection(int a, const std::array<int, 3>& idx, std::size_t f,
+                   const std::array<std::size_t, 3>& stride) const;
   // The step's parts. D of every free face first; then the three predictions and the
   // pressure matrix (it needs eps and D, not u*) run as four tasks that write apart, so the
   // bits are those of any order; project() then solves with the factorised matrix.
