@@ -55,7 +55,7 @@ inline GasCoupling::Nearest GasCoupling::nearest(double x, double y, double z) c
 // The faces of component a around the point: its own axis on the free faces, the other
 // two at cell centres. The weights sum to 1.
 template <class F>
-void GasCoupling::for_faces(const Stencil& s, int a, F&& f, int layer) const {
+[[gnu::always_inline]] inline void GasCoupling::for_faces(const Stencil& s, int a, F&& f, int layer) const {
   const kernels::AxisWeights* w[3];
   for (int b = 0; b < 3; ++b) w[b] = b == a ? &s.face[b] : &s.cell[b];
   const std::array<int, 3>& st = face_stride_[a];
