@@ -8,8 +8,9 @@
 namespace wetbed {
 
 namespace {
-// Above this, Jacobi-preconditioned CG beats refactoring LDL^T every step (BM_GasSolve:
-// 864 cells LDL^T 0.8 ms vs CG 1.2 ms; 6912 cells 36 ms vs 18 ms).
+// Up to this, refactoring LDL^T every step beats Jacobi-preconditioned CG (BM_GasSolve: 864
+// cells, band LDL^T 0.35 ms the step; 6912 cells (24 x 6 x 48, half band 144) 12.5 ms with
+// the band LDL^T, 12.9 ms with CG).
 constexpr int direct_solver_max_cells = 3000;
 }  // namespace
 
