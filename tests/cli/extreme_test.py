@@ -130,21 +130,22 @@ class Extreme(unittest.TestCase):
         self.assert_stable(h5, self.fall_energy(h5))
         with open(js) as f:
             s = json.load(f)
-        # At rest the walls carry the weight. At 0.1 s the packing still rings about rest
-        # (the instantaneous support swings by +-5 % of the weight, and which instant the
-        # run ends on depends on the build's rounding), so the check is on the mean over
-        # the last 20 ms, many periods of that ringing: within 1 % (measured 1.003-1.004
-        # in the Release and sanitizer builds).
+        # At rest the walls carry the weight less the gas's buoyancy (rho_g / rho_p =
+        # 1.205 / 1000 of it). After the fall the packing rings about rest (the
+        # instantaneous support swings by +-5 % of the weight), and the ringing's slow part
+        # decays over ~0.1 s: the mean over 0.08-0.10 s reads 0.983-1.007 of the weight by
+        # packing seed and by the rounding of the build, over 0.16-0.20 s 0.998-0.9995
+        # (packing seeds 1-5, two builds whose pressure solves differ by round-off). Hence
+        # the mean over the last 40 ms, within 0.5 % of the expected value.
         with h5py.File(h5, "r") as f:
             t = f["timeseries/time"][:]
             support = f["timeseries/wall_support"][:]
             kinetic = f["timeseries/kinetic_energy"][:]
-        self.assertAlmostEqual(support[t >= 0.08].mean() / s["weight"], 1.0, delta=0.01)
-        # At rest: the same ringing makes the last instant's kinetic energy swing between
-        # 1e-5 and 1.6e-4 of the energy the bed fell with (the build's and libm's rounding
-        # decide the instant), so the mean over the last 20 ms is held below 2e-4 of it
-        # (measured 5.4e-5; the fall's peak is 0.31 of it).
-        self.assertLess(kinetic[t >= 0.08].mean(), 2e-4 * self.fall_energy(h5))
+        at_rest = t >= 0.16
+        self.assertAlmostEqual(support[at_rest].mean() / s["weight"], 1.0 - 1.205 / 1000.0, delta=0.005)
+        # At rest: the mean kinetic energy over the same 40 ms below 2e-4 of the energy the
+        # bed fell with (the fall's peak is 0.30 of it; at rest it reads 1.4e-9 of it).
+        self.assertLess(kinetic[at_rest].mean(), 2e-4 * self.fall_energy(h5))
 
     def test_particle_in_a_corner_with_three_wall_bridges(self):
         proc, h5, js = self.run_case("corner")
