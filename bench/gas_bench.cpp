@@ -1,5 +1,6 @@
 // The gas phase on the settled Müller bed: one gas solve on the paper's grid
-// (12 x 3 x 24) and on grids 2x and 4x finer per axis, one whole coupling step
+// (12 x 3 x 24) and on grids 2x and 4x finer per axis (and the pressure matrix's
+// factorisation alone, band against Eigen's sparse LDL^T), one whole coupling step
 // (deposition, drag, solve, particle forces), and the coupled step as advance() runs it
 // (one gas step + its 27 particle steps), dry and wet; and the bed as a study runs it
 // (BM_Fluidised: bubbling for fluidised_time(), bench/fluidised_bed.hpp), the figure that
@@ -13,9 +14,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core_round_trip.hpp"
 #include "engine/gas/gas_coupling.hpp"
+#include "engine/gas/sparse_spd.hpp"
 #include "fluidised_bed.hpp"
 #include "settled_bed.hpp"
 #include "state_cache.hpp"
@@ -50,6 +54,45 @@ void BM_GasSolve(benchmark::State& state) {
   state.counters["direct"] = solver.direct() ? 1 : 0;
 }
 BENCHMARK(BM_GasSolve)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmark::kMicrosecond);
+
+// The pressure matrix's LDL^T factorisation alone (SparseSpd::factorise: the refill and the
+// factorisation), the band LDL^T against Eigen's sparse one (AMD ordering), on a 7-point
+// stencil of n_x x n_y x n_z cells (x fastest) with coefficients in [0.5, 2]. Args: n_x,
+// n_y, n_z, band (1) or Eigen (0).
+void BM_PressureFactorisation(benchmark::State& state) {
+  const int nx = static_cast<int>(state.range(0)), ny = static_cast<int>(state.range(1)),
+            nz = static_cast<int>(state.range(2));
+  std::vector<std::pair<int, int>> edges;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int c = i + nx * (j + ny * k);
+        if (i + 1 < nx) edges.emplace_back(c, c + 1);
+        if (j + 1 < ny) edges.emplace_back(c, c + nx);
+        if (k + 1 < nz) edges.emplace_back(c, c + nx * ny);
+      }
+  SparseSpd s;
+  const int n = nx * ny * nz;
+  s.set_pattern(n, edges, true, state.range(3) != 0);
+  std::vector<double>& diag = s.diag();
+  std::fill(diag.begin(), diag.end(), 1e-3);  // the outlet's Dirichlet row, spread thin
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const double k = 0.5 + 1.5 * static_cast<double>((e * 2654435761u) % 1000u) / 1000.0;
+    s.coef()[e] = k;
+    diag[static_cast<std::size_t>(edges[e].first)] += k;
+    diag[static_cast<std::size_t>(edges[e].second)] += k;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(s.factorise());
+  state.counters["cells"] = n;
+  state.counters["banded"] = s.banded() ? 1 : 0;
+}
+BENCHMARK(BM_PressureFactorisation)
+    ->Args({12, 3, 24, 1})
+    ->Args({12, 3, 24, 0})
+    ->Args({12, 12, 20, 1})
+    ->Args({12, 12, 20, 0})
+    ->ArgNames({"nx", "ny", "nz", "band"})
+    ->Unit(benchmark::kMicrosecond);
 
 // One coupling step: deposition, drag coefficients, the solve and the particle forces
 // (threads: 1 and 2; the deposits run one z layer per task, summed in particle order).

@@ -19,6 +19,7 @@ class BandLdlt {
   int half_band() const { return half_band_; }
 
   void clear();
+  double* values() { return a_.data(); }  // column(0): every column after it in turn
   double* column(int c) { return a_.data() + static_cast<std::size_t>(c) * width(); }
   const double* column(int c) const { return a_.data() + static_cast<std::size_t>(c) * width(); }
 

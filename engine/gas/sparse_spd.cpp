@@ -17,7 +17,8 @@ int entry_position(const SparseSpd::Matrix& a, int r, int c) {
 }
 }  // namespace
 
-void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct) {
+void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct,
+                            bool band_if_narrow) {
   rows_ = rows;
   direct_ = direct;
   edges_ = std::move(edges);
@@ -45,7 +46,7 @@ void SparseSpd::set_pattern(int rows, std::vector<std::pair<int, int>> edges, bo
   cg_.reset();
   int half_band = 0;
   for (const auto& [r, c] : edges_) half_band = std::max(half_band, std::abs(r - c));
-  banded_ = direct_ && half_band <= max_half_band;
+  banded_ = direct_ && band_if_narrow && half_band <= max_half_band;
   band_diag_pos_.clear();
   band_edge_pos_.clear();
   if (banded_) {
@@ -76,7 +77,7 @@ bool SparseSpd::factorise() {
   refill();
   if (banded_) {
     band_.clear();
-    double* v = band_.column(0);
+    double* v = band_.values();
     for (std::size_t r = 0; r < band_diag_pos_.size(); ++r) v[band_diag_pos_[r]] = diag_[r];
     for (std::size_t e = 0; e < band_edge_pos_.size(); ++e) v[band_edge_pos_[e]] = -coef_[e];
     factorised_ok_ = band_.factorise();

@@ -28,9 +28,10 @@ class SparseSpd {
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   using Vector = Eigen::VectorXd;
 
-  // rows unknowns, edges (r, c) with r != c. direct: LDL^T, else CG with the diagonal
+  // rows unknowns, edges (r, c) with r != c. direct: LDL^T (as a band where every edge is
+  // within max_half_band rows, unless band_if_narrow is false), else CG with the diagonal
   // (Jacobi) preconditioner.
-  void set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct);
+  void set_pattern(int rows, std::vector<std::pair<int, int>> edges, bool direct, bool band_if_narrow = true);
 
   int rows() const { return rows_; }
   std::size_t edge_count() const { return edges_.size(); }
@@ -53,8 +54,9 @@ class SparseSpd {
   // Whether the direct solve is the band factorisation (edges within max_half_band rows).
   bool banded() const { return banded_; }
   // The widest band factorised as a band: up to it, the band LDL^T beats Eigen's sparse
-  // one (AMD ordering) on the gas grid's 7-point stencils, e.g. 12 x 3 x 24 cells (half
-  // band 36) 117 against 328 us, 12 x 12 x 20 (144) 6.2 against 13.3 ms.
+  // one (AMD ordering) on the gas grid's 7-point stencils (BM_PressureFactorisation,
+  // medians of 3: 12 x 3 x 24 cells, half band 36, 101 against 215 us; 12 x 12 x 20, half
+  // band 144, 3.9 against 7.3 ms).
   static constexpr int max_half_band = 160;
 
  private:
