@@ -19,6 +19,7 @@
 
 #include "core_round_trip.hpp"
 #include "engine/gas/gas_coupling.hpp"
+#include "engine/gas/gas_grid.hpp"
 #include "engine/gas/sparse_spd.hpp"
 #include "fluidised_bed.hpp"
 #include "settled_bed.hpp"
@@ -60,19 +61,12 @@ BENCHMARK(BM_GasSolve)->Arg(1)->Arg(2)->Arg(4)->ArgName("refine")->Unit(benchmar
 // stencil of n_x x n_y x n_z cells (x fastest) with coefficients in [0.5, 2]. Args: n_x,
 // n_y, n_z, band (1) or Eigen (0).
 void BM_PressureFactorisation(benchmark::State& state) {
-  const int nx = static_cast<int>(state.range(0)), ny = static_cast<int>(state.range(1)),
-            nz = static_cast<int>(state.range(2));
-  std::vector<std::pair<int, int>> edges;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const int c = i + nx * (j + ny * k);
-        if (i + 1 < nx) edges.emplace_back(c, c + 1);
-        if (j + 1 < ny) edges.emplace_back(c, c + nx);
-        if (k + 1 < nz) edges.emplace_back(c, c + nx * ny);
-      }
+  const int cells[3] = {static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                        static_cast<int>(state.range(2))};
+  const GasGrid grid(Vec3::Ones(), cells);
+  const std::vector<std::pair<int, int>> edges = grid.cell_edges();
   SparseSpd s;
-  const int n = nx * ny * nz;
+  const int n = grid.cell_count();
   s.set_pattern(n, edges, true, state.range(3) != 0);
   std::vector<double>& diag = s.diag();
   std::fill(diag.begin(), diag.end(), 1e-3);  // the outlet's Dirichlet row, spread thin

@@ -4,6 +4,8 @@
 // each axis and span the box. Index helpers only; the fields live in GasSolver.
 #include <array>
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "kernels/vec.hpp"
 
@@ -53,6 +55,19 @@ struct GasGrid {
   template <class F>
   void for_each_face(int a, F&& f) const {
     for_each_index(face_dims(a), f);
+  }
+
+  // The cell pairs of the 7-point stencil: (c, its neighbour up x, y, z), by cell in
+  // storage order (the pattern of the pressure matrix).
+  std::vector<std::pair<int, int>> cell_edges() const {
+    std::vector<std::pair<int, int>> edges;
+    for_each_cell([&](const std::array<int, 3>& idx, int c) {
+      for (int a = 0; a < 3; ++a) {
+        std::array<int, 3> nb = idx;
+        if (++nb[a] < n[a]) edges.emplace_back(c, cell(nb[0], nb[1], nb[2]));
+      }
+    });
+    return edges;
   }
 
   // Control volume of a face (the half cell of the outlet face), m^3.

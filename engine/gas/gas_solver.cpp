@@ -61,16 +61,9 @@ void GasSolver::build_patterns() {
     momentum_[a].set_pattern(static_cast<int>(face_of_row_[a].size()), std::move(edges),
                              gas_.solver == GasSolverKind::Cholesky);
   }
-  std::vector<std::pair<int, int>> edges;
-  grid_.for_each_cell([&](const std::array<int, 3>& idx, int c) {
-    for (int a = 0; a < 3; ++a) {
-      std::array<int, 3> nb = idx;
-      if (++nb[a] < grid_.n[a]) edges.emplace_back(c, grid_.cell(nb[0], nb[1], nb[2]));
-    }
-  });
   // Jacobi beats incomplete Cholesky here: Eigen refactors the latter every step and its
   // triangular solves cost more than the iterations they save (bench: BM_GasSolve).
-  pressure_.set_pattern(grid_.cell_count(), std::move(edges), direct_);
+  pressure_.set_pattern(grid_.cell_count(), grid_.cell_edges(), direct_);
   phi_ = SparseSpd::Vector::Zero(grid_.cell_count());
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/gas/band_ldlt.hpp"
+#include "engine/gas/gas_grid.hpp"
 #include "engine/gas/sparse_spd.hpp"
 
 namespace wetbed {
@@ -83,17 +84,11 @@ void check_sparse(int n, const std::vector<std::pair<int, int>>& edges, bool exp
 
 TEST(SparseSpd, GridStencilIsFactorisedAsABand) {
   // A 10 x 4 x 10 grid, x fastest: neighbours within 40 rows.
-  std::vector<std::pair<int, int>> edges;
-  const int nx = 10, ny = 4, nz = 10;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const int c = i + nx * (j + ny * k);
-        if (i + 1 < nx) edges.emplace_back(c, c + 1);
-        if (j + 1 < ny) edges.emplace_back(c, c + nx);
-        if (k + 1 < nz) edges.emplace_back(c, c + nx * ny);
-      }
-  check_sparse(nx * ny * nz, edges, true);
+  const int cells[3] = {10, 4, 10};
+  const GasGrid grid(Vec3::Ones(), cells);
+  const std::vector<std::pair<int, int>> edges = grid.cell_edges();
+  ASSERT_EQ(edges.size(), 9u * 4 * 10 + 10 * 3 * 10 + 10 * 4 * 9);
+  check_sparse(grid.cell_count(), edges, true);
 }
 
 TEST(SparseSpd, PatternWiderThanTheBandLimitUsesTheSparseFactorisation) {
