@@ -28,8 +28,7 @@ GasCoupling::GasCoupling(const Scene& scene, std::size_t particle_count)
   solid_volume_.assign(static_cast<std::size_t>(grid_.cell_count()), 0.0);
   block_drag_.assign(block_count(particle_count, particle_block), Vec3::Zero());
   for (int a = 0; a < 3; ++a) {
-    const auto d = grid_.face_dims(a);
-    face_stride_[a] = {1, d[0], d[0] * d[1]};
+    face_stride_[a] = grid_.face_strides(a);
     inv_h_[a] = 1.0 / grid_.h[a];
   }
 }

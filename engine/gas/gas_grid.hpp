@@ -37,6 +37,12 @@ struct GasGrid {
     const auto d = face_dims(a);
     return d[0] * d[1] * d[2];
   }
+  // Flat-index steps of one along each axis: of component a's faces, of the cells.
+  std::array<int, 3> face_strides(int a) const {
+    const auto d = face_dims(a);
+    return {1, d[0], d[0] * d[1]};
+  }
+  std::array<int, 3> cell_strides() const { return {1, n[0], n[0] * n[1]}; }
   int face(int a, int i, int j, int k) const {
     const auto d = face_dims(a);
     return i + d[0] * (j + d[1] * k);

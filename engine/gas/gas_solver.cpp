@@ -28,6 +28,8 @@ GasSolver::GasSolver(const GasGrid& grid, const Gas& gas, const Vec3& gravity)
     grad_p[a].assign(faces, 0.0);
     momentum_diag_[a].assign(faces, 0.0);
     eps_face_[a].assign(faces, 1.0);
+    const std::array<int, 3> st = grid_.face_strides(a);
+    for (int b = 0; b < 3; ++b) face_stride_[a][b] = static_cast<std::size_t>(st[b]);
   }
   direct_ = gas_.solver == GasSolverKind::Cholesky ||
             (gas_.solver == GasSolverKind::Auto && grid_.cell_count() <= direct_solver_max_cells);
@@ -98,12 +100,6 @@ void GasSolver::start(double superficial_velocity) {
   update_pressure_gradient();
 }
 
-// Flat-index steps of one along each axis: of component a's faces, and of the cells.
-std::array<std::size_t, 3> GasSolver::face_strides(int a) const {
-  const auto d = grid_.face_dims(a);
-  return {1, static_cast<std::size_t>(d[0]), static_cast<std::size_t>(d[0]) * static_cast<std::size_t>(d[1])};
-}
-
 // The velocity of component a one face away from face f (index idx) along b (s = +-1),
 // with the ghost values of the boundaries: no-slip walls and the inlet plane mirror
 // (-self), free-slip walls and the outlet copy (self). Fixed faces hold their fixed values.
@@ -143,7 +139,7 @@ double GasSolver::advection(int a, const std::array<int, 3>& idx, std::size_t f,
       std::array<int, 3> q = idx;
       q[a] = std::max(idx[a] - 1, 0);
       const std::size_t lo = static_cast<std::size_t>(grid_.face(b, q[0], q[1], q[2]));
-      const std::array<std::size_t, 3> sb = face_strides(b);
+      const std::array<std::size_t, 3>& sb = face_stride_[b];
       const std::size_t along_a = std::min(idx[a], n[a] - 1) > q[a] ? sb[a] : 0;
       const double* ub = u[b].data();
       vel = 0.0;
@@ -170,11 +166,8 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
   SparseSpd::Vector& x_a = x_[a];
   rhs_a.resize(static_cast<Eigen::Index>(rows));
   x_a.resize(static_cast<Eigen::Index>(rows));
-  const std::array<std::size_t, 3> stride = face_strides(a);
-  const std::size_t cell_stride_a = a == 0 ? 1
-                                    : a == 1
-                                        ? static_cast<std::size_t>(n[0])
-                                        : static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]);
+  const std::array<std::size_t, 3>& stride = face_stride_[a];
+  const auto cell_stride_a = static_cast<std::size_t>(grid_.cell_strides()[a]);
   const double* ua = u[a].data();
   const double* efa = eps_face_[a].data();
   std::size_t e = 0;
@@ -190,8 +183,9 @@ void GasSolver::predict(int a, double dt, LinearSolveStats& stats, bool& ok) {
 
     // Viscous term mu div(eps grad u), implicit. The cells on either side of the face
     // along a: below (idx[a] - 1) and above (idx[a]; none above the outlet face).
+    // (The flat index of idx as a cell: one past the last at the outlet face.)
     const std::size_t cell_below =
-        static_cast<std::size_t>(idx[0] + n[0] * (idx[1] + n[1] * idx[2])) - cell_stride_a;
+        static_cast<std::size_t>(grid_.cell(idx[0], idx[1], idx[2])) - cell_stride_a;
     for (int s : {+1, -1})
       for (int b = 0; b < 3; ++b) {
         const int nb = idx[b] + s;

@@ -81,7 +81,6 @@ class GasSolver {
   auto cached_face_eps() const {
     return [this](int a, const std::array<int, 3>&, std::size_t f) { return eps_face_[a][f]; };
   }
-  std::array<std::size_t, 3> face_strides(int a) const;
   double face_value(int a, const std::array<int, 3>& idx, std::size_t f, std::size_t stride, int b, int s,
                     double self) const;
   double advection(int a, const std::array<int, 3>& idx, std::size_t f,
@@ -103,8 +102,9 @@ class GasSolver {
   std::array<std::vector<int>, 3> row_of_face_;
   std::array<std::vector<int>, 3> face_of_row_;
   std::array<SparseSpd, 3> momentum_;
-  std::array<std::vector<double>, 3> momentum_diag_;  // D = rho eps/dt + A per face (0 on fixed faces)
-  std::array<std::vector<double>, 3> eps_face_;       // face_eps(eps, a, .) of every face, this step's
+  std::array<std::vector<double>, 3> momentum_diag_;       // D = rho eps/dt + A per face (0 on fixed faces)
+  std::array<std::array<std::size_t, 3>, 3> face_stride_;  // grid_.face_strides(a), as sizes
+  std::array<std::vector<double>, 3> eps_face_;            // face_eps(eps, a, .) of every face, this step's
   SparseSpd pressure_;
   std::array<std::vector<double>, 3> u_star_;  // predicted velocities (reused buffers)
   std::array<SparseSpd::Vector, 3> rhs_, x_;   // each component's system
