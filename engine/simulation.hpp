@@ -124,6 +124,15 @@ class Simulation {
   // (engine/liquid/bridge_lanes.hpp) unless this is off; off, pair by pair in its epilogue.
   // The same bits either way (for tests and A/B benchmarks in one binary).
   void set_bridge_lanes(bool on) { bridge_lanes_ = on; }
+  // How the vector pass screens its listed pairs for reach (ContactLaneArgs::few_within):
+  // with a branch in a block where few were within reach at its last pass, else without
+  // (automatic, the default), or one form everywhere. The same bits in every mode (for
+  // tests and A/B benchmarks in one binary).
+  enum class ScreenMode { automatic, branch, no_branch };
+  void set_screen_mode(ScreenMode m) { screen_mode_ = m; }
+  // The vector pass's blocks of pairs screened so far with the branch, and in all.
+  std::int64_t branch_screens() const { return sum_in_order(pair_out_.branch_screens); }
+  std::int64_t block_screens() const { return sum_in_order(pair_out_.screens); }
   // advance() runs a step's kick-drift inside the last step's gather where nothing comes
   // between them (one pass a step fewer) unless this is off; the same bits either way (for
   // tests and A/B benchmarks in one binary).
@@ -236,6 +245,7 @@ class Simulation {
   bool drift_ahead_ = true;
   std::int64_t drift_ahead_steps_ = 0;
   GatherMode gather_mode_ = GatherMode::automatic;
+  ScreenMode screen_mode_ = ScreenMode::automatic;
   bool last_gather_sparse_ = false;
   FetchAhead fetch_ahead_ = FetchAhead::automatic;
 

@@ -51,6 +51,10 @@ bool Simulation::fetch_ahead_active() const {
 
 namespace {
 
+// Where under one listed pair in this many is within reach, the vector pass screens with a
+// branch on reach (ContactLaneArgs::few_within).
+constexpr std::int64_t few_within_ratio = 8;
+
 // What the vector pass writes for the pairs of one block: the pair table's flags and springs,
 // the force records, the block's tallies and the live marks.
 template <class Bridge, class Mark>
@@ -188,8 +192,22 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   const auto mark = start_marking_live_particles();
   bool lanes_bridges = false;
   if constexpr (Wet) lanes_bridges = bridge_lanes_ && bridge_lanes_apply(bridge, equal_.radius);
+  if (pair_out_.within.size() != pair_blocks()) {
+    pair_out_.within.assign(pair_blocks(), -1);
+    pair_out_.screens.resize(pair_blocks(), 0);
+    pair_out_.branch_screens.resize(pair_blocks(), 0);
+  }
   owned_->pairs.run_blocks(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
+    // The screen's branch on reach pays where under one listed pair in few_within_ratio was
+    // within reach at the block's last pass (its list may have been rebuilt since).
+    const std::int64_t within_before = pair_out_.within[b];
+    ContactLaneArgs block_args = args;
+    block_args.few_within = screen_mode_ == ScreenMode::branch ||
+                            (screen_mode_ == ScreenMode::automatic && within_before >= 0 &&
+                             few_within_ratio * within_before < static_cast<std::int64_t>(end - begin));
+    ++pair_out_.screens[b];
+    pair_out_.branch_screens[b] += block_args.few_within;
     PairBlockTally counts;
     PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
     ContactLanes lanes;
@@ -199,19 +217,19 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
       if (lanes_bridges) {
         // The bridges tallied here, chunk by chunk, in pair order.
         BridgeLanes B;
-        contact_lanes<Wet>(
-            args, begin, end, first, lanes, apart,
+        pair_out_.within[b] = static_cast<std::int64_t>(contact_lanes<Wet>(
+            block_args, begin, end, first, lanes, apart,
             [&](const ContactLanes& L, std::size_t n) {
               bridge_lanes(bridge, L, n, flags, B);
               out.bridged_chunk(L, n, B, spring_dt, lubrication_);
             },
-            [](std::size_t, const ContactLanes&, std::size_t) {});
+            [](std::size_t, const ContactLanes&, std::size_t) {}));
         pair_out_.store(b, counts, Wet);
         return;
       }
     }
-    contact_lanes<Wet>(
-        args, begin, end, first, lanes,
+    pair_out_.within[b] = static_cast<std::int64_t>(contact_lanes<Wet>(
+        block_args, begin, end, first, lanes,
         apart, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
           const bool touch = out.contact(k, L, c);
           PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
@@ -234,7 +252,7 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
             }
           }
           out.store(k, L, c, fl, f);
-        });
+        }));
     pair_out_.store(b, counts, Wet);
   });
 }

@@ -67,6 +67,10 @@ struct PairPassOutput {
   // Per pair block.
   std::vector<std::int64_t> clamps;  // normal forces clamped at 0, since the last rebuild
   std::vector<std::int64_t> live;    // live pairs, last pass
+  // Pairs within reach at the block's last pass (-1: none yet), kept across rebuilds: the
+  // vector pass's guess of the screen's form (ContactLaneArgs::few_within). Speed only.
+  std::vector<std::int64_t> within;
+  std::vector<std::int64_t> screens, branch_screens;  // the block's passes, those with the branch
   std::vector<WorstOverlap> overlap;
   std::vector<BridgeTally> tally;  // wet scenes
   // The blocks' totals before the last rebuild (which changes the blocks).

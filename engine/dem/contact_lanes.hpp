@@ -45,6 +45,11 @@ struct ContactLaneArgs {
   // reads it: for a bed larger than the caches (Simulation::fetch_ahead_active). Only
   // requests: the results are the same bits either way.
   bool fetch_ahead = false;
+  // The screen's form for a range where few listed pairs are within reach (a fluidised or
+  // vibrated dry bed; the caller's guess, from the last pass): a branch on reach, taken
+  // rarely and so predicted, where the default form stores every pair to a lane and an
+  // apart slot and moves one count on. The same results either way.
+  bool few_within = false;
 };
 
 inline constexpr std::size_t contact_lanes_chunk = 64;
@@ -297,13 +302,14 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
 // for pair begin): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
 // one within it, lane c, after its new spring is stored; each in increasing k. A chunk's
-// apart() calls come after its screen (or in batches of ContactLanes::A during it) and
-// before its epilogues; apart(k) may touch only pair k's own state (not what the screen
-// reads: positions, radii, the list). Without Bridges v_rn is not stored. chunk(lanes, n),
-// when given, sees each chunk's n lanes once, after the law and before their epilogues.
+// apart() calls come after its screen (or in batches of ContactLanes::A during it, or one
+// by one with few_within) and before its epilogues; apart(k) may touch only pair k's own
+// state (not what the screen reads: positions, radii, the list). Without Bridges v_rn is
+// not stored. chunk(lanes, n), when given, sees each chunk's n lanes once, after the law
+// and before their epilogues. Returns the number of pairs within reach.
 template <bool Bridges, class Apart, class Chunk, class Epilogue>
-void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                   ContactLanes& L, Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
+std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
+                          ContactLanes& L, Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -326,15 +332,16 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
   const double r_u = a.uniform_radius;
   const bool fetch_ahead = a.fetch_ahead;
 
-  std::size_t k = begin;
-  while (k < end) {
-    // The next C pairs within reach; those beyond it (most of a loose bed's list) go to
-    // `apart` and take no lane. Without a branch on reach (in a packed bed a third of
-    // the listed pairs are apart, unpredictably): every pair is written to the next lane
-    // and to the next apart slot, and only the count of its kind moves on.
+  std::size_t k = begin, within_total = 0;
+  // The next C pairs within reach into lanes [0, n); those beyond it (most of a loose bed's
+  // list) go to `apart` and take no lane. By default without a branch on reach (in a
+  // packed bed a third of the listed pairs are apart, unpredictably): every pair is
+  // written to the next lane and to the next apart slot, and only the count of its kind
+  // moves on. FewWithin: a branch, apart() at once.
+  const auto screen = [&]<bool FewWithin>() __attribute__((always_inline)) {
     std::size_t n = 0, m = 0;
     for (; k < end && n < C; ++k) {
-      if (m == ContactLanes::A) [[unlikely]] {
+      if (!FewWithin && m == ContactLanes::A) [[unlikely]] {
         for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
         m = 0;
       }
@@ -352,6 +359,12 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
       const double reach = ri + rj + reach_extra;
       const bool within = dx * dx + dy * dy + dz * dz < reach * reach;
+      if constexpr (FewWithin) {
+        if (!within) [[likely]] {
+          apart(k);
+          continue;
+        }
+      }
       L.k[n] = k;
       L.i[n] = i;
       L.j[n] = j;
@@ -361,10 +374,18 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
       L.r_i[n] = ri;
       L.r_j[n] = rj;
       n += within;
-      L.apart[m] = k;
-      m += !within;
+      if constexpr (!FewWithin) {
+        L.apart[m] = k;
+        m += !within;
+      }
     }
     for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
+    return n;
+  };
+  while (k < end) {
+    const std::size_t n =
+        a.few_within ? screen.template operator()<true>() : screen.template operator()<false>();
+    within_total += n;
     detail::load_lanes(a, sx, sy, sz, n, L);
     if (uniform) detail::law_lanes<Bridges, true>(a, L);
     else detail::law_lanes<Bridges, false>(a, L);
@@ -376,12 +397,13 @@ void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end,
     chunk(static_cast<const ContactLanes&>(L), n);
     for (std::size_t c = 0; c < n; ++c) epilogue(L.k[c], static_cast<const ContactLanes&>(L), c);
   }
+  return within_total;
 }
 
 template <bool Bridges, class Apart, class Epilogue>
-void contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                   ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
-  contact_lanes<Bridges>(
+std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
+                          ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
+  return contact_lanes<Bridges>(
       a, begin, end, first, L, apart, [](const ContactLanes&, std::size_t) {}, epilogue);
 }
 

@@ -89,13 +89,14 @@ struct Paths {
   std::vector<std::size_t> apart, within;
   std::vector<bool> slid, clamped;
 };
-std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false) {
+std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false, bool few_within = false) {
   std::vector<std::size_t>& apart = paths.apart;
   std::vector<std::size_t>& within = paths.within;
   std::vector<Result> expected;
   for (std::size_t k = 0; k < st.list.size(); ++k) expected.push_back(scalar_law(st, k));
   ContactLaneArgs a = st.args();
   a.fetch_ahead = fetch_ahead;
+  a.few_within = few_within;
   FirstMembers first(st.list, 0);
   ContactLanes lanes;  // as the pass has it: uninitialised until the screen writes it
   contact_lanes<false>(
@@ -121,6 +122,9 @@ std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false) {
 // A touching partner along direction u, overlapping by a fraction of the diameter.
 Vec3 touching(Vec3 u, double overlap = 0.01) { return 2.0 * R * (1.0 - overlap) * u.normalized(); }
 
+// Each case of EdgeCasesOfTheLawGiveTheScalarBits took the path it was placed for.
+void check_edge_cases(const Paths& paths, const std::vector<Result>& r);
+
 TEST(ContactLanes, EdgeCasesOfTheLawGiveTheScalarBits) {
   Star st;
   const Vec3 ex(1, 0, 0), ey(0, 1, 0);
@@ -140,8 +144,16 @@ TEST(ContactLanes, EdgeCasesOfTheLawGiveTheScalarBits) {
   st.add(touching(Vec3(0, 1, 1), 1e-4), {0, 2.0, 2.0}, {0, 0, 0}, 10, {1e-7, 0, 0});
   // Sliding with slip, a spring rotated into the tangent plane.
   st.add(touching(Vec3(1, 0, 1)), {0.5, 0.1, -0.2}, {10, 0, -5}, 1, {2e-5, 3e-5, -1e-5});
-  Paths paths;
-  const std::vector<Result> r = run(st, paths);
+  for (const bool few_within : {false, true}) {  // both forms of the screen
+    SCOPED_TRACE(few_within ? "few within" : "default screen");
+    Star copy = st;  // run() advances the springs
+    Paths paths;
+    const std::vector<Result> r = run(copy, paths, false, few_within);
+    check_edge_cases(paths, r);
+  }
+}
+
+void check_edge_cases(const Paths& paths, const std::vector<Result>& r) {
   EXPECT_TRUE(paths.apart.empty());
   EXPECT_EQ(paths.within.size(), 6u);
   // Each case took the path it was placed for (the clamped pair slides too: its limit is
@@ -180,10 +192,14 @@ TEST(ContactLanes, EveryApartPairIsReportedOnceInOrderAcrossFullApartLists) {
   far(300);
   near(70);
   far(3);
-  Paths paths;
-  run(st, paths);
-  EXPECT_EQ(paths.apart, want_apart);
-  EXPECT_EQ(paths.within, want_within);
+  for (const bool few_within : {false, true}) {  // both forms of the screen
+    SCOPED_TRACE(few_within ? "few within" : "default screen");
+    Star copy = st;
+    Paths paths;
+    run(copy, paths, false, few_within);
+    EXPECT_EQ(paths.apart, want_apart);
+    EXPECT_EQ(paths.within, want_within);
+  }
 }
 
 // For a large bed the screen requests the second member's state of the pair
@@ -197,11 +213,15 @@ TEST(ContactLanes, FetchingAheadKeepsTheScalarBitsAndStaysInTheList) {
     st.add(touching(Vec3(std::cos(a), std::sin(a), 0.3 - 0.001 * q)), {0.01 * (q % 7), 0, -0.02}, {0, 1, 0},
            1000 + q, {1e-7 * (q % 5), 0, 0});
   }
-  Paths paths;
-  run(st, paths, true);
-  EXPECT_TRUE(paths.apart.empty());
-  ASSERT_EQ(paths.within.size(), 400u);
-  for (std::size_t k = 0; k < paths.within.size(); ++k) EXPECT_EQ(paths.within[k], k);
+  for (const bool few_within : {false, true}) {  // both forms of the screen
+    SCOPED_TRACE(few_within ? "few within" : "default screen");
+    Star copy = st;
+    Paths paths;
+    run(copy, paths, true, few_within);
+    EXPECT_TRUE(paths.apart.empty());
+    ASSERT_EQ(paths.within.size(), 400u);
+    for (std::size_t k = 0; k < paths.within.size(); ++k) EXPECT_EQ(paths.within[k], k);
+  }
 }
 
 }  // namespace

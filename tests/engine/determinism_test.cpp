@@ -71,9 +71,14 @@ TEST(Determinism, ThreadCountChangedMidRunKeepsTheBytes) {
 // and selects. It must give the bits of the scalar law (same IEEE operations per lane),
 // over collisions, sliding, the spring's rotation, clamps, walls, rebuilds and reorders;
 // wet, with bridges forming and rupturing, explicit and implicit lubrication.
-void expect_vector_pass_bits(const Scene& s) {
+// The screen of listed pairs for reach in its automatic mode, or in one form throughout.
+void expect_vector_pass_bits(const Scene& s,
+                             Simulation::ScreenMode screen = Simulation::ScreenMode::automatic) {
   Simulation vector(s, 2), scalar(s, 2);
   scalar.set_vector_pair_pass(false);
+  vector.set_screen_mode(screen);
+  const std::int64_t screens_before = vector.block_screens();  // the constructor's pass
+  const std::int64_t branch_before = vector.branch_screens();
   for (int round = 0; round < 3; ++round) {
     vector.advance(2000);
     scalar.advance(2000);
@@ -97,6 +102,19 @@ void expect_vector_pass_bits(const Scene& s) {
     ParticleStore& pb = scalar.mutable_particles();
     for (auto field : motion_and_forces) EXPECT_TRUE(same_bytes(pa.*field, pb.*field)) << "round " << round;
   }
+  // The screen's forms: in automatic mode on the dry lattice both, the branch on reach
+  // while the gas was loose and the other once it got denser (a wet one keeps more pairs
+  // within reach, its bridges' reach, and may never take the branch).
+  const std::int64_t screens = vector.block_screens() - screens_before;
+  const std::int64_t branch = vector.branch_screens() - branch_before;
+  EXPECT_GT(screens, 6000);
+  if (screen == Simulation::ScreenMode::branch) {
+    EXPECT_EQ(branch, screens);
+  }
+  if (screen == Simulation::ScreenMode::automatic && !s.liquid.wet()) {
+    EXPECT_GT(branch, 0);
+    EXPECT_LT(branch, screens);
+  }
   const Diagnostics dv = vector.diagnostics(), ds = scalar.diagnostics();
   EXPECT_GT(ds.normal_force_clamps, 1000);
   EXPECT_EQ(dv.normal_force_clamps, ds.normal_force_clamps);
@@ -118,6 +136,7 @@ void expect_vector_pass_bits(const Scene& s) {
 
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
   expect_vector_pass_bits(test::agitated_lattice(99));
+  expect_vector_pass_bits(test::agitated_lattice(99), Simulation::ScreenMode::branch);
 }
 
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
@@ -126,6 +145,8 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
   expect_vector_pass_bits(s);
   s.liquid.implicit_lubrication = true;
   expect_vector_pass_bits(s);
+  s.liquid.implicit_lubrication = false;
+  expect_vector_pass_bits(s, Simulation::ScreenMode::branch);
 }
 
 // The equal spheres' bridges run as vector code (engine/liquid/bridge_lanes.hpp) with the
@@ -138,7 +159,7 @@ TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWetContactFormationAndTabl
   expect_vector_pass_bits(s);
   s.liquid.formation = BridgeFormation::Paper;
   s.liquid.bridge_table = true;
-  expect_vector_pass_bits(s);
+  expect_vector_pass_bits(s, Simulation::ScreenMode::branch);
 }
 
 // Two simulations of one scene run in turns, rounds of 2000 steps: every round ends with
