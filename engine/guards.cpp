@@ -41,7 +41,7 @@ void check_overlap_limit(const std::vector<WorstOverlap>& pair_blocks,
   msg.precision(4);
   if (pw.fraction >= ww.fraction) {
     const auto k = static_cast<std::size_t>(pw.where);
-    const std::int32_t i = pairs.first_of(k), j = pairs.second[k];
+    const std::int32_t i = pairs.first[k], j = pairs.second[k];
     const double rel = (p.velocity(i) - p.velocity(j)).norm();
     msg << "particles " << p.id[i] << " and " << p.id[j] << " overlap by " << 100.0 * pw.fraction
         << " % of the smaller radius (limit " << 100.0 * limit << " %, max_overlap); relative speed " << rel

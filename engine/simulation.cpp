@@ -361,9 +361,8 @@ void Simulation::rebuild_impl(std::span<const std::int32_t> order) {
   for_each_index(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     std::int64_t carried = 0;
-    FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = first(k), j = nb_.pairs.second[k];
+      const std::int32_t i = nb_.pairs.first[k], j = nb_.pairs.second[k];
       carried += nb_.carry.find(i, j, p_.id[i], p_.id[j], k);
     }
     nb_.carried[b] = carried;
@@ -508,6 +507,7 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   add(nb_.pairs.offset);
   add(nb_.pairs.rev_offset);
   add(nb_.pairs.rev_pair);
+  add(nb_.pairs.first);
   part("pair list");
   for (const auto& b : nb_.workspace.block_partners) add(b);
   part("pair list workspace");

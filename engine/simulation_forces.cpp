@@ -181,7 +181,7 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   const ContactLaneArgs args{
       p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
       p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(), p.id.data(),
-      nb_.pairs.second.data(), table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
+      nb_.pairs.first.data(), nb_.pairs.second.data(), table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
       laws_.pp.k_n, laws_.pp.k_t, laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
       bridge.reach(), equal_.radius, equal_.mass, fetch_ahead_active()};
   // clang-format on
@@ -211,14 +211,13 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
     PairBlockTally counts;
     PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
     ContactLanes lanes;
-    FirstMembers first(nb_.pairs, begin);
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) { out.apart(k); };
     if constexpr (Wet) {
       if (lanes_bridges) {
         // The bridges tallied here, chunk by chunk, in pair order.
         BridgeLanes B;
         pair_out_.within[b] = static_cast<std::int64_t>(contact_lanes<Wet>(
-            block_args, begin, end, first, lanes, apart,
+            block_args, begin, end, lanes, apart,
             [&](const ContactLanes& L, std::size_t n) {
               bridge_lanes(bridge, L, n, flags, B);
               out.bridged_chunk(L, n, B, spring_dt, lubrication_);
@@ -229,7 +228,7 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
       }
     }
     pair_out_.within[b] = static_cast<std::int64_t>(contact_lanes<Wet>(
-        block_args, begin, end, first, lanes,
+        block_args, begin, end, lanes,
         apart, [&](std::size_t k, const ContactLanes& L, std::size_t c) __attribute__((always_inline)) {
           const bool touch = out.contact(k, L, c);
           PairForce f{L.fx[c], L.fy[c], L.fz[c], L.tx[c], L.ty[c], L.tz[c]};
@@ -342,9 +341,8 @@ void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
   for_each_index(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     PairBlockTally counts;
-    FirstMembers first(nb_.pairs, begin);
     for (std::size_t k = begin; k < end; ++k) {
-      const std::int32_t i = first(k), j = nb_.pairs.second[k];
+      const std::int32_t i = nb_.pairs.first[k], j = nb_.pairs.second[k];
       const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
       const Vec3 d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
       const double r_i = p.radius[i], r_j = p.radius[j];

@@ -199,8 +199,8 @@ void Simulation::restore_pairs(const StateArchive& a) {
                     off.back() == static_cast<std::int32_t>(nb_.pairs.size());
   for (std::size_t i = 0; offsets_ok && i + 1 < off.size(); ++i) offsets_ok = off[i] <= off[i + 1];
   if (!offsets_ok) throw StateError("the checkpoint's pair list is malformed (pairs.offset)");
-  // Checkpoints before the list stopped storing its first members wrote them: they must
-  // be what the offsets say.
+  // Older checkpoints wrote the first members: they must be what the offsets say (the
+  // list derives them, index_first_members).
   if (a.has("pairs.first")) {
     std::vector<std::int32_t> first;
     a.get_ints("pairs.first", first);
@@ -232,6 +232,7 @@ void Simulation::restore_pairs(const StateArchive& a) {
   // be it.
   const std::vector<std::int32_t> rev_offset = nb_.pairs.rev_offset, rev_pair = nb_.pairs.rev_pair;
   index_second_members(p_.size(), nb_.pairs);
+  index_first_members(nb_.pairs);
   if (rev_offset != nb_.pairs.rev_offset || rev_pair != nb_.pairs.rev_pair)
     throw StateError("the checkpoint's pair list is malformed (pairs.rev_offset, pairs.rev_pair)");
   nb_.generation = p_.generation();

@@ -26,9 +26,8 @@ struct ContactLaneArgs {
   // Particle state (structure of arrays).
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
   const std::int32_t* id;
-  // The pair list's second members (the first ones come from a FirstMembers); pair k's
-  // table slot is k.
-  const std::int32_t* second;
+  // The pair list's first and second members; pair k's table slot is k.
+  const std::int32_t *first, *second;
   // The pair table's springs (kept from the lower id's side), by slot: read, and written
   // with the new spring (zero where the pair does not touch).
   double *spring_x, *spring_y, *spring_z;
@@ -298,8 +297,7 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
 
 }  // namespace detail
 
-// Runs the contact law over pairs [begin, end), their first members from `first` (made
-// for pair begin): apart(k) for a pair beyond the reach
+// Runs the contact law over pairs [begin, end): apart(k) for a pair beyond the reach
 // (its spring is left as it is: zero it there if it was live), epilogue(k, lanes, c) for
 // one within it, lane c, after its new spring is stored; each in increasing k. A chunk's
 // apart() calls come after its screen (or in batches of ContactLanes::A during it, or one
@@ -308,8 +306,8 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
 // not stored. chunk(lanes, n), when given, sees each chunk's n lanes once, after the law
 // and before their epilogues. Returns the number of pairs within reach.
 template <bool Bridges, class Apart, class Chunk, class Epilogue>
-std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                          ContactLanes& L, Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
+std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, ContactLanes& L,
+                          Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
   constexpr std::size_t C = ContactLanes::C;
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
@@ -323,6 +321,7 @@ std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size
   const double* __restrict radius = a.radius;
   const double* __restrict mass = a.mass;
   const std::int32_t* __restrict id = a.id;
+  const std::int32_t* __restrict first = a.first;
   const std::int32_t* __restrict second = a.second;
   double* __restrict sx = a.spring_x;
   double* __restrict sy = a.spring_y;
@@ -354,7 +353,7 @@ std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size
           __builtin_prefetch(mass + f);
         }
       }
-      const std::int32_t i = first(k), j = second[k];
+      const std::int32_t i = first[k], j = second[k];
       const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
       const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
       const double reach = ri + rj + reach_extra;
@@ -401,10 +400,10 @@ std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size
 }
 
 template <bool Bridges, class Apart, class Epilogue>
-std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, FirstMembers& first,
-                          ContactLanes& L, Apart&& apart, Epilogue&& epilogue) {
+std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, ContactLanes& L,
+                          Apart&& apart, Epilogue&& epilogue) {
   return contact_lanes<Bridges>(
-      a, begin, end, first, L, apart, [](const ContactLanes&, std::size_t) {}, epilogue);
+      a, begin, end, L, apart, [](const ContactLanes&, std::size_t) {}, epilogue);
 }
 
 }  // namespace wetbed

@@ -45,9 +45,14 @@ int search_cells(const CellGrid& grid, const std::array<int, 3>& c, SearchCell (
 }
 }  // namespace
 
-std::int32_t PairList::first_of(std::size_t k) const {
-  const auto it = std::upper_bound(offset.begin(), offset.end(), static_cast<std::int32_t>(k));
-  return static_cast<std::int32_t>(it - offset.begin()) - 1;
+void index_first_members(PairList& list) {
+  list.first.resize(list.size());
+  const std::size_t n = list.offset.empty() ? 0 : list.offset.size() - 1;
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
+        list.first[k] = static_cast<std::int32_t>(i);
+  });
 }
 
 void index_second_members(std::size_t n, PairList& list) {
@@ -140,6 +145,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
       for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) list.second[k] = partners[src++];
   });
   index_second_members(n, list);
+  index_first_members(list);
 }
 
 void build_pair_list_brute_force(const ParticleStore& particles, double reach, PairList& list) {
@@ -154,6 +160,7 @@ void build_pair_list_brute_force(const ParticleStore& particles, double reach, P
     list.offset[i + 1] = static_cast<std::int32_t>(list.second.size());
   }
   index_second_members(n, list);
+  index_first_members(list);
 }
 
 }  // namespace wetbed

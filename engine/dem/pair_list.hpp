@@ -3,10 +3,10 @@
 // (contact, plus any bridge rupture distance, plus the skin), once. The first member is
 // the one in the cell of lower rank (engine/dem/cell_grid.hpp), or in one cell the lower
 // index; between reorders either member may have the lower index. Pairs of particle i as the first
-// member are contiguous and in i's search order, so the list stores only the second
-// members and where each particle's pairs start (the first members are walked, not
-// stored: 4 bytes a pair less); a reverse index lists, per particle, the pairs in which
-// it is second.
+// member are contiguous and in i's search order: the list stores the second members,
+// where each particle's pairs start, and each pair's first member (4 bytes a pair, a
+// stream the pair pass reads instead of walking the starts); a reverse index lists, per
+// particle, the pairs in which it is second.
 // Both orders are fixed by the positions alone, which makes the force gather
 // deterministic.
 #include <algorithm>
@@ -45,10 +45,9 @@ struct PairList {
   std::vector<std::int32_t> offset;      // pairs with first == i: [offset[i], offset[i+1])
   std::vector<std::int32_t> rev_offset;  // pairs with second == i: rev_pair[rev_offset[i]..]
   std::vector<std::int32_t> rev_pair;
+  AlignedVector<std::int32_t> first;  // pair k's first member (index_first_members)
 
   std::size_t size() const { return second.size(); }
-  // The first member of pair k < size() (a binary search over offset).
-  std::int32_t first_of(std::size_t k) const;
   // f(k, i, j) for every pair k = (i, j), in list order.
   template <class F>
   void for_each(F&& f) const {
@@ -56,50 +55,6 @@ struct PairList {
       for (auto k = static_cast<std::size_t>(offset[i]); k < static_cast<std::size_t>(offset[i + 1]); ++k)
         f(k, static_cast<std::int32_t>(i), second[k]);
   }
-};
-
-// The first members of pairs from some pair on, asked for in increasing order: one
-// binary search, then windows of pairs filled without a branch per pair (a branch on
-// "this particle's pairs end here" is taken every few pairs, unpredictably, and cost the
-// pair pass 15-30 %): each particle starting in the window marks its first pair, and a
-// running sum of the marks is the first member.
-class FirstMembers {
- public:
-  static constexpr std::size_t window = 256;
-  FirstMembers(const PairList& list, std::size_t from)
-      : offset_(list.offset.data()),
-        total_(list.size()),
-        begin_(from),
-        end_(from),
-        last_(from < list.size() ? list.first_of(from) : 0) {}
-  std::int32_t operator()(std::size_t k) {
-    assert(k >= begin_ && k < total_);
-    if (k >= end_) [[unlikely]]
-      fill(k);
-    return first_[k - begin_];
-  }
-
- private:
-  void fill(std::size_t from) {
-    begin_ = from;
-    end_ = std::min(from + window, total_);
-    const std::size_t n = end_ - begin_;
-    std::int32_t marks[window] = {};
-    // last_ is the first member of a pair before `from` or of `from` itself, so every
-    // particle after it that starts at or before a pair of the window is marked; none
-    // starts past offset[particles] = total >= end.
-    std::int32_t i = last_;
-    while (static_cast<std::size_t>(offset_[i + 1]) <= from) ++i;
-    for (std::int32_t q = i + 1; static_cast<std::size_t>(offset_[q]) < end_; ++q)
-      ++marks[static_cast<std::size_t>(offset_[q]) - from];
-    for (std::size_t c = 0; c < n; ++c) first_[c] = i += marks[c];
-    last_ = first_[n - 1];
-  }
-
-  const std::int32_t* offset_;
-  std::size_t total_, begin_, end_;
-  std::int32_t last_;  // the first member of the window's last pair
-  std::int32_t first_[window];
 };
 
 // Scratch that survives between builds so that rebuilding does not allocate.
@@ -116,7 +71,9 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
 // i, then j. A test oracle (compared as a set of unordered pairs).
 void build_pair_list_brute_force(const ParticleStore& particles, double reach, PairList& list);
 
-// Fill the reverse index from first/second (used by both builds).
+// Fill the reverse index from offset/second (used by both builds).
 void index_second_members(std::size_t particle_count, PairList& list);
+// Fill `first` from offset (used by both builds; for a list restored or made by hand).
+void index_first_members(PairList& list);
 
 }  // namespace wetbed

@@ -40,11 +40,12 @@ struct Star {
   ContactLaneArgs args() {
     list.offset.assign(x.size() + 1, static_cast<std::int32_t>(list.second.size()));
     list.offset[0] = 0;
+    index_first_members(list);
     // The arguments in ContactLaneArgs' groups:
     // clang-format off
     return ContactLaneArgs{
         x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), wx.data(), wy.data(), wz.data(),
-        radius.data(), mass.data(), id.data(), list.second.data(), sx.data(), sy.data(), sz.data(),
+        radius.data(), mass.data(), id.data(), list.first.data(), list.second.data(), sx.data(), sy.data(), sz.data(),
         k_n, k_t, mu, eta_n1, eta_t1, dt, 0.0, R, M};
     // clang-format on
   }
@@ -97,10 +98,9 @@ std::vector<Result> run(Star& st, Paths& paths, bool fetch_ahead = false, bool f
   ContactLaneArgs a = st.args();
   a.fetch_ahead = fetch_ahead;
   a.few_within = few_within;
-  FirstMembers first(st.list, 0);
   ContactLanes lanes;  // as the pass has it: uninitialised until the screen writes it
   contact_lanes<false>(
-      a, 0, st.list.size(), first, lanes, [&](std::size_t k) { apart.push_back(k); },
+      a, 0, st.list.size(), lanes, [&](std::size_t k) { apart.push_back(k); },
       [&](std::size_t k, const ContactLanes& L, std::size_t c) {
         within.push_back(k);
         paths.slid.push_back(L.slide[c] != 0);

@@ -51,15 +51,13 @@ void check_reverse_index(const PairList& l, std::size_t n) {
       ++seen;
     }
   EXPECT_EQ(seen, l.size());
-  // The first members, by binary search and by walking, are the offsets' particles.
+  // The first members are the offsets' particles.
   ASSERT_EQ(l.offset.size(), n + 1);
   EXPECT_EQ(l.offset[n], static_cast<std::int32_t>(l.size()));
-  FirstMembers walk(l, 0);
+  ASSERT_EQ(l.first.size(), l.size());
   for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t k = l.offset[i]; k < l.offset[i + 1]; ++k) {
-      EXPECT_EQ(l.first_of(static_cast<std::size_t>(k)), static_cast<std::int32_t>(i));
-      EXPECT_EQ(walk(static_cast<std::size_t>(k)), static_cast<std::int32_t>(i));
-    }
+    for (std::int32_t k = l.offset[i]; k < l.offset[i + 1]; ++k)
+      EXPECT_EQ(l.first[k], static_cast<std::int32_t>(i));
 }
 
 TEST(PairList, CellListMatchesBruteForce) {
@@ -100,10 +98,10 @@ TEST(PairList, CrowdedCellsMatchBruteForce) {
   check_reverse_index(cells, p.size());
 }
 
-// First members walked in windows of 256 pairs, from any pair on, over runs of particles
-// without pairs at the start, the end and in between (against the binary search and the
-// offsets' definition).
-TEST(PairList, FirstMembersWalkAnyStartAcrossWindows) {
+// First members over runs of particles without pairs at the start, the end and in between,
+// across several blocks of particles (index_first_members' parallel loop), against the
+// offsets' definition.
+TEST(PairList, FirstMembersFollowTheOffsetsOverEmptyRuns) {
   const std::size_t n = 700;
   PairList l;
   l.offset.assign(n + 1, 0);
@@ -115,24 +113,14 @@ TEST(PairList, FirstMembersWalkAnyStartAcrossWindows) {
   }
   const auto total = static_cast<std::size_t>(l.offset[n]);
   l.second.assign(total, 0);
-  ASSERT_GT(total, 3 * FirstMembers::window);
-  auto truth = [&](std::size_t k) {
-    std::size_t i = 0;
+  ASSERT_GT(total, 700u);
+  index_first_members(l);
+  ASSERT_EQ(l.first.size(), total);
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < total; ++k) {
     while (static_cast<std::size_t>(l.offset[i + 1]) <= k) ++i;
-    return static_cast<std::int32_t>(i);
-  };
-  for (const std::size_t from :
-       {std::size_t{0}, std::size_t{1}, FirstMembers::window - 1, FirstMembers::window,
-        FirstMembers::window + 1, total / 2, total - FirstMembers::window, total - 1}) {
-    FirstMembers walk(l, from);
-    for (std::size_t k = from; k < total; ++k) {
-      ASSERT_EQ(walk(k), truth(k)) << "from " << from << ", pair " << k;
-      ASSERT_EQ(l.first_of(k), truth(k)) << "pair " << k;
-    }
+    ASSERT_EQ(l.first[k], static_cast<std::int32_t>(i)) << "pair " << k;
   }
-  // Skipping ahead (a caller that asks for some pairs only) gives the same.
-  FirstMembers sparse(l, 3);
-  for (std::size_t k = 3; k < total; k += 97) EXPECT_EQ(sparse(k), truth(k)) << "pair " << k;
 }
 
 TEST(PairList, ResultDoesNotDependOnThreadCount) {

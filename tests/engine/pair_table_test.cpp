@@ -30,6 +30,7 @@ PairList list_of(std::size_t n, const std::vector<std::pair<std::int32_t, std::i
   }
   for (std::size_t i = 0; i < n; ++i) l.offset[i + 1] += l.offset[i];
   index_second_members(n, l);
+  index_first_members(l);
   return l;
 }
 
