@@ -181,7 +181,8 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   const ContactLaneArgs args{
       p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(),
       p.wx.data(), p.wy.data(), p.wz.data(), p.radius.data(), p.mass.data(), p.id.data(),
-      nb_.pairs.first.data(), nb_.pairs.second.data(), table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
+      nb_.pairs.first.data(), nb_.pairs.second.data(),
+      table.spring_x.data(), table.spring_y.data(), table.spring_z.data(),
       laws_.pp.k_n, laws_.pp.k_t, laws_.pp.mu, laws_.pp.eta_n_per_sqrt_m, laws_.pp.eta_t_per_sqrt_m, spring_dt,
       bridge.reach(), equal_.radius, equal_.mass, fetch_ahead_active()};
   // clang-format on
