@@ -138,14 +138,18 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
   std::partial_sum(list.offset.begin(), list.offset.end(), list.offset.begin());
   const std::size_t total = static_cast<std::size_t>(list.offset[n]);
   list.second.resize(total);
+  list.first.resize(total);
+  // (index_first_members' loop, in this pass over the pairs rather than one more.)
   for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
     const std::vector<std::int32_t>& partners = work.block_partners[b];
     std::size_t src = 0;
     for (std::size_t i = begin; i < end; ++i)
-      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) list.second[k] = partners[src++];
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        list.second[k] = partners[src++];
+        list.first[k] = static_cast<std::int32_t>(i);
+      }
   });
   index_second_members(n, list);
-  index_first_members(list);
 }
 
 void build_pair_list_brute_force(const ParticleStore& particles, double reach, PairList& list) {

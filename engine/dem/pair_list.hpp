@@ -73,7 +73,8 @@ void build_pair_list_brute_force(const ParticleStore& particles, double reach, P
 
 // Fill the reverse index from offset/second (used by both builds).
 void index_second_members(std::size_t particle_count, PairList& list);
-// Fill `first` from offset (used by both builds; for a list restored or made by hand).
+// Fill `first` from offset (the brute-force build, a list restored or made by hand;
+// build_pair_list fills it as it places the second members).
 void index_first_members(PairList& list);
 
 }  // namespace wetbed
