@@ -111,6 +111,9 @@ void expect_vector_pass_bits(const Scene& s,
   if (screen == Simulation::ScreenMode::branch) {
     EXPECT_EQ(branch, screens);
   }
+  if (screen == Simulation::ScreenMode::no_branch) {
+    EXPECT_EQ(branch, 0);
+  }
   if (screen == Simulation::ScreenMode::automatic && !s.liquid.wet()) {
     EXPECT_GT(branch, 0);
     EXPECT_LT(branch, screens);
@@ -137,6 +140,7 @@ void expect_vector_pass_bits(const Scene& s,
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBits) {
   expect_vector_pass_bits(test::agitated_lattice(99));
   expect_vector_pass_bits(test::agitated_lattice(99), Simulation::ScreenMode::branch);
+  expect_vector_pass_bits(test::agitated_lattice(99), Simulation::ScreenMode::no_branch);
 }
 
 TEST(Determinism, VectorPairPassGivesTheScalarLawsBitsWet) {
