@@ -208,6 +208,9 @@ class Simulation {
     }
   };
   MarkLive start_marking_live_particles();
+  // Whether pair block b (of `pairs` listed pairs) screens with the branch on reach this
+  // pass (ScreenMode); counts the choice.
+  bool screen_with_branch(std::size_t b, std::size_t pairs);
   void restore_from(const StateArchive& a);  // restore_state without the rollback
   void restore_pairs(const StateArchive& a);
   void restore_partials(const StateArchive& a);

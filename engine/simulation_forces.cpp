@@ -23,6 +23,12 @@
 
 namespace wetbed {
 
+namespace {
+// Where under one listed pair in this many is within reach, the vector pass screens with a
+// branch on reach (ContactLaneArgs::few_within).
+constexpr std::int64_t few_within_ratio = 8;
+}  // namespace
+
 // Clears the live-particle marks and returns the function that sets one: a particle with
 // a pair that touches or is bridged, for the sparse gather. Both members of a pair are
 // marked, from whichever thread takes the pair, so the store is atomic (a plain byte
@@ -40,6 +46,18 @@ void Simulation::pair_pass(double spring_dt) {
   pair_out_.current = true;
 }
 
+// The screen's branch on reach pays where under one listed pair in few_within_ratio was
+// within reach at the block's last pass (its list may have been rebuilt since); counted.
+bool Simulation::screen_with_branch(std::size_t b, std::size_t pairs) {
+  const std::int64_t within_before = pair_out_.within[b];
+  const bool branch = screen_mode_ == ScreenMode::branch ||
+                      (screen_mode_ == ScreenMode::automatic && within_before >= 0 &&
+                       few_within_ratio * within_before < static_cast<std::int64_t>(pairs));
+  ++pair_out_.screens[b];
+  pair_out_.branch_screens[b] += branch;
+  return branch;
+}
+
 bool Simulation::fetch_ahead_active() const {
   switch (fetch_ahead_) {
     case FetchAhead::on: return true;
@@ -50,10 +68,6 @@ bool Simulation::fetch_ahead_active() const {
 }
 
 namespace {
-
-// Where under one listed pair in this many is within reach, the vector pass screens with a
-// branch on reach (ContactLaneArgs::few_within).
-constexpr std::int64_t few_within_ratio = 8;
 
 // What the vector pass writes for the pairs of one block: the pair table's flags and springs,
 // the force records, the block's tallies and the live marks.
@@ -200,15 +214,8 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
   }
   owned_->pairs.run_blocks(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
-    // The screen's branch on reach pays where under one listed pair in few_within_ratio was
-    // within reach at the block's last pass (its list may have been rebuilt since).
-    const std::int64_t within_before = pair_out_.within[b];
     ContactLaneArgs block_args = args;
-    block_args.few_within = screen_mode_ == ScreenMode::branch ||
-                            (screen_mode_ == ScreenMode::automatic && within_before >= 0 &&
-                             few_within_ratio * within_before < static_cast<std::int64_t>(end - begin));
-    ++pair_out_.screens[b];
-    pair_out_.branch_screens[b] += block_args.few_within;
+    block_args.few_within = screen_with_branch(b, end - begin);
     PairBlockTally counts;
     PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
     ContactLanes lanes;

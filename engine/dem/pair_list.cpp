@@ -43,6 +43,25 @@ int search_cells(const CellGrid& grid, const std::array<int, 3>& c, SearchCell (
       }
   return cell_n;
 }
+// The blocks' partners (pass 1 of build_pair_list, their counts in offset[i + 1]) placed
+// in the list: the counts scanned to starts, then each block copied into place in
+// parallel, with the first members (index_first_members' loop, in this pass over the
+// pairs rather than one more).
+void place_partners(std::size_t n, const PairListWorkspace& work, PairList& list) {
+  std::partial_sum(list.offset.begin(), list.offset.end(), list.offset.begin());
+  const auto total = static_cast<std::size_t>(list.offset[n]);
+  list.second.resize(total);
+  list.first.resize(total);
+  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
+    const std::vector<std::int32_t>& partners = work.block_partners[b];
+    std::size_t src = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        list.second[k] = partners[src++];
+        list.first[k] = static_cast<std::int32_t>(i);
+      }
+  });
+}
 }  // namespace
 
 void index_first_members(PairList& list) {
@@ -134,21 +153,7 @@ void build_pair_list(const ParticleStore& particles, const CellGrid& grid, doubl
     }
   });
 
-  // Scan, then copy the blocks into place (parallel).
-  std::partial_sum(list.offset.begin(), list.offset.end(), list.offset.begin());
-  const std::size_t total = static_cast<std::size_t>(list.offset[n]);
-  list.second.resize(total);
-  list.first.resize(total);
-  // (index_first_members' loop, in this pass over the pairs rather than one more.)
-  for_each_block(n, particles_per_block, [&](std::size_t begin, std::size_t end, std::size_t b) {
-    const std::vector<std::int32_t>& partners = work.block_partners[b];
-    std::size_t src = 0;
-    for (std::size_t i = begin; i < end; ++i)
-      for (std::int32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-        list.second[k] = partners[src++];
-        list.first[k] = static_cast<std::int32_t>(i);
-      }
-  });
+  place_partners(n, work, list);
   index_second_members(n, list);
 }
 
