@@ -295,71 +295,6 @@ inline __attribute__((always_inline)) void load_lanes(const ContactLaneArgs& a, 
   }
 }
 
-// The screen: the next C pairs from k on (k moves past them) that are within reach, into
-// lanes [0, n) (their number); those beyond it (most of a loose bed's list) go to `apart`
-// and take no lane. By default without a branch on reach (in a packed bed a third of the
-// listed pairs are apart, unpredictably): every pair is written to the next lane and to
-// the next apart slot, and only the count of its kind moves on. FewWithin: a branch,
-// apart() at once.
-template <bool FewWithin, class Apart>
-inline __attribute__((always_inline)) std::size_t screen_lanes(const ContactLaneArgs& a, std::size_t& k,
-                                                               std::size_t end, ContactLanes& L,
-                                                               Apart&& apart) {
-  constexpr std::size_t C = ContactLanes::C;
-  const double* __restrict x = a.x;
-  const double* __restrict y = a.y;
-  const double* __restrict z = a.z;
-  const double* __restrict radius = a.radius;
-  const std::int32_t* __restrict first = a.first;
-  const std::int32_t* __restrict second = a.second;
-  const double reach_extra = a.reach_extra;
-  const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
-  const double r_u = a.uniform_radius;
-  const bool fetch_ahead = a.fetch_ahead;
-  std::size_t n = 0, m = 0;
-  for (; k < end && n < C; ++k) {
-    if (!FewWithin && m == ContactLanes::A) [[unlikely]] {
-      for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
-      m = 0;
-    }
-    if (fetch_ahead && k + contact_lanes_fetch_ahead < end) {
-      const std::int32_t f = second[k + contact_lanes_fetch_ahead];
-      for (const double* arr : {x, y, z, a.vx, a.vy, a.vz, a.wx, a.wy, a.wz}) __builtin_prefetch(arr + f);
-      __builtin_prefetch(a.id + f);
-      if (!uniform) {
-        __builtin_prefetch(radius + f);
-        __builtin_prefetch(a.mass + f);
-      }
-    }
-    const std::int32_t i = first[k], j = second[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-    const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
-    const double reach = ri + rj + reach_extra;
-    const bool within = dx * dx + dy * dy + dz * dz < reach * reach;
-    if constexpr (FewWithin) {
-      if (!within) [[likely]] {
-        apart(k);
-        continue;
-      }
-    }
-    L.k[n] = k;
-    L.i[n] = i;
-    L.j[n] = j;
-    L.dx[n] = dx;
-    L.dy[n] = dy;
-    L.dz[n] = dz;
-    L.r_i[n] = ri;
-    L.r_j[n] = rj;
-    n += within;
-    if constexpr (!FewWithin) {
-      L.apart[m] = k;
-      m += !within;
-    }
-  }
-  for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
-  return n;
-}
-
 }  // namespace detail
 
 // Runs the contact law over pairs [begin, end): apart(k) for a pair beyond the reach
@@ -370,17 +305,78 @@ inline __attribute__((always_inline)) std::size_t screen_lanes(const ContactLane
 // state (not what the screen reads: positions, radii, the list). Without Bridges v_rn is
 // not stored. chunk(lanes, n), when given, sees each chunk's n lanes once, after the law
 // and before their epilogues. Returns the number of pairs within reach.
+//
+// Its screen takes the next C pairs from k on that are within reach into lanes [0, n);
+// those beyond it (most of a loose bed's list) go to `apart` and take no lane. By default
+// without a branch on reach (in a packed bed a third of the listed pairs are apart,
+// unpredictably): every pair is written to the next lane and to the next apart slot, and
+// only the count of its kind moves on. FewWithin: a branch, apart() at once.
 template <bool Bridges, class Apart, class Chunk, class Epilogue>
 std::size_t contact_lanes(const ContactLaneArgs& a, std::size_t begin, std::size_t end, ContactLanes& L,
                           Apart&& apart, Chunk&& chunk, Epilogue&& epilogue) {
-  double* __restrict sx = a.spring_x;
-  double* __restrict sy = a.spring_y;
-  double* __restrict sz = a.spring_z;
+  constexpr std::size_t C = ContactLanes::C;
+  const double* __restrict x = a.x, * __restrict y = a.y, * __restrict z = a.z;
+  const double* __restrict vx = a.vx, * __restrict vy = a.vy, * __restrict vz = a.vz;
+  const double* __restrict wx = a.wx, * __restrict wy = a.wy, * __restrict wz = a.wz;
+  const double* __restrict radius = a.radius;
+  const double* __restrict mass = a.mass;
+  const std::int32_t* __restrict id = a.id;
+  const std::int32_t* __restrict first = a.first;
+  const std::int32_t* __restrict second = a.second;
+  double* __restrict sx = a.spring_x, * __restrict sy = a.spring_y, * __restrict sz = a.spring_z;
+  const double reach_extra = a.reach_extra;
   const bool uniform = a.uniform_radius > 0.0 && a.uniform_mass > 0.0;
-  std::size_t k = begin, within_total = 0;
-  while (k < end) {
-    const std::size_t n = a.few_within ? detail::screen_lanes<true>(a, k, end, L, apart)
-                                       : detail::screen_lanes<false>(a, k, end, L, apart);
+  const double r_u = a.uniform_radius;
+  const bool fetch_ahead = a.fetch_ahead;
+
+  const auto screen = [&]<bool FewWithin>(std::size_t & k) __attribute__((always_inline)) {
+    std::size_t n = 0, m = 0;
+    for (; k < end && n < C; ++k) {
+      if (!FewWithin && m == ContactLanes::A) [[unlikely]] {
+        for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
+        m = 0;
+      }
+      if (fetch_ahead && k + contact_lanes_fetch_ahead < end) {
+        const std::int32_t f = second[k + contact_lanes_fetch_ahead];
+        for (const double* arr : {x, y, z, vx, vy, vz, wx, wy, wz}) __builtin_prefetch(arr + f);
+        __builtin_prefetch(id + f);
+        if (!uniform) {
+          __builtin_prefetch(radius + f);
+          __builtin_prefetch(mass + f);
+        }
+      }
+      const std::int32_t i = first[k], j = second[k];
+      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+      const double ri = uniform ? r_u : radius[i], rj = uniform ? r_u : radius[j];
+      const double reach = ri + rj + reach_extra;
+      const bool within = dx * dx + dy * dy + dz * dz < reach * reach;
+      if constexpr (FewWithin) {
+        if (!within) [[likely]] {
+          apart(k);
+          continue;
+        }
+      }
+      L.k[n] = k;
+      L.i[n] = i;
+      L.j[n] = j;
+      L.dx[n] = dx;
+      L.dy[n] = dy;
+      L.dz[n] = dz;
+      L.r_i[n] = ri;
+      L.r_j[n] = rj;
+      n += within;
+      if constexpr (!FewWithin) {
+        L.apart[m] = k;
+        m += !within;
+      }
+    }
+    for (std::size_t q = 0; q < m; ++q) apart(L.apart[q]);
+    return n;
+  };
+  std::size_t within_total = 0;
+  for (std::size_t k = begin; k < end;) {
+    const std::size_t n =
+        a.few_within ? screen.template operator()<true>(k) : screen.template operator()<false>(k);
     within_total += n;
     detail::load_lanes(a, sx, sy, sz, n, L);
     if (uniform) detail::law_lanes<Bridges, true>(a, L);
