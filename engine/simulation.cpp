@@ -515,6 +515,9 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
   part("pair table");
   add(pair_out_.force);
   add(pair_out_.live_particle);
+  for (const auto& b : pair_out_.live_pairs) add(b);
+  add(pair_out_.by_second);
+  add(pair_out_.by_second_start);
   part("pair forces");
   add(lubrication_.normal());
   add(lubrication_.tangential());

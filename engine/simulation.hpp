@@ -139,11 +139,13 @@ class Simulation {
   void set_drift_ahead(bool on) { drift_ahead_ = on; }
   // Steps whose kick-drift ran in the last step's gather, since the simulation was made.
   std::int64_t drift_ahead_steps() const { return drift_ahead_steps_; }
-  // How the gather reads the pair forces. A particle the pair pass found without a live
-  // pair (touching or bridged) skips its pair loops in every mode but the reference; the
-  // others read only their live pairs (sparse), every listed pair (dense), or sparse when
-  // under a quarter of the listed pairs are live, else dense (automatic, the default).
-  // reference reads every pair of every particle (for tests). The same bits in every mode.
+  // How the gather reads the pair forces. sparse: it adds the live pairs (touching or
+  // bridged) pair by pair from the pair pass's lists of them (which the pass makes where
+  // the pass before found few, or always in this mode). dense: each particle with a live
+  // pair reads every pair of its list; the others skip their lists. automatic (the
+  // default): sparse when under a quarter of the listed pairs are live and the pass listed
+  // them, else dense. reference reads every pair of every particle (for tests). The same
+  // bits in every mode.
   enum class GatherMode { automatic, sparse, dense, reference };
   void set_gather_mode(GatherMode m) { gather_mode_ = m; }
   // Whether the last gather skipped the dead pairs.
@@ -208,6 +210,7 @@ class Simulation {
     }
   };
   MarkLive start_marking_live_particles();
+  std::vector<std::int32_t>* live_list(std::size_t b);
   // Whether pair block b (of `pairs` listed pairs) screens with the branch on reach this
   // pass (ScreenMode); counts the choice.
   bool screen_with_branch(std::size_t b, std::size_t pairs);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <type_traits>
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -38,12 +39,43 @@ auto Simulation::start_marking_live_particles() -> MarkLive {
   return MarkLive{pair_out_.live_particle.data()};
 }
 
+// Pair block b's list of live pairs, cleared, where this pass lists them (else null).
+std::vector<std::int32_t>* Simulation::live_list(std::size_t b) {
+  if (pair_out_.live_pairs.empty()) return nullptr;
+  pair_out_.live_pairs[b].clear();
+  return &pair_out_.live_pairs[b];
+}
+
 void Simulation::pair_pass(double spring_dt) {
+  // The live pairs are listed where the last pass found few (the sparse gather's case), or
+  // always when the sparse gather is asked for. A block clears its list before it runs.
+  const bool list =
+      gather_mode_ == GatherMode::sparse || (gather_mode_ == GatherMode::automatic && pair_out_.few_live);
+  pair_out_.live_pairs.resize(list ? pair_blocks() : 0);
   with_bridge_law([&](const auto& bridge) {
     if (vector_pair_pass_) vector_pair_pass(spring_dt, bridge);
     else pair_pass_impl(spring_dt, bridge);
   });
+  if (list) pair_out_.index_by_second(nb_.pairs.second, p_.size());
+  pair_out_.lists = list;
+  pair_out_.few_live = 4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size());
   pair_out_.current = true;
+}
+
+void PairPassOutput::index_by_second(std::span<const std::int32_t> second, std::size_t particles) {
+  // Counts, scanned to ends, then each pair placed from the last at --end (as
+  // index_second_members): ascending within a chunk, as the blocks' lists are and follow.
+  by_second_start.assign((particles + live_chunk - 1) / live_chunk + 1, 0);
+  std::size_t total = 0;
+  for (const std::vector<std::int32_t>& block : live_pairs) {
+    total += block.size();
+    for (const std::int32_t k : block) ++by_second_start[static_cast<std::size_t>(second[k]) / live_chunk];
+  }
+  std::partial_sum(by_second_start.begin(), by_second_start.end(), by_second_start.begin());
+  by_second.resize(total);
+  for (auto block = live_pairs.rbegin(); block != live_pairs.rend(); ++block)
+    for (auto k = block->rbegin(); k != block->rend(); ++k)
+      by_second[--by_second_start[static_cast<std::size_t>(second[*k]) / live_chunk]] = *k;
 }
 
 // The screen's branch on reach pays where under one listed pair in few_within_ratio was
@@ -80,6 +112,7 @@ struct PairStores {
   bool forces_current;
   PairBlockTally& counts;
   Mark mark;
+  std::vector<std::int32_t>* live_list;  // the block's list of live pairs, or null
 
   // A pair beyond reach. One neither touching nor bridged has zero state already, and
   // since the last pass a zero force too (most of a loose bed's list: the stores are its
@@ -119,6 +152,7 @@ struct PairStores {
     if (fl != 0) {
       mark(L.i[c]);
       mark(L.j[c]);
+      if (live_list != nullptr) live_list->push_back(static_cast<std::int32_t>(k));
     }
   }
   // What store() and contact() do for each of a chunk's n lanes, with the bridges of B
@@ -175,6 +209,7 @@ struct PairStores {
       const auto c = static_cast<std::size_t>(lane[q]);
       mark(L.i[c]);
       mark(L.j[c]);
+      if (live_list != nullptr) live_list->push_back(static_cast<std::int32_t>(L.k[c]));
     }
   }
 };
@@ -217,7 +252,8 @@ void Simulation::vector_pair_pass(double spring_dt, const Bridge& bridge) {
     ContactLaneArgs block_args = args;
     block_args.few_within = screen_with_branch(b, end - begin);
     PairBlockTally counts;
-    PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current, counts, mark};
+    PairStores<Bridge, MarkLive> out{bridge, table, table.flags.data(), force, forces_current,
+                                     counts, mark,  live_list(b)};
     ContactLanes lanes;
     const auto apart = [&](std::size_t k) __attribute__((always_inline)) { out.apart(k); };
     if constexpr (Wet) {
@@ -275,14 +311,15 @@ void Simulation::gather_pass(bool kick, bool drift_ahead) {
   // are made +0 or nonzero below, and sums of them never reach -0).
   const bool counted = pair_out_.current && pair_out_.live.size() == pair_blocks();
   // The pair pass marks the particles with a live pair; but for the reference mode the
-  // gather skips the others' pair loops (all their terms are +0), and the sparse form
-  // needs the marks.
+  // gather skips the others' pair loops (all their terms are +0). The sparse form needs
+  // the pass's lists of live pairs (made where the pass before found few live pairs; the
+  // dense form where it did not).
   const bool marked = gather_mode_ != GatherMode::reference && pair_out_.current &&
                       pair_out_.live_particle.size() == p_.size();
-  const bool sparse =
-      marked && (gather_mode_ == GatherMode::sparse ||
-                 (gather_mode_ == GatherMode::automatic && counted &&
-                  4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size())));
+  const bool sparse = marked && pair_out_.lists &&
+                      (gather_mode_ == GatherMode::sparse ||
+                       (gather_mode_ == GatherMode::automatic && counted &&
+                        4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size())));
   last_gather_sparse_ = sparse;
   dispatch(
       [&]<bool WallBridges, bool WithGas, bool Sparse>() {
@@ -349,6 +386,7 @@ void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
   for_each_index(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     PairBlockTally counts;
+    std::vector<std::int32_t>* const live = live_list(b);
     for (std::size_t k = begin; k < end; ++k) {
       const std::int32_t i = nb_.pairs.first[k], j = nb_.pairs.second[k];
       const auto s = static_cast<std::int32_t>(k);  // pair k's table slot
@@ -402,6 +440,7 @@ void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
       if (flags != 0) {
         mark(i);
         mark(j);
+        if (live != nullptr) live->push_back(static_cast<std::int32_t>(k));
       }
       const Vec3 f = -f_n * n + f_t;
       const Vec3 t = n.cross(f_t);
@@ -568,20 +607,15 @@ void store_chunk(ParticleStore& p, const GatherChunk& c, double h, double invers
 struct PairSums {
   const PairForce* force;
   const std::int32_t *offset, *rev_offset, *rev_pair;
-  const std::uint8_t* flags;
 
-  // Dense: every listed pair, touching or not (a branch on whether it touches costs more in
-  // a dense bed, where it is unpredictable, than the loads it saves). Sparse (few live
-  // pairs, see Simulation::gather()): only the pairs with flags.
-  template <bool Sparse>
+  // Every listed pair, touching or not (a branch on whether it touches costs more in a
+  // dense bed, where it is unpredictable, than the loads it saves).
   __attribute__((always_inline)) void add(std::size_t i, double r, Vec3& f, Vec3& t) const {
     Lanes4d fl = {f.x(), f.y(), f.z(), 0.0};
     Lanes4d tl = {0.0, t.x(), t.y(), t.z()};
     const Lanes4d rl = {r, r, r, r};
     Lanes4f lo, hi;
     for (std::int32_t k = offset[i], k_end = offset[i + 1]; k < k_end; ++k) {
-      if constexpr (Sparse)
-        if (flags[k] == 0) continue;
       const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
       std::memcpy(&lo, pf, sizeof lo);
       std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
@@ -590,8 +624,6 @@ struct PairSums {
     }
     for (std::int32_t q = rev_offset[i], q_end = rev_offset[i + 1]; q < q_end; ++q) {
       const std::int32_t k = rev_pair[q];
-      if constexpr (Sparse)
-        if (flags[k] == 0) continue;
       const auto* const pf = reinterpret_cast<const unsigned char*>(force + k);
       std::memcpy(&lo, pf, sizeof lo);
       std::memcpy(&hi, pf + 2 * sizeof(float), sizeof hi);
@@ -600,6 +632,52 @@ struct PairSums {
     }
     f = Vec3(fl[0], fl[1], fl[2]);
     t = Vec3(tl[1], tl[2], tl[3]);
+  }
+};
+
+// The sparse gather's pair sums (few live pairs, see Simulation::gather()): a chunk's live
+// pairs from the pair pass's lists (PairPassOutput::live_pairs, by_second), added pair by
+// pair into the chunk's sums, not read through each particle's list. Each particle's terms
+// come in PairSums::add's order, its forward pairs ascending and then its reverse pairs
+// ascending, in the same operations per component: the same bits as PairSums (whose
+// skipped pairs add +0).
+struct LivePairSums {
+  const PairForce* force;
+  const std::int32_t *first, *second;
+  const std::int32_t *by_second, *by_second_start;
+  const double* radius;
+
+  // `next`: the first of the block's live pairs (ascending, so by first member) not yet
+  // added; those of the chunk's particles are added and passed.
+  __attribute__((always_inline)) void add(const GatherChunk& c, const std::int32_t*& next,
+                                          const std::int32_t* end) const {
+    const auto chunk_begin = static_cast<std::int32_t>(c.begin);
+    const auto chunk_end = static_cast<std::int32_t>(c.begin + c.n);
+    for (; next != end && first[*next] < chunk_end; ++next) {
+      const std::int32_t i = first[*next];
+      const PairForce& f = force[*next];
+      const auto l = static_cast<std::size_t>(i - chunk_begin);
+      const double r = radius[i];
+      c.f_x[l] += static_cast<double>(f.fx);
+      c.f_y[l] += static_cast<double>(f.fy);
+      c.f_z[l] += static_cast<double>(f.fz);
+      c.t_x[l] += r * static_cast<double>(f.tx);
+      c.t_y[l] += r * static_cast<double>(f.ty);
+      c.t_z[l] += r * static_cast<double>(f.tz);
+    }
+    const std::size_t chunk = c.begin / PairPassOutput::live_chunk;
+    for (std::int32_t q = by_second_start[chunk], q_end = by_second_start[chunk + 1]; q < q_end; ++q) {
+      const std::int32_t k = by_second[q], j = second[k];
+      const PairForce& f = force[k];
+      const auto l = static_cast<std::size_t>(j - chunk_begin);
+      const double r = radius[j];
+      c.f_x[l] -= static_cast<double>(f.fx);
+      c.f_y[l] -= static_cast<double>(f.fy);
+      c.f_z[l] -= static_cast<double>(f.fz);
+      c.t_x[l] += r * static_cast<double>(f.tx);
+      c.t_y[l] += r * static_cast<double>(f.ty);
+      c.t_z[l] += r * static_cast<double>(f.tz);
+    }
   }
 };
 
@@ -689,22 +767,34 @@ void Simulation::gather_impl(bool kick, bool marked, bool drift_ahead) {
     // walls between them, scalar. Each particle's sum is taken in the order of one loop:
     // gravity, gas, the pairs, the walls x, y, z.
     constexpr std::size_t C = DriftLanes::width;
+    static_assert(C == PairPassOutput::live_chunk && particle_block % C == 0);  // LivePairSums' chunks
     alignas(64) double f_x[C], f_y[C], f_z[C], t_x[C], t_y[C], t_z[C];
     alignas(64) std::int64_t near[C];  // as wide as a double: one vector shape
     const double* const radius = p.radius.data();
     const PairSums sums{pair_out_.force.data(), nb_.pairs.offset.data(), nb_.pairs.rev_offset.data(),
-                        nb_.pairs.rev_pair.data(), nb_.table.flags.data()};
+                        nb_.pairs.rev_pair.data()};
+    const LivePairSums live_sums{pair_out_.force.data(),           nb_.pairs.first.data(),
+                                 nb_.pairs.second.data(),          pair_out_.by_second.data(),
+                                 pair_out_.by_second_start.data(), radius};
+    const std::int32_t* next_live = nullptr;
+    const std::int32_t* live_end = nullptr;
+    if constexpr (Sparse) {
+      next_live = pair_out_.live_pairs[b].data();
+      live_end = next_live + pair_out_.live_pairs[b].size();
+    }
     for (std::size_t s = begin; s < end; s += C) {
       const std::size_t n = std::min(C, end - s);
       const GatherChunk chunk{s, n, f_x, f_y, f_z, t_x, t_y, t_z};
       start_chunk<WithGas>(p, chunk, setup.start, near);
+      if constexpr (Sparse) live_sums.add(chunk, next_live, live_end);
       for (std::size_t l = 0; l < n; ++l) {
         const std::size_t i = s + l;
         Vec3 f(f_x[l], f_y[l], f_z[l]);
         Vec3 t(t_x[l], t_y[l], t_z[l]);
-        // No pair loops for a particle the pair pass found without a live pair (most of a
-        // loose bed; in a packed one this branch is always taken).
-        if (!marked || live_particle[i] != 0) sums.add<Sparse>(i, radius[i], f, t);
+        // No pair loops for a particle the pair pass found without a live pair (in a packed
+        // bed this branch is always taken).
+        if constexpr (!Sparse)
+          if (!marked || live_particle[i] != 0) sums.add(i, radius[i], f, t);
         std::int64_t axes = near[l];
         if constexpr (WallBridges) axes |= p.wall_bridge[i];  // bit a: a bridge on axis a
         if (axes != 0) wall_contacts<WallBridges>(p, i, axes, setup.walls, tally, f, t);

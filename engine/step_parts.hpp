@@ -3,6 +3,7 @@
 // one of each). Per-block partials have one entry per fixed block of pairs or particles
 // and are summed in block order, so that no figure depends on the thread count.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/aligned.hpp"
@@ -64,6 +65,16 @@ struct PairPassOutput {
   // restore leaves it undefined): a pair then zero-flagged has a zero force stored.
   bool current = false;
   std::vector<std::uint8_t> live_particle;  // 1: a member of a live pair (touching or bridged)
+  // The live pairs of the last pass, where it listed them (few live pairs: the sparse
+  // gather then adds them pair by pair, not reading each particle's list of pairs): per
+  // pair block, its live pairs in ascending order (so by first member); and all of them by
+  // the chunk of live_chunk particles their second member lies in, ascending within a chunk
+  // (by_second[by_second_start[c] .. by_second_start[c + 1]) for chunk c).
+  static constexpr std::size_t live_chunk = 64;
+  bool lists = false;     // whether the last pass listed them
+  bool few_live = false;  // whether under a quarter of the last pass's listed pairs were live
+  std::vector<std::vector<std::int32_t>> live_pairs;
+  std::vector<std::int32_t> by_second, by_second_start;
   // Per pair block.
   std::vector<std::int64_t> clamps;  // normal forces clamped at 0, since the last rebuild
   std::vector<std::int64_t> live;    // live pairs, last pass
@@ -76,6 +87,9 @@ struct PairPassOutput {
   // The blocks' totals before the last rebuild (which changes the blocks).
   std::int64_t clamps_total = 0;
   BridgeTally tally_total;
+
+  // by_second from live_pairs, for `particles` particles, second members `second`.
+  void index_by_second(std::span<const std::int32_t> second, std::size_t particles);
 
   void store(std::size_t b, const PairBlockTally& t, bool wet) {
     clamps[b] += t.clamps;

@@ -286,6 +286,7 @@ int expect_gather_modes_bits(const Scene& s) {  // the automatic run's sparse st
       sparse_steps += automatic.last_gather_sparse();
     }
     sparse.advance(1000);
+    EXPECT_TRUE(sparse.last_gather_sparse());  // the pass lists the live pairs for it
     dense.advance(1000);
     reference.advance(1000);
     const ParticleStore& pr = reference.particles();
