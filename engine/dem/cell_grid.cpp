@@ -33,8 +33,20 @@ void CellGrid::configure(const Vec3& box, double min_width) {
   std::iota(by_code.begin(), by_code.end(), 0);
   std::sort(by_code.begin(), by_code.end(),
             [&](std::int32_t a, std::int32_t b) { return code[a] < code[b]; });
-  rank_of_linear_.assign(total, 0);
-  for (int r = 0; r < total; ++r) rank_of_linear_[by_code[r]] = r;
+  rank_of_padded_.assign(static_cast<std::size_t>(n_[0] + 2) * (n_[1] + 2) * (n_[2] + 2), -1);
+  for (int r = 0; r < total; ++r) {
+    const int lin = by_code[r];
+    rank_of_padded_[padded(lin % n_[0], lin / n_[0] % n_[1], lin / (n_[0] * n_[1]))] = r;
+  }
+  upper_neighbours_.clear();
+  const auto centre = static_cast<std::int32_t>(padded(0, 0, 0));
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int d[3] = {dx, dy, dz};
+        if ((dx == 0 && dy == 0 && dz == 0) || d[slab] < 0) continue;
+        upper_neighbours_.push_back(static_cast<std::int32_t>(padded(dx, dy, dz)) - centre);
+      }
   cell_start_.assign(total + 1, 0);
   sorted_ = false;
 }

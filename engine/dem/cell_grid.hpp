@@ -7,9 +7,10 @@
 // only across one plane, where the particles on either side are consecutive in memory
 // (few cache lines cross between the cores, docs/performance.md), and each particle's
 // partners lie within about a slab of it in memory. Per cell the grid keeps only its rank
-// by linear index and its first particle (8 bytes; a bed's box has more cells than
-// particles). Cells are at least as wide as the largest interaction distance, so every
-// partner of a particle lies in the 27 cells around it.
+// by place in a layout padded with one layer of ghost cells (rank -1) and its
+// first particle (8 bytes; a bed's box has more cells than particles). Cells are at least
+// as wide as the largest interaction distance, so every partner of a particle lies in the
+// 27 cells around it.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -30,7 +31,7 @@ class CellGrid {
   // cell's place along each axis).
   std::int32_t cell_of_point(double px, double py, double pz) const {
     const std::array<int, 3> c = coords_of_point(px, py, pz);
-    return rank_of_linear_[(c[2] * n_[1] + c[1]) * n_[0] + c[0]];
+    return rank_of_padded_[padded(c[0], c[1], c[2])];
   }
   std::array<int, 3> coords_of_point(double px, double py, double pz) const;
 
@@ -40,7 +41,18 @@ class CellGrid {
   // Rank of cell (ix, iy, iz), or -1 outside the grid.
   std::int32_t rank(int ix, int iy, int iz) const {
     if (ix < 0 || iy < 0 || iz < 0 || ix >= n_[0] || iy >= n_[1] || iz >= n_[2]) return -1;
-    return rank_of_linear_[(iz * n_[1] + iy) * n_[0] + ix];
+    return rank_of_padded_[padded(ix, iy, iz)];
+  }
+  // The neighbours of a cell that may rank above it: the offsets, in the padded layout, of
+  // the 26 cells around it in the order dz, dy, dx = -1, 0, 1 (x fastest), but for those one
+  // slab lower (which rank below every cell of its slab). With rank_near, no bounds tests.
+  const std::vector<std::int32_t>& upper_neighbours() const { return upper_neighbours_; }
+  // Cell (ix, iy, iz)'s place in the padded layout, and the rank at a place (-1 outside).
+  std::int32_t padded_place(int ix, int iy, int iz) const {
+    return static_cast<std::int32_t>(padded(ix, iy, iz));
+  }
+  std::int32_t rank_near(std::int32_t place) const {
+    return rank_of_padded_[static_cast<std::size_t>(place)];
   }
 
   // Particles of cell `rank` are cell_particles()[cell_start(rank) .. cell_start(rank+1)).
@@ -48,7 +60,8 @@ class CellGrid {
   const std::vector<std::int32_t>& cell_particles() const { return cell_particles_; }
   // Bytes held by the grid's arrays (capacity).
   std::size_t memory_bytes() const {
-    return (rank_of_linear_.capacity() + cell_start_.capacity() + cell_particles_.capacity()) *
+    return (rank_of_padded_.capacity() + upper_neighbours_.capacity() + cell_start_.capacity() +
+            cell_particles_.capacity()) *
            sizeof(std::int32_t);
   }
 
@@ -57,10 +70,15 @@ class CellGrid {
   bool particles_sorted() const { return sorted_; }
 
  private:
+  std::size_t padded(int ix, int iy, int iz) const {
+    return static_cast<std::size_t>(((iz + 1) * (n_[1] + 2) + iy + 1) * (n_[0] + 2) + ix + 1);
+  }
+
   int n_[3] = {1, 1, 1};
   Vec3 size_ = Vec3::Ones();
   Vec3 inv_size_ = Vec3::Ones();
-  std::vector<std::int32_t> rank_of_linear_;
+  std::vector<std::int32_t> rank_of_padded_;
+  std::vector<std::int32_t> upper_neighbours_;
   std::vector<std::int32_t> cell_start_;
   std::vector<std::int32_t> cell_particles_;
   bool sorted_ = false;

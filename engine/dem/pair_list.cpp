@@ -28,19 +28,20 @@ struct SearchCell {
 int search_cells(const CellGrid& grid, const std::array<int, 3>& c, SearchCell (&cells)[27],
                  std::size_t& candidates) {
   int cell_n = 0;
-  const std::int32_t own = grid.rank(c[0], c[1], c[2]);
+  const std::int32_t place = grid.padded_place(c[0], c[1], c[2]);
+  const std::int32_t own = grid.rank_near(place);
   cells[cell_n++] = {grid.cell_start(own), grid.cell_start(own + 1)};
   candidates = static_cast<std::size_t>(cells[0].end - cells[0].begin);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const std::int32_t cell = grid.rank(c[0] + dx, c[1] + dy, c[2] + dz);
-        if (cell <= own) continue;  // outside (-1), the own cell, or visited from there
-        const std::int32_t begin = grid.cell_start(cell), end = grid.cell_start(cell + 1);
-        if (begin == end) continue;
-        cells[cell_n++] = {begin, end};
-        candidates += static_cast<std::size_t>(end - begin);
-      }
+  // In the order of the 27 cells around (dz, dy, dx = -1, 0, 1), without those one slab
+  // lower, which rank below the own cell.
+  for (const std::int32_t offset : grid.upper_neighbours()) {
+    const std::int32_t cell = grid.rank_near(place + offset);
+    if (cell <= own) continue;  // outside (-1), or visited from there
+    const std::int32_t begin = grid.cell_start(cell), end = grid.cell_start(cell + 1);
+    if (begin == end) continue;
+    cells[cell_n++] = {begin, end};
+    candidates += static_cast<std::size_t>(end - begin);
+  }
   return cell_n;
 }
 // The blocks' partners (pass 1 of build_pair_list, their counts in offset[i + 1]) placed

@@ -60,21 +60,24 @@ void check_reverse_index(const PairList& l, std::size_t n) {
       EXPECT_EQ(l.first[k], static_cast<std::int32_t>(i));
 }
 
+// In boxes whose slabs lie across each axis in turn (the search skips the neighbours one
+// slab lower).
 TEST(PairList, CellListMatchesBruteForce) {
-  const Vec3 box(0.02, 0.008, 0.015);
-  for (const double reach : {0.0, 1e-4, 5e-4}) {
-    for (const bool polydisperse : {false, true}) {
-      ParticleStore p = random_particles(3000, box, polydisperse ? 0.3e-3 : 0.6e-3, 0.6e-3, 11);
-      CellGrid grid;
-      grid.configure(box, 2 * 0.6e-3 + reach);
-      grid.bin(p);
-      PairList cells, brute;
-      PairListWorkspace work;
-      build_pair_list(p, grid, reach, cells, work);
-      build_pair_list_brute_force(p, reach, brute);
-      ASSERT_GT(brute.size(), 1000u);
-      EXPECT_EQ(as_set(cells), as_set(brute)) << "reach " << reach;
-      check_reverse_index(cells, p.size());
+  for (const Vec3& box : {Vec3(0.02, 0.008, 0.015), Vec3(0.008, 0.02, 0.015), Vec3(0.015, 0.008, 0.02)}) {
+    for (const double reach : {0.0, 1e-4, 5e-4}) {
+      for (const bool polydisperse : {false, true}) {
+        ParticleStore p = random_particles(3000, box, polydisperse ? 0.3e-3 : 0.6e-3, 0.6e-3, 11);
+        CellGrid grid;
+        grid.configure(box, 2 * 0.6e-3 + reach);
+        grid.bin(p);
+        PairList cells, brute;
+        PairListWorkspace work;
+        build_pair_list(p, grid, reach, cells, work);
+        build_pair_list_brute_force(p, reach, brute);
+        ASSERT_GT(brute.size(), 1000u);
+        EXPECT_EQ(as_set(cells), as_set(brute)) << "reach " << reach << ", box " << box.transpose();
+        check_reverse_index(cells, p.size());
+      }
     }
   }
 }
