@@ -363,6 +363,17 @@ void relative_motion(const ParticleStore& p, std::int32_t i, std::int32_t j, con
   v_rt = v_r - v_rn * n;
 }
 
+// The scalar pass's pair k that neither touches nor is bridged: a zero force and zero
+// state. Its flags are zero exactly when its spring is (set together, zero in a new slot),
+// so only a pair that was live is written when it lets go. Most pairs of a fluidised bed
+// are neither.
+void zero_apart_pair(PairTable& table, PairForce& force, std::size_t k) {
+  force = PairForce{0, 0, 0, 0, 0, 0};
+  if (table.flags[k] == 0) return;
+  table.flags[k] = 0;
+  table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
+}
+
 }  // namespace
 
 // NoBridge compiles the dry pass: no bridge test, no bridge state, no bridge tally.
@@ -374,15 +385,7 @@ void Simulation::pair_pass_impl(double spring_dt, const Bridge& bridge) {
   const ContactConstants c = laws_.pp;
   const auto mark = start_marking_live_particles();
   if constexpr (Wet) bridge.start(lubrication_, nb_.pairs.size());
-  // A pair that neither touches nor is bridged: a zero force and zero state. Its flags are
-  // zero exactly when its spring is (set together below, zero in a new slot), so only a
-  // pair that was live is written when it lets go. Most pairs of a fluidised bed are neither.
-  auto apart = [&](std::size_t k) {
-    pair_out_.force[k] = PairForce{0, 0, 0, 0, 0, 0};
-    if (table.flags[k] == 0) return;
-    table.flags[k] = 0;
-    table.spring_x[k] = table.spring_y[k] = table.spring_z[k] = 0.0;
-  };
+  auto apart = [&](std::size_t k) { zero_apart_pair(table, pair_out_.force[k], k); };
   for_each_index(pair_blocks(), [&](std::size_t b) {
     const std::size_t begin = pair_block_begin(b), end = pair_block_begin(b + 1);
     PairBlockTally counts;

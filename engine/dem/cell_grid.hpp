@@ -71,7 +71,9 @@ class CellGrid {
 
  private:
   std::size_t padded(int ix, int iy, int iz) const {
-    return static_cast<std::size_t>(((iz + 1) * (n_[1] + 2) + iy + 1) * (n_[0] + 2) + ix + 1);
+    const std::size_t nx = static_cast<std::size_t>(n_[0]) + 2, ny = static_cast<std::size_t>(n_[1]) + 2;
+    return (static_cast<std::size_t>(iz + 1) * ny + static_cast<std::size_t>(iy + 1)) * nx +
+           static_cast<std::size_t>(ix + 1);
   }
 
   int n_[3] = {1, 1, 1};
