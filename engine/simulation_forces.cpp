@@ -658,29 +658,28 @@ struct LivePairSums {
     const auto chunk_end = static_cast<std::int32_t>(c.begin + c.n);
     for (; next != end && first[*next] < chunk_end; ++next) {
       const std::int32_t i = first[*next];
-      const PairForce& f = force[*next];
-      const auto l = static_cast<std::size_t>(i - chunk_begin);
-      const double r = radius[i];
-      c.f_x[l] += static_cast<double>(f.fx);
-      c.f_y[l] += static_cast<double>(f.fy);
-      c.f_z[l] += static_cast<double>(f.fz);
-      c.t_x[l] += r * static_cast<double>(f.tx);
-      c.t_y[l] += r * static_cast<double>(f.ty);
-      c.t_z[l] += r * static_cast<double>(f.tz);
+      add_pair<false>(c, static_cast<std::size_t>(i - chunk_begin), force[*next], radius[i]);
     }
     const std::size_t chunk = c.begin / PairPassOutput::live_chunk;
     for (std::int32_t q = by_second_start[chunk], q_end = by_second_start[chunk + 1]; q < q_end; ++q) {
       const std::int32_t k = by_second[q], j = second[k];
-      const PairForce& f = force[k];
-      const auto l = static_cast<std::size_t>(j - chunk_begin);
-      const double r = radius[j];
-      c.f_x[l] -= static_cast<double>(f.fx);
-      c.f_y[l] -= static_cast<double>(f.fy);
-      c.f_z[l] -= static_cast<double>(f.fz);
-      c.t_x[l] += r * static_cast<double>(f.tx);
-      c.t_y[l] += r * static_cast<double>(f.ty);
-      c.t_z[l] += r * static_cast<double>(f.tz);
+      add_pair<true>(c, static_cast<std::size_t>(j - chunk_begin), force[k], radius[j]);
     }
+  }
+  // Pair force f on lane l of radius r: added for the first member, subtracted for the
+  // second; its torque added for either.
+  template <bool Second>
+  __attribute__((always_inline)) static void add_pair(const GatherChunk& c, std::size_t l, const PairForce& f,
+                                                      double r) {
+    const auto term = [](double& sum, float v) {
+      sum = Second ? sum - static_cast<double>(v) : sum + static_cast<double>(v);
+    };
+    term(c.f_x[l], f.fx);
+    term(c.f_y[l], f.fy);
+    term(c.f_z[l], f.fz);
+    c.t_x[l] += r * static_cast<double>(f.tx);
+    c.t_y[l] += r * static_cast<double>(f.ty);
+    c.t_z[l] += r * static_cast<double>(f.tz);
   }
 };
 
