@@ -304,22 +304,21 @@ void Simulation::gather(bool kick) { gather_pass(kick, false); }
 
 void Simulation::gather_pass(bool kick, bool drift_ahead) {
   const bool walls = features_.wall_bridges;
-  // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather reads
-  // each pair's flags and skips the zero forces; in a dense bed that branch would be
-  // unpredictable and every force is read. The two give the same bits: a skipped force
+  // Where few listed pairs touch or are bridged (a loose or vibrated bed), the gather adds
+  // only the live pairs, from the pair pass's lists; in a dense bed listing them would cost
+  // more than it saves, and every force is read. The two give the same bits: a skipped force
   // is +0, and adding +0 changes no sum that does not start at -0 (gravity's components
   // are made +0 or nonzero below, and sums of them never reach -0).
-  const bool counted = pair_out_.current && pair_out_.live.size() == pair_blocks();
   // The pair pass marks the particles with a live pair; but for the reference mode the
   // gather skips the others' pair loops (all their terms are +0). The sparse form needs
   // the pass's lists of live pairs (made where the pass before found few live pairs; the
-  // dense form where it did not).
+  // dense form where it did not), and in the automatic mode few live pairs in this pass
+  // (its own count, PairPassOutput::few_live).
   const bool marked = gather_mode_ != GatherMode::reference && pair_out_.current &&
                       pair_out_.live_particle.size() == p_.size();
-  const bool sparse = marked && pair_out_.lists &&
-                      (gather_mode_ == GatherMode::sparse ||
-                       (gather_mode_ == GatherMode::automatic && counted &&
-                        4 * sum_in_order(pair_out_.live) < static_cast<std::int64_t>(nb_.pairs.size())));
+  const bool sparse =
+      marked && pair_out_.lists &&
+      (gather_mode_ == GatherMode::sparse || (gather_mode_ == GatherMode::automatic && pair_out_.few_live));
   last_gather_sparse_ = sparse;
   dispatch(
       [&]<bool WallBridges, bool WithGas, bool Sparse>() {
